@@ -1,0 +1,15 @@
+#pragma once
+// Small helpers shared by the subcommands.
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "core/data/catalog.h"
+
+namespace geomatch::app {
+
+// Adds --data DIR (default: $GEOMATCH_DATA) to a subcommand; returns the storage.
+std::string* AddDataOption(CLI::App* command);
+// The data-set root named by --data or GEOMATCH_DATA (throws if it does not exist).
+DataRoot ResolveDataRoot(const std::string& flag);
+
+}  // namespace geomatch::app

@@ -1,0 +1,14 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app; its callback throws geomatch::Error on bad
+// input, which main() turns into one line on stderr and exit code 1.
+#include <CLI/CLI.hpp>
+
+namespace geomatch::app {
+
+void AddHandInfoCommand(CLI::App& app);
+void AddSampleCommand(CLI::App& app);
+void AddCatalogCommands(CLI::App& app);
+void AddDemoCommand(CLI::App& app);
+void AddMakeObjectCommand(CLI::App& app);
+
+}  // namespace geomatch::app

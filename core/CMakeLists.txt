@@ -1,0 +1,36 @@
+# Each sub-folder is its own library with its own dependencies, so only the model pulls in LibTorch.
+add_library(geomatch_common
+  common/error.cpp
+  common/atomic_file.cpp
+  common/data_paths.cpp
+  common/json_io.cpp
+  common/rng.cpp)
+target_include_directories(geomatch_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(geomatch_common PUBLIC nlohmann_json::nlohmann_json)
+target_compile_definitions(geomatch_common PRIVATE
+  GEOMATCH_ASSETS_DIR="${GEOMATCH_ASSETS_DIR}")
+
+add_library(geomatch_geometry
+  geometry/tri_mesh.cpp
+  geometry/mesh_io.cpp
+  geometry/primitives.cpp
+  geometry/surface_sampler.cpp
+  geometry/kd_tree.cpp
+  geometry/knn_graph.cpp
+  geometry/point_cloud_io.cpp)
+target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)
+
+add_library(geomatch_hand
+  hand/mesh_resolver.cpp
+  hand/hand_profile.cpp
+  hand/hand_model.cpp
+  hand/rotation6d.cpp
+  hand/kinematics.cpp
+  hand/keypoints.cpp
+  hand/hand_cloud.cpp)
+target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
+
+add_library(geomatch_data
+  data/catalog.cpp)
+target_link_libraries(geomatch_data PUBLIC geomatch_hand)

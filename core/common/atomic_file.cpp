@@ -1,0 +1,61 @@
+#include "core/common/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+#include <fstream>
+
+#include "core/common/error.h"
+
+namespace geomatch {
+namespace {
+
+std::filesystem::path TempPathFor(const std::filesystem::path& path) {
+  static std::atomic<unsigned> counter{0};
+  std::filesystem::path tmp = path;
+  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  return tmp;
+}
+
+void SyncFile(const std::filesystem::path& path) {
+  int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write) {
+  const std::filesystem::path parent =
+      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(parent)) ThrowFileError(path, "folder does not exist");
+  const std::filesystem::path tmp = TempPathFor(path);
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) ThrowFileError(path, std::string("cannot open for writing: ") + std::strerror(errno));
+      write(out);
+      out.flush();
+      if (!out) ThrowFileError(path, "write failed (disk full?)");
+    }
+    SyncFile(tmp);
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) ThrowFileError(path, "cannot rename temporary file into place: " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
+}
+
+void WriteTextAtomically(const std::filesystem::path& path, std::string_view text) {
+  WriteFileAtomically(path, [&](std::ostream& out) { out.write(text.data(), text.size()); });
+}
+
+}  // namespace geomatch

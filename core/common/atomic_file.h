@@ -1,0 +1,19 @@
+#pragma once
+// Writes that must never leave a half-written file: data goes to a temporary file in the same
+// folder, is flushed and fsync'ed, then renamed over the destination (atomic on POSIX).
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string_view>
+
+namespace geomatch {
+
+// Calls `write` with a stream to a temporary file next to `path`; renames it into place only if
+// `write` returns without throwing and the stream is good. Throws geomatch::Error otherwise and
+// removes the temporary file.
+void WriteFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write);
+
+void WriteTextAtomically(const std::filesystem::path& path, std::string_view text);
+
+}  // namespace geomatch

@@ -1,0 +1,33 @@
+#pragma once
+// Resolves hand and object names to files. Names come from two places:
+//   - the project's assets: assets/hands/<name>/<name>.urdf, assets/objects/<name>.obj;
+//   - the outside data set (--data / GEOMATCH_DATA, GenDexGrasp layout): hands listed in
+//     urdf/urdf_assets_meta.json, objects "<dataset>+<name>" at object/<dataset>/<name>/<name>.stl.
+// Anything that is an existing file path is used as it is.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/hand/hand_model.h"
+
+namespace geomatch {
+
+struct HandSource {
+  std::string name;
+  std::filesystem::path urdf;
+  std::vector<std::filesystem::path> mesh_roots;
+  HandProfile profile;
+};
+
+using DataRoot = std::optional<std::filesystem::path>;
+
+// Throws geomatch::Error "unknown hand 'x' (known: ...)" when nothing matches.
+HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data);
+HandModel LoadHand(const std::string& name_or_urdf, const DataRoot& data);
+std::vector<std::string> KnownHands(const DataRoot& data);
+
+std::filesystem::path ResolveObject(const std::string& name_or_mesh, const DataRoot& data);
+std::vector<std::string> KnownObjects(const DataRoot& data);
+
+}  // namespace geomatch

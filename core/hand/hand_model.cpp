@@ -1,0 +1,263 @@
+#include "core/hand/hand_model.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/primitives.h"
+#include "core/hand/mesh_resolver.h"
+
+namespace geomatch {
+namespace fs = std::filesystem;
+
+const char* JointTypeName(JointType type) {
+  switch (type) {
+    case JointType::kFixed: return "fixed";
+    case JointType::kRevolute: return "revolute";
+    case JointType::kContinuous: return "continuous";
+    case JointType::kPrismatic: return "prismatic";
+  }
+  return "?";
+}
+
+namespace {
+
+// Collects urdfdom's console messages so a parse failure becomes one line naming the file
+// instead of several lines on stderr.
+class CaptureOutput : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+urdf::ModelInterfaceSharedPtr ParseUrdf(const fs::path& path, const std::string& xml) {
+  static std::mutex mutex;  // console_bridge's handler is global
+  std::lock_guard<std::mutex> lock(mutex);
+  CaptureOutput capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    capture.first_error = e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) {
+    std::string why = capture.first_error.empty() ? "not a valid URDF" : capture.first_error;
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    ThrowFileError(path, "cannot parse URDF: " + why);
+  }
+  return model;
+}
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() << pose.position.x, pose.position.y, pose.position.z;
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  T.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  return T;
+}
+
+// Position of each joint's first <joint name="..."> in the file: the document order that
+// pytorch_kinematics (and hence MultiDex) uses for the joint vector.
+std::map<std::string, size_t> JointDocumentOrder(const std::string& xml) {
+  static const std::regex kJointTag(R"(<joint\b[^>]*?\bname\s*=\s*["']([^"']+)["'])");
+  std::map<std::string, size_t> order;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), kJointTag);
+       it != std::sregex_iterator(); ++it) {
+    order.emplace((*it)[1].str(), static_cast<size_t>(it->position()));
+  }
+  return order;
+}
+
+class VisualLoader {
+ public:
+  VisualLoader(const fs::path& urdf, const HandProfile& profile,
+               const std::vector<fs::path>& roots)
+      : urdf_(urdf), profile_(profile), resolver_(urdf, roots) {}
+
+  Visual Load(const urdf::Visual& visual) {
+    Visual out;
+    out.T_link_visual = ToIsometry(visual.origin);
+    const urdf::Geometry& geometry = *visual.geometry;
+    switch (geometry.type) {
+      case urdf::Geometry::MESH: {
+        const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+        const fs::path file = resolver_.Resolve(mesh.filename);
+        out.source = file.string();
+        out.mesh = Scaled(FileMesh(file), Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z));
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(geometry);
+        out.source = "box";
+        out.mesh = MakeBox(Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z));
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cyl = static_cast<const urdf::Cylinder&>(geometry);
+        out.source = "cylinder";
+        out.mesh = MakeCylinder(cyl.radius, cyl.length);
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        out.source = "sphere";
+        out.mesh = MakeSphere(static_cast<const urdf::Sphere&>(geometry).radius);
+        break;
+      }
+    }
+    return out;
+  }
+
+ private:
+  const TriMesh& FileMesh(const fs::path& file) {
+    auto it = cache_.find(file);
+    if (it != cache_.end()) return it->second;
+    TriMesh mesh;
+    try {
+      mesh = LoadMesh(file);
+    } catch (const Error& e) {
+      ThrowFileError(urdf_, std::string("bad mesh: ") + e.what());
+    }
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext == ".obj" && profile_.obj_up_axis == "y") {
+      // Y-up to z-up: (x, y, z) -> (x, -z, y), a +90 deg rotation about x.
+      Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+      R.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      mesh = Transformed(mesh, R);
+    }
+    return cache_.emplace(file, std::move(mesh)).first->second;
+  }
+
+  fs::path urdf_;
+  const HandProfile& profile_;
+  MeshResolver resolver_;
+  std::map<fs::path, TriMesh> cache_;
+};
+
+}  // namespace
+
+HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
+                          const HandProfile& profile, const std::vector<fs::path>& mesh_roots) {
+  std::ifstream in(urdf_path, std::ios::binary);
+  if (!in) ThrowFileError(urdf_path, fs::exists(urdf_path) ? "cannot open URDF" : "URDF not found");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string xml = buffer.str();
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) ThrowFileError(urdf_path, "URDF is empty");
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdf(urdf_path, xml);
+  const auto doc_order = JointDocumentOrder(xml);
+  auto position = [&](const std::string& joint) {
+    auto it = doc_order.find(joint);
+    return it == doc_order.end() ? std::string::npos : it->second;
+  };
+
+  HandModel hand;
+  hand.name_ = name;
+  hand.urdf_path_ = urdf_path;
+  hand.profile_ = profile;
+  VisualLoader loader(urdf_path, profile, mesh_roots);
+
+  std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& link, int parent_joint) {
+    const int link_index = static_cast<int>(hand.links_.size());
+    Link out;
+    out.name = link.name;
+    out.parent_joint = parent_joint;
+    std::vector<urdf::VisualSharedPtr> visuals = link.visual_array;
+    if (visuals.empty() && link.visual) visuals.push_back(link.visual);
+    for (const auto& v : visuals) {
+      if (v && v->geometry) out.visuals.push_back(loader.Load(*v));
+    }
+    hand.links_.push_back(std::move(out));
+    if (parent_joint >= 0) hand.joints_[parent_joint].child_link = link_index;
+
+    std::vector<urdf::JointSharedPtr> children = link.child_joints;
+    std::stable_sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
+      return position(a->name) < position(b->name);
+    });
+    for (const auto& uj : children) {
+      Joint joint;
+      joint.name = uj->name;
+      joint.parent_link = link_index;
+      joint.T_parent_joint = ToIsometry(uj->parent_to_joint_origin_transform);
+      const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+      switch (uj->type) {
+        case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
+        case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
+        case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
+        case urdf::Joint::FIXED: joint.type = JointType::kFixed; break;
+        default:
+          ThrowFileError(urdf_path, "joint '" + uj->name + "' has an unsupported type (floating/planar)");
+      }
+      if (joint.type != JointType::kFixed) {
+        if (!(axis.norm() > 1e-9)) ThrowFileError(urdf_path, "joint '" + uj->name + "' has a zero axis");
+        joint.axis = axis.normalized();
+        if (joint.type == JointType::kContinuous) {
+          joint.lower = -M_PI;
+          joint.upper = M_PI;
+        } else if (uj->limits) {
+          joint.lower = uj->limits->lower;
+          joint.upper = uj->limits->upper;
+        }
+        if (!(joint.lower <= joint.upper)) {
+          ThrowFileError(urdf_path, "joint '" + uj->name + "' has lower limit above upper limit");
+        }
+        joint.dof = static_cast<int>(hand.dof_joints_.size());
+        hand.dof_joints_.push_back(static_cast<int>(hand.joints_.size()));
+      }
+      if (uj->mimic) {
+        joint.mimic = {uj->mimic->joint_name, uj->mimic->multiplier, uj->mimic->offset};
+      }
+      const int joint_index = static_cast<int>(hand.joints_.size());
+      hand.joints_.push_back(joint);
+      const urdf::LinkConstSharedPtr child = model->getLink(uj->child_link_name);
+      if (!child) ThrowFileError(urdf_path, "joint '" + uj->name + "' names a missing child link");
+      visit(*child, joint_index);
+    }
+  };
+  visit(*model->getRoot(), -1);
+  if (hand.links_.size() != model->links_.size()) {
+    ThrowFileError(urdf_path, "links not connected to the root: " +
+                                  std::to_string(model->links_.size() - hand.links_.size()));
+  }
+  return hand;
+}
+
+int HandModel::LinkIndex(const std::string& link_name) const {
+  for (size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].name == link_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Eigen::VectorXd HandModel::LowerLimits() const {
+  Eigen::VectorXd v(NumDof());
+  for (int d = 0; d < NumDof(); ++d) v[d] = joints_[dof_joints_[d]].lower;
+  return v;
+}
+
+Eigen::VectorXd HandModel::UpperLimits() const {
+  Eigen::VectorXd v(NumDof());
+  for (int d = 0; d < NumDof(); ++d) v[d] = joints_[dof_joints_[d]].upper;
+  return v;
+}
+
+Eigen::VectorXd HandModel::RestJoints() const {
+  return LowerLimits() + profile_.rest_fraction * (UpperLimits() - LowerLimits());
+}
+
+}  // namespace geomatch

@@ -1,0 +1,44 @@
+#include "core/hand/hand_profile.h"
+
+#include "core/common/data_paths.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+
+namespace geomatch {
+
+HandProfile LoadHandProfile(const std::filesystem::path& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  if (!j.is_object()) ThrowFileError(path, "hand profile must be a JSON object");
+  HandProfile profile;
+  profile.source = path;
+  try {
+    for (const auto& [key, value] : j.items()) {
+      if (key == "rest_fraction") {
+        profile.rest_fraction = value.get<double>();
+      } else if (key == "obj_up_axis") {
+        profile.obj_up_axis = value.get<std::string>();
+      } else if (key == "keypoints") {
+        profile.keypoints = value.get<std::string>();
+      } else if (key != "comment") {
+        ThrowFileError(path, "unknown key '" + key + "'");
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("bad value: ") + e.what());
+  }
+  if (!(profile.rest_fraction >= 0 && profile.rest_fraction <= 1)) {
+    ThrowFileError(path, "rest_fraction must be in [0, 1]");
+  }
+  if (profile.obj_up_axis != "z" && profile.obj_up_axis != "y") {
+    ThrowFileError(path, "obj_up_axis must be \"z\" or \"y\"");
+  }
+  return profile;
+}
+
+HandProfile FindHandProfile(const std::string& name) {
+  const std::filesystem::path path = AssetsDir() / "hand_profiles" / (name + ".json");
+  if (std::filesystem::exists(path)) return LoadHandProfile(path);
+  return HandProfile{};
+}
+
+}  // namespace geomatch

@@ -1,0 +1,25 @@
+#pragma once
+// Per-hand settings that a URDF cannot express, authored by the project in
+// assets/hand_profiles/<hand>.json. Every field has a default, so a new hand needs no profile.
+#include <filesystem>
+#include <string>
+
+namespace geomatch {
+
+struct HandProfile {
+  // Rest pose: every joint at lower + fraction * (upper - lower). The paper uses the middle.
+  double rest_fraction = 0.5;
+  // Up axis of the OBJ meshes: "z" (as the URDF expects) or "y" (exported Y-up, e.g. from
+  // Blender; rotated +90 deg about x on load so they match the URDF's z-up frames).
+  std::string obj_up_axis = "z";
+  // Keypoint file (relative to the profile's folder), empty if the hand has none yet.
+  std::string keypoints;
+  std::filesystem::path source;  // the profile file, empty for defaults
+};
+
+// Reads `path`; throws geomatch::Error naming it on unknown keys or bad values.
+HandProfile LoadHandProfile(const std::filesystem::path& path);
+// The project's profile for hand `name` if assets/hand_profiles/<name>.json exists, else defaults.
+HandProfile FindHandProfile(const std::string& name);
+
+}  // namespace geomatch

@@ -1,0 +1,94 @@
+#include "core/hand/keypoints.h"
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+
+namespace geomatch {
+namespace {
+
+LinkPoint ParseLinkPoint(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object() || !j.contains("link") || !j.contains("point")) {
+    throw Error(where + ": needs \"link\" and \"point\"");
+  }
+  if (!j["link"].is_string()) throw Error(where + ": \"link\" must be a string");
+  const auto& p = j["point"];
+  if (!p.is_array() || p.size() != 3) throw Error(where + ": \"point\" must be [x, y, z]");
+  LinkPoint out;
+  out.link = j["link"].get<std::string>();
+  for (int k = 0; k < 3; ++k) {
+    if (!p[k].is_number()) throw Error(where + ": \"point\" has a non-number");
+    out.p_link[k] = p[k].get<double>();
+  }
+  return out;
+}
+
+nlohmann::json ToJson(const LinkPoint& lp) {
+  return {{"link", lp.link}, {"point", {lp.p_link.x(), lp.p_link.y(), lp.p_link.z()}}};
+}
+
+void ValidateLinkPoint(const LinkPoint& lp, const HandModel& hand, const std::string& where) {
+  if (hand.LinkIndex(lp.link) < 0) {
+    throw Error(where + ": unknown link '" + lp.link + "' for hand '" + hand.name() + "'");
+  }
+  if (!lp.p_link.allFinite()) throw Error(where + ": point has non-finite coordinates");
+}
+
+}  // namespace
+
+void ValidateKeypoints(const KeypointSet& set, const HandModel& hand, const std::string& where) {
+  if (!set.hand.empty() && set.hand != hand.name()) {
+    throw Error(where + ": keypoints are for hand '" + set.hand + "', not '" + hand.name() + "'");
+  }
+  if (set.keypoints.size() != kNumKeypoints) {
+    throw Error(where + ": expected " + std::to_string(kNumKeypoints) + " keypoints, got " +
+                std::to_string(set.keypoints.size()));
+  }
+  for (size_t i = 0; i < set.keypoints.size(); ++i) {
+    ValidateLinkPoint(set.keypoints[i], hand, where + ": keypoint " + std::to_string(i));
+  }
+  if (set.palm_center) ValidateLinkPoint(*set.palm_center, hand, where + ": palm_center");
+}
+
+KeypointSet LoadKeypoints(const std::filesystem::path& path, const HandModel& hand) {
+  const nlohmann::json j = ReadJsonFile(path);
+  const std::string where = path.string();
+  if (!j.is_object() || !j.contains("keypoints") || !j["keypoints"].is_array()) {
+    throw Error(where + ": needs a \"keypoints\" array");
+  }
+  KeypointSet set;
+  if (j.contains("hand")) {
+    if (!j["hand"].is_string()) throw Error(where + ": \"hand\" must be a string");
+    set.hand = j["hand"].get<std::string>();
+  }
+  for (size_t i = 0; i < j["keypoints"].size(); ++i) {
+    set.keypoints.push_back(
+        ParseLinkPoint(j["keypoints"][i], where + ": keypoint " + std::to_string(i)));
+  }
+  if (j.contains("palm_center")) set.palm_center = ParseLinkPoint(j["palm_center"], where + ": palm_center");
+  ValidateKeypoints(set, hand, where);
+  return set;
+}
+
+void SaveKeypoints(const std::filesystem::path& path, const KeypointSet& set,
+                   const HandModel& hand) {
+  ValidateKeypoints(set, hand, path.string());
+  nlohmann::json j;
+  j["hand"] = hand.name();
+  j["keypoints"] = nlohmann::json::array();
+  for (const auto& kp : set.keypoints) j["keypoints"].push_back(ToJson(kp));
+  if (set.palm_center) j["palm_center"] = ToJson(*set.palm_center);
+  WriteJsonFileAtomically(path, j);
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3> KeypointPositions(
+    const HandModel& hand, const KeypointSet& set,
+    const std::vector<Eigen::Isometry3d>& T_world_links) {
+  Eigen::Matrix<double, Eigen::Dynamic, 3> out(set.keypoints.size(), 3);
+  for (size_t i = 0; i < set.keypoints.size(); ++i) {
+    const int link = hand.LinkIndex(set.keypoints[i].link);
+    out.row(i) = (T_world_links[link] * set.keypoints[i].p_link).transpose();
+  }
+  return out;
+}
+
+}  // namespace geomatch

@@ -1,0 +1,34 @@
+#pragma once
+// Forward kinematics and point Jacobians of a hand pose q in MultiDex layout:
+//   q = [ t (3, metres, world) | r6 (6, continuous rotation of the hand base) | joints (NumDof) ]
+// so that T_world_base = [RotationFrom6d(r6) | t].
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "core/hand/hand_model.h"
+
+namespace geomatch {
+
+constexpr int kPoseTranslation = 0;
+constexpr int kPoseRotation = 3;
+constexpr int kPoseJoints = 9;
+
+int PoseSize(const HandModel& hand);
+// Builds q from a base placement and joint angles.
+Eigen::VectorXd MakePose(const HandModel& hand, const Eigen::Isometry3d& T_world_base,
+                         const Eigen::VectorXd& joints);
+// Identity base placement, joints at the hand's rest angles.
+Eigen::VectorXd RestPose(const HandModel& hand);
+Eigen::Isometry3d BaseTransform(const Eigen::VectorXd& q);
+
+// T_world_link for every link (HandModel::links() order). Throws geomatch::Error if q has the
+// wrong size or non-finite entries.
+std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q);
+
+// d p_world / d q (3 x PoseSize) of the point `p_link` fixed in link `link`, given the link
+// transforms at q. Mimic joints count as independent DOFs, as in the data set.
+Eigen::Matrix<double, 3, Eigen::Dynamic> PointJacobian(
+    const HandModel& hand, const std::vector<Eigen::Isometry3d>& T_world_links,
+    const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_link);
+
+}  // namespace geomatch
