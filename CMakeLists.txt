@@ -12,8 +12,6 @@ endif()
 option(GEOMATCH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GEOMATCH_BUILD_TESTS "Build the tests" ON)
 option(GEOMATCH_BUILD_BENCH "Build the benchmarks" ON)
-# The sanitizer build only needs the fast, LibTorch-free unit tests.
-option(GEOMATCH_WITH_TORCH "Build the LibTorch parts (model, training, prediction)" ON)
 
 if(GEOMATCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

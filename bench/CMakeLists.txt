@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_kinematics bench_kinematics.cpp)
+target_link_libraries(bench_kinematics PRIVATE geomatch_data benchmark::benchmark)

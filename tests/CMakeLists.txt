@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(geomatch_test_util STATIC test_util.cpp)
+target_link_libraries(geomatch_test_util PUBLIC geomatch_data GTest::gtest)
+
+# geomatch_add_test(<name> LABEL <unit|e2e> SOURCES ... LIBS ...)
+function(geomatch_add_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE geomatch_test_util GTest::gtest_main ${T_LIBS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+geomatch_add_test(test_geometry LABEL unit SOURCES
+  test_tri_mesh.cpp test_mesh_io.cpp test_surface_sampler.cpp test_knn_graph.cpp
+  test_point_cloud_io.cpp)
+geomatch_add_test(test_hand LABEL unit SOURCES
+  test_rotation6d.cpp test_kinematics.cpp test_hand_model.cpp test_keypoints.cpp
+  test_hand_cloud.cpp test_catalog.cpp test_hand_connectivity.cpp)
+
+if(NOT GEOMATCH_SANITIZE)
+  geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp)
+  target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
+  add_dependencies(test_cli geomatch)
+endif()

@@ -23,6 +23,8 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
     const size_t upto = std::min<size_t>(e.byte, text.size());
     const long line = 1 + std::count(text.begin(), text.begin() + upto, '\n');
     ThrowFileError(path, "invalid JSON at line " + std::to_string(line));
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("invalid JSON: ") + e.what());
   }
 }
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/xml_check.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/primitives.h"
 #include "core/hand/mesh_resolver.h"
@@ -159,6 +160,7 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
   buffer << in.rdbuf();
   const std::string xml = buffer.str();
   if (xml.find_first_not_of(" \t\r\n") == std::string::npos) ThrowFileError(urdf_path, "URDF is empty");
+  CheckXmlWellFormed(xml, urdf_path);
   const urdf::ModelInterfaceSharedPtr model = ParseUrdf(urdf_path, xml);
   const auto doc_order = JointDocumentOrder(xml);
   auto position = [&](const std::string& joint) {

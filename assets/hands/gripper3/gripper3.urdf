@@ -9,7 +9,7 @@
   <link name="palm">
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.02"/></geometry>
+      <geometry><cylinder radius="0.06" length="0.02"/></geometry>
       <material name="palm_grey"/>
     </visual>
   </link>
@@ -23,9 +23,9 @@
   <joint name="a_base_joint" type="revolute">
     <parent link="palm"/>
     <child link="a_proximal"/>
-    <origin xyz="0.000000 0.035000 0.01" rpy="0 0 1.570796"/>
+    <origin xyz="0.000000 0.055000 0.01" rpy="0 0 1.570796"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.3" upper="1.2" effort="10" velocity="1.0"/>
+    <limit lower="-0.3" upper="0.7" effort="10" velocity="1.0"/>
   </joint>
   <link name="a_distal">
     <visual>
@@ -39,7 +39,7 @@
     <child link="a_distal"/>
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="1.2" effort="10" velocity="1.0"/>
+    <limit lower="0" upper="0.8" effort="10" velocity="1.0"/>
   </joint>
   <link name="b_proximal">
     <visual>
@@ -51,9 +51,9 @@
   <joint name="b_base_joint" type="revolute">
     <parent link="palm"/>
     <child link="b_proximal"/>
-    <origin xyz="-0.030311 -0.017500 0.01" rpy="0 0 3.665191"/>
+    <origin xyz="-0.047631 -0.027500 0.01" rpy="0 0 3.665191"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.3" upper="1.2" effort="10" velocity="1.0"/>
+    <limit lower="-0.3" upper="0.7" effort="10" velocity="1.0"/>
   </joint>
   <link name="b_distal">
     <visual>
@@ -67,7 +67,7 @@
     <child link="b_distal"/>
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="1.2" effort="10" velocity="1.0"/>
+    <limit lower="0" upper="0.8" effort="10" velocity="1.0"/>
   </joint>
   <link name="c_proximal">
     <visual>
@@ -79,9 +79,9 @@
   <joint name="c_base_joint" type="revolute">
     <parent link="palm"/>
     <child link="c_proximal"/>
-    <origin xyz="0.030311 -0.017500 0.01" rpy="0 0 5.759587"/>
+    <origin xyz="0.047631 -0.027500 0.01" rpy="0 0 5.759587"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.3" upper="1.2" effort="10" velocity="1.0"/>
+    <limit lower="-0.3" upper="0.7" effort="10" velocity="1.0"/>
   </joint>
   <link name="c_distal">
     <visual>
@@ -95,6 +95,6 @@
     <child link="c_distal"/>
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="1.2" effort="10" velocity="1.0"/>
+    <limit lower="0" upper="0.8" effort="10" velocity="1.0"/>
   </joint>
 </robot>

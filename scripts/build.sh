@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Sets up (installs packages if missing) and builds GeoMatch Studio into build/ (or $BUILD_DIR).
+# Extra arguments go to CMake, e.g. scripts/build.sh -DGEOMATCH_SANITIZE=ON.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+BUILD_DIR=${BUILD_DIR:-build}
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} "$@" > "$BUILD_DIR.cmake.log" 2>&1 \
+  || { cat "$BUILD_DIR.cmake.log"; exit 1; }
+cmake --build "$BUILD_DIR" -j "${JOBS:-2}"

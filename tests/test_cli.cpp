@@ -1,0 +1,112 @@
+// End-to-end tests of the geomatch executable: exit codes, one-line errors, no partial output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/geometry/point_cloud_io.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+using testing::TempDir;
+
+struct CliRun {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun Geomatch(const std::string& args) {
+  const std::string command = std::string(GEOMATCH_CLI) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return {-1, "popen failed"};
+  std::string out;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A failed command prints exactly one line that names `needle`, and exits with status 1.
+void ExpectOneLineError(const CliRun& run, const std::string& needle) {
+  EXPECT_EQ(run.code, 1) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_NE(run.output.find("error"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(needle), std::string::npos) << run.output;
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const CliRun run = Geomatch("--help");
+  EXPECT_EQ(run.code, 0);
+  for (const char* cmd : {"hand-info", "sample", "demo", "hands", "objects", "make-object"}) {
+    EXPECT_NE(run.output.find(cmd), std::string::npos) << cmd;
+  }
+  EXPECT_NE(Geomatch("").code, 0);  // a subcommand is required
+}
+
+TEST(Cli, HandInfoJsonDescribesTheHand) {
+  const CliRun run = Geomatch("hand-info gripper3 --json");
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto j = nlohmann::json::parse(run.output);
+  EXPECT_EQ(j["num_dof"], 6);
+  EXPECT_EQ(j["rest_pose"].size(), 15u);
+  EXPECT_EQ(j["joints"][0]["name"], "a_base_joint");
+}
+
+TEST(Cli, BadHandsGiveOneLineErrors) {
+  TempDir dir;
+  ExpectOneLineError(Geomatch("hand-info robonaut"), "unknown hand 'robonaut'");
+  const auto dup = dir.Write("dup.urdf", "<robot name=\"r\"><link name=\"a\"/></robot></robot>\n");
+  ExpectOneLineError(Geomatch("hand-info " + dup.string()), dup.string());
+  const auto missing = dir.Write(
+      "m.urdf", "<robot name=\"r\"><link name=\"a\"><visual><geometry><mesh filename=\"gone.stl\"/>"
+                "</geometry></visual></link></robot>\n");
+  ExpectOneLineError(Geomatch("hand-info " + missing.string()), "gone.stl");
+}
+
+TEST(Cli, SampleWritesTheCloud) {
+  TempDir dir;
+  const CliRun run = Geomatch("sample torus -n 2048 --seed 3 -o " + (dir / "t.ply").string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_EQ(ReadPointCloud(dir / "t.ply").Size(), 2048);
+}
+
+TEST(Cli, BadMeshesFailWithoutWritingOutput) {
+  TempDir dir;
+  const auto out = (dir / "out.ply").string();
+  ExpectOneLineError(Geomatch("sample " + dir.Write("empty.stl", "").string() + " -o " + out), "empty.stl");
+  ExpectOneLineError(
+      Geomatch("sample " + dir.Write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n").string() + " -o " + out),
+      "non-finite");
+  ExpectOneLineError(Geomatch("sample " + (dir / "none.stl").string() + " -o " + out), "none.stl");
+  ExpectOneLineError(Geomatch("sample box -o " + (dir / "no" / "dir" / "c.ply").string()), "c.ply");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  int leftovers = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path())) {
+    leftovers += e.path().string().find(".tmp.") != std::string::npos;
+  }
+  EXPECT_EQ(leftovers, 0);
+}
+
+TEST(Cli, DemoRunsOnTheBuiltinDefault) {
+  const CliRun run = Geomatch("demo");
+  EXPECT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("gripper2"), std::string::npos) << run.output;
+}
+
+TEST(Cli, DataHandsLoadFromTheCommandLine) {
+  GEOMATCH_REQUIRE_DATA(data);
+  for (const auto& info : testing::kDataHands) {
+    const CliRun run = Geomatch(std::string("hand-info ") + info.name + " --json --data " + data->string());
+    ASSERT_EQ(run.code, 0) << run.output;
+    EXPECT_EQ(nlohmann::json::parse(run.output)["num_dof"], info.dof);
+  }
+  ExpectOneLineError(Geomatch("hands --data /no/such/folder"), "/no/such/folder");
+}
+
+}  // namespace
+}  // namespace geomatch
