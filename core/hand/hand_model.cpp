@@ -181,6 +181,8 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     out.parent_joint = parent_joint;
     std::vector<urdf::VisualSharedPtr> visuals = link.visual_array;
     if (visuals.empty() && link.visual) visuals.push_back(link.visual);
+    const auto& ignored = profile.ignore_visuals;
+    if (std::find(ignored.begin(), ignored.end(), link.name) != ignored.end()) visuals.clear();
     for (const auto& v : visuals) {
       if (v && v->geometry) out.visuals.push_back(loader.Load(*v));
     }
@@ -232,6 +234,12 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     }
   };
   visit(*model->getRoot(), -1);
+  for (const std::string& name : profile.ignore_visuals) {
+    if (hand.LinkIndex(name) < 0) {
+      ThrowFileError(profile.source, "ignore_visuals names link '" + name + "', which " +
+                                         urdf_path.filename().string() + " does not have");
+    }
+  }
   if (hand.links_.size() != model->links_.size()) {
     ThrowFileError(urdf_path, "links not connected to the root: " +
                                   std::to_string(model->links_.size() - hand.links_.size()));

@@ -17,6 +17,8 @@ HandProfile LoadHandProfile(const std::filesystem::path& path) {
         profile.rest_fraction = value.get<double>();
       } else if (key == "obj_up_axis") {
         profile.obj_up_axis = value.get<std::string>();
+      } else if (key == "ignore_visuals") {
+        profile.ignore_visuals = value.get<std::vector<std::string>>();
       } else if (key == "keypoints") {
         profile.keypoints = value.get<std::string>();
       } else if (key != "comment") {

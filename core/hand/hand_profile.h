@@ -3,6 +3,7 @@
 // assets/hand_profiles/<hand>.json. Every field has a default, so a new hand needs no profile.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace geomatch {
 
@@ -12,6 +13,9 @@ struct HandProfile {
   // Up axis of the OBJ meshes: "z" (as the URDF expects) or "y" (exported Y-up, e.g. from
   // Blender; rotated +90 deg about x on load so they match the URDF's z-up frames).
   std::string obj_up_axis = "z";
+  // Links whose visual geometry is not part of the hand (e.g. an arm-mount post): they stay in
+  // the kinematic tree but get no meshes, so they are neither drawn nor sampled.
+  std::vector<std::string> ignore_visuals;
   // Keypoint file (relative to the profile's folder), empty if the hand has none yet.
   std::string keypoints;
   std::filesystem::path source;  // the profile file, empty for defaults
