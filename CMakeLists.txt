@@ -31,6 +31,7 @@ set(GEOMATCH_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 set(GEOMATCH_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(app)
 
 if(GEOMATCH_BUILD_TESTS)

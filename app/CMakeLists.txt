@@ -1,4 +1,7 @@
 # The headless CLI. It links no LibTorch, so every subcommand here starts instantly.
+add_library(geomatch_app_scene scene_builder.cpp)
+target_link_libraries(geomatch_app_scene PUBLIC geomatch_hand geomatch_render)
+
 add_executable(geomatch
   main.cpp
   cli_util.cpp
@@ -6,5 +9,6 @@ add_executable(geomatch
   cmd_sample.cpp
   cmd_catalog.cpp
   cmd_demo.cpp
-  cmd_make_object.cpp)
-target_link_libraries(geomatch PRIVATE geomatch_data CLI11::CLI11)
+  cmd_make_object.cpp
+  cmd_render.cpp)
+target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene CLI11::CLI11)

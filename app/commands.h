@@ -10,5 +10,6 @@ void AddSampleCommand(CLI::App& app);
 void AddCatalogCommands(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddMakeObjectCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
 
 }  // namespace geomatch::app

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddCatalogCommands(app);
   geomatch::app::AddDemoCommand(app);
   geomatch::app::AddMakeObjectCommand(app);
+  geomatch::app::AddRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

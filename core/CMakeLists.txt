@@ -29,7 +29,8 @@ add_library(geomatch_hand
   hand/rotation6d.cpp
   hand/kinematics.cpp
   hand/keypoints.cpp
-  hand/hand_cloud.cpp)
+  hand/hand_cloud.cpp
+  hand/pose_io.cpp)
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
 
 add_library(geomatch_data

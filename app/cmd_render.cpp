@@ -1,0 +1,159 @@
+// geomatch render: headless snapshots (OSMesa by default) of a hand, an object, a heatmap cloud
+// and keypoints, from one or several named views tiled into one PNG.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/scene_builder.h"
+#include "core/common/error.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/point_cloud_io.h"
+#include "core/hand/keypoints.h"
+#include "core/hand/kinematics.h"
+#include "core/hand/pose_io.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+
+namespace geomatch::app {
+namespace {
+
+struct RenderOptions {
+  std::string hand, pose, object, cloud, scalar, keypoints, out;
+  std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
+  std::string scalar_title = "likelihood";
+  bool rest = false, no_grid = false;
+};
+
+std::pair<int, int> ParseSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> extra) || w < 16 || h < 16 ||
+      w > 8192 || h > 8192) {
+    throw Error("bad --size '" + text + "' (want WIDTHxHEIGHT, 16..8192, e.g. 1280x960)");
+  }
+  return {w, h};
+}
+
+std::vector<std::string> SplitViews(const std::string& text) {
+  std::vector<std::string> views;
+  std::stringstream in(text);
+  for (std::string v; std::getline(in, v, ',');) {
+    if (v.empty()) continue;
+    render::OrbitCamera().SetView(v);  // throws, listing the valid names, for an unknown view
+    views.push_back(v);
+  }
+  if (views.empty()) throw Error("--view needs at least one view name");
+  return views;
+}
+
+std::vector<float> ReadScalars(const std::filesystem::path& path, int expected) {
+  std::ifstream in(path);
+  if (!in) ThrowFileError(path, std::filesystem::exists(path) ? "cannot open" : "scalar file not found");
+  std::vector<float> values;
+  std::string word;
+  while (in >> word) {
+    try {
+      size_t used = 0;
+      const float v = std::stof(word, &used);
+      if (used != word.size() || !std::isfinite(v)) throw std::invalid_argument(word);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      ThrowFileError(path, "value " + std::to_string(values.size() + 1) + " is not a finite number: '" + word + "'");
+    }
+  }
+  if (static_cast<int>(values.size()) != expected) {
+    ThrowFileError(path, "has " + std::to_string(values.size()) + " values, the cloud has " +
+                             std::to_string(expected) + " points");
+  }
+  return values;
+}
+
+void Run(const RenderOptions& o, const std::string& data_flag) {
+  // Everything cheap is validated before anything heavy is loaded.
+  const auto [width, height] = ParseSize(o.size);
+  const std::vector<std::string> views = SplitViews(o.views);
+  const render::Colormap colormap = render::ColormapFromName(o.colormap);
+  if (o.hand.empty() && o.object.empty() && o.cloud.empty()) {
+    throw Error("nothing to render: give --hand, --object and/or --cloud");
+  }
+  if (!o.scalar.empty() && o.cloud.empty()) throw Error("--scalar needs --cloud");
+  if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty()) throw Error("--q and --keypoints need --hand");
+  const std::filesystem::path out(o.out);
+  if (out.extension() != ".png") ThrowFileError(out, "output must be a .png file");
+  const DataRoot data = ResolveDataRoot(data_flag);
+
+  render::Scene scene;
+  scene.grid = !o.no_grid;
+  if (!o.object.empty()) AddObject(scene, ToGeometry(LoadMesh(ResolveObject(o.object, data))));
+  std::optional<HandModel> hand;
+  if (!o.hand.empty()) {
+    hand = LoadHand(o.hand, data);
+    const Eigen::VectorXd q = o.pose.empty() ? RestPose(*hand) : ReadPose(o.pose, *hand);
+    const auto T = LinkTransforms(*hand, q);
+    HandDrawable(*hand).Draw(scene, T, o.cloud.empty() ? 1.0f : 0.85f);
+    if (!o.keypoints.empty()) {
+      const KeypointSet set = LoadKeypoints(o.keypoints, *hand);
+      const render::Bounds3f b = render::SceneBounds(scene);
+      AddKeypointMarkers(scene, KeypointPositions(*hand, set, T), 0.012f * (b.max - b.min).norm());
+    }
+  }
+  if (!o.cloud.empty()) {
+    const PointCloud cloud = ReadPointCloud(o.cloud);
+    const std::vector<float> scalars = o.scalar.empty() ? std::vector<float>{} : ReadScalars(o.scalar, cloud.Size());
+    const Eigen::Vector3d extent = cloud.points.colwise().maxCoeff() - cloud.points.colwise().minCoeff();
+    AddHeatmap(scene, cloud.points, scalars, colormap, o.scalar_title,
+               static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));
+  }
+
+  auto context = render::CreateContext(o.backend, {width, height});
+  render::Renderer renderer(*context);
+  const int columns = views.size() <= 3 ? static_cast<int>(views.size()) : 2;
+  const int rows = static_cast<int>((views.size() + columns - 1) / columns);
+  const int tile_w = width / columns, tile_h = height / rows;
+  render::Image canvas{tile_w * columns, tile_h * rows, {}};
+  canvas.rgba.assign(static_cast<size_t>(canvas.width) * canvas.height * 4, 255);
+  const render::Bounds3f bounds = render::SceneBounds(scene);
+  for (size_t i = 0; i < views.size(); ++i) {
+    render::OrbitCamera camera;
+    camera.SetView(views[i]);
+    camera.Fit(bounds, float(tile_w) / float(tile_h));
+    scene.camera = camera.ToCamera();
+    scene.texts.clear();
+    if (views.size() > 1) scene.texts.push_back({views[i], {12, 10}});
+    render::Blit(canvas, renderer.Render(scene, tile_w, tile_h), int(i % columns) * tile_w,
+                 int(i / columns) * tile_h);
+  }
+  render::WritePng(out, canvas);
+  std::cout << "rendered " << views.size() << " view(s) " << canvas.width << "x" << canvas.height
+            << " with " << context->Name() << " (" << renderer.DriverInfo() << ") -> " << out.string() << "\n";
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render", "Render a snapshot PNG headlessly (no display needed)");
+  static RenderOptions o;
+  cmd->add_option("--hand", o.hand, "hand name or URDF");
+  auto* q = cmd->add_option("--q", o.pose, "pose JSON {\"q\": [...]} (MultiDex layout)");
+  cmd->add_flag("--rest", o.rest, "hand at its rest pose (the default)")->excludes(q);
+  cmd->add_option("--object", o.object, "object name or mesh file");
+  cmd->add_option("--cloud", o.cloud, "point cloud (.ply/.xyz) drawn as spheres");
+  cmd->add_option("--scalar", o.scalar, "one value per cloud point (text), shown as a heatmap");
+  cmd->add_option("--scalar-title", o.scalar_title, "colour bar title")->capture_default_str();
+  cmd->add_option("--colormap", o.colormap, "viridis | diverging")->capture_default_str();
+  cmd->add_option("--keypoints", o.keypoints, "keypoint JSON of the hand, drawn as numbered markers");
+  cmd->add_option("--view", o.views, "view(s), comma-separated for a grid: front,back,side,left,top,iso")
+      ->capture_default_str();
+  cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--backend", o.backend, "osmesa | glfw | auto")->capture_default_str();
+  cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");
+  cmd->add_option("-o,--out", o.out, "output PNG")->required();
+  std::string* data = AddDataOption(cmd);
+  cmd->callback([data] { Run(o, *data); });
+}
+
+}  // namespace geomatch::app

@@ -1,0 +1,82 @@
+#include "app/scene_builder.h"
+
+#include <algorithm>
+
+namespace geomatch::app {
+
+std::shared_ptr<const render::MeshGeometry> ToGeometry(const TriMesh& mesh) {
+  auto g = std::make_shared<render::MeshGeometry>();
+  g->positions.resize(static_cast<size_t>(mesh.NumVertices()) * 3);
+  for (int i = 0; i < mesh.NumVertices(); ++i) {
+    for (int k = 0; k < 3; ++k) g->positions[3 * i + k] = static_cast<float>(mesh.vertices(i, k));
+  }
+  g->indices.resize(static_cast<size_t>(mesh.NumFaces()) * 3);
+  for (int f = 0; f < mesh.NumFaces(); ++f) {
+    for (int k = 0; k < 3; ++k) g->indices[3 * f + k] = static_cast<uint32_t>(mesh.faces(f, k));
+  }
+  return g;
+}
+
+Eigen::Vector4f LinkColor(int link) {
+  // Two close shades of blue-grey so neighbouring links stay distinguishable.
+  return link % 2 ? Eigen::Vector4f(0.47f, 0.56f, 0.70f, 1) : Eigen::Vector4f(0.58f, 0.65f, 0.76f, 1);
+}
+
+HandDrawable::HandDrawable(const HandModel& hand) {
+  for (size_t l = 0; l < hand.links().size(); ++l) {
+    for (const Visual& v : hand.links()[l].visuals) {
+      parts_.push_back({static_cast<int>(l), v.T_link_visual, ToGeometry(v.mesh)});
+    }
+  }
+}
+
+void HandDrawable::Draw(render::Scene& scene, const std::vector<Eigen::Isometry3d>& T_world_links,
+                        float opacity) const {
+  for (const Part& part : parts_) {
+    render::MeshDraw draw;
+    draw.geometry = part.geometry;
+    draw.model = (T_world_links[part.link] * part.T_link_visual).matrix().cast<float>();
+    draw.color = LinkColor(part.link);
+    draw.color[3] = opacity;
+    scene.meshes.push_back(draw);
+  }
+}
+
+void AddObject(render::Scene& scene, const std::shared_ptr<const render::MeshGeometry>& object,
+               float opacity) {
+  render::MeshDraw draw;
+  draw.geometry = object;
+  draw.color = Eigen::Vector4f(0.86f, 0.74f, 0.56f, opacity);
+  scene.meshes.push_back(draw);
+}
+
+void AddHeatmap(render::Scene& scene, const Points& points, const std::vector<float>& scalars,
+                render::Colormap colormap, const std::string& title, float radius) {
+  render::PointSetDraw set;
+  set.positions.reserve(points.rows());
+  for (int i = 0; i < points.rows(); ++i) set.positions.push_back(points.row(i).transpose().cast<float>());
+  set.radius = radius;
+  set.colormap = colormap;
+  if (!scalars.empty()) {
+    set.scalars = scalars;
+    const auto [lo, hi] = std::minmax_element(scalars.begin(), scalars.end());
+    set.scalar_min = *lo;
+    set.scalar_max = *hi > *lo ? *hi : *lo + 1;
+    scene.colorbar = render::ColorBarDraw{title, colormap, set.scalar_min, set.scalar_max};
+  }
+  scene.points.push_back(std::move(set));
+}
+
+void AddKeypointMarkers(render::Scene& scene, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
+                        float radius) {
+  for (int i = 0; i < points.rows(); ++i) {
+    render::MarkerDraw m;
+    m.position = points.row(i).transpose().cast<float>();
+    m.radius = radius;
+    m.color = Eigen::Vector4f(0.92f, 0.18f, 0.15f, 1);
+    m.label = std::to_string(i);
+    scene.markers.push_back(m);
+  }
+}
+
+}  // namespace geomatch::app

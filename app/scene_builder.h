@@ -1,0 +1,43 @@
+#pragma once
+// Turns core objects (hands at a pose, object meshes, clouds, keypoints) into the renderer's
+// plain-data scene. Geometry is converted once and shared between frames.
+#include <memory>
+#include <vector>
+
+#include "core/geometry/point_cloud.h"
+#include "core/geometry/tri_mesh.h"
+#include "core/hand/hand_model.h"
+#include "render/scene.h"
+
+namespace geomatch::app {
+
+std::shared_ptr<const render::MeshGeometry> ToGeometry(const TriMesh& mesh);
+
+// The hand's visual meshes, converted once; Draw places them at the given link transforms.
+class HandDrawable {
+ public:
+  explicit HandDrawable(const HandModel& hand);
+  void Draw(render::Scene& scene, const std::vector<Eigen::Isometry3d>& T_world_links,
+            float opacity = 1.0f) const;
+
+ private:
+  struct Part {
+    int link;
+    Eigen::Isometry3d T_link_visual;
+    std::shared_ptr<const render::MeshGeometry> geometry;
+  };
+  std::vector<Part> parts_;
+};
+
+void AddObject(render::Scene& scene, const std::shared_ptr<const render::MeshGeometry>& object,
+               float opacity = 1.0f);
+// A heatmap cloud; adds a colour bar titled `title` when scalars are given.
+void AddHeatmap(render::Scene& scene, const Points& points, const std::vector<float>& scalars,
+                render::Colormap colormap, const std::string& title, float radius);
+// Numbered keypoint markers ("0".."5").
+void AddKeypointMarkers(render::Scene& scene, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
+                        float radius);
+
+Eigen::Vector4f LinkColor(int link);
+
+}  // namespace geomatch::app

@@ -1,0 +1,41 @@
+#include "core/hand/pose_io.h"
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/hand/kinematics.h"
+
+namespace geomatch {
+
+Eigen::VectorXd ReadPose(const std::filesystem::path& path, const HandModel& hand) {
+  const nlohmann::json j = ReadJsonFile(path);
+  const nlohmann::json* values = &j;
+  if (j.is_object()) {
+    if (j.contains("hand") && j["hand"].is_string() && j["hand"].get<std::string>() != hand.name()) {
+      ThrowFileError(path, "pose is for hand '" + j["hand"].get<std::string>() + "', not '" + hand.name() + "'");
+    }
+    if (!j.contains("q")) ThrowFileError(path, "pose needs a \"q\" array");
+    values = &j["q"];
+  }
+  if (!values->is_array()) ThrowFileError(path, "\"q\" must be an array of numbers");
+  if (static_cast<int>(values->size()) != PoseSize(hand)) {
+    ThrowFileError(path, "pose has " + std::to_string(values->size()) + " values, hand '" + hand.name() +
+                             "' needs " + std::to_string(PoseSize(hand)) + " (3 + 6 + " +
+                             std::to_string(hand.NumDof()) + " joints)");
+  }
+  Eigen::VectorXd q(values->size());
+  for (size_t i = 0; i < values->size(); ++i) {
+    if (!(*values)[i].is_number()) ThrowFileError(path, "q[" + std::to_string(i) + "] is not a number");
+    q[i] = (*values)[i].get<double>();
+  }
+  if (!q.allFinite()) ThrowFileError(path, "pose has non-finite values");
+  if (q.segment<3>(kPoseRotation).norm() < 1e-9 || q.segment<3>(kPoseRotation + 3).norm() < 1e-9) {
+    ThrowFileError(path, "pose rotation (q[3..8]) has a zero column");
+  }
+  return q;
+}
+
+void WritePose(const std::filesystem::path& path, const HandModel& hand, const Eigen::VectorXd& q) {
+  WriteJsonFileAtomically(path, {{"hand", hand.name()}, {"q", std::vector<double>(q.data(), q.data() + q.size())}});
+}
+
+}  // namespace geomatch
