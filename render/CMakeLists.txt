@@ -3,7 +3,8 @@
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 find_library(STB_LIBRARY stb REQUIRED)
-find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+find_package(ZLIB REQUIRED)
 
 file(GLOB GEOMATCH_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert
      ${PROJECT_SOURCE_DIR}/shaders/*.frag)
@@ -31,4 +32,4 @@ add_library(geomatch_render
 target_include_directories(geomatch_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(geomatch_render
   PUBLIC Eigen3::Eigen
-  PRIVATE geomatch_common PkgConfig::OSMESA PkgConfig::GLFW ${STB_LIBRARY})
+  PRIVATE geomatch_common PkgConfig::OSMESA PkgConfig::GLFW ${STB_LIBRARY} ZLIB::ZLIB)

@@ -1,7 +1,7 @@
 #include "render/image.h"
 
 #include <stb/stb_image.h>
-#include <stb/stb_image_write.h>
+#include <zlib.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -13,17 +13,53 @@
 
 namespace geomatch::render {
 
+namespace {
+
+void AppendBigEndian(std::string& out, uint32_t v) {
+  const char bytes[4] = {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  out.append(bytes, 4);
+}
+
+void AppendChunk(std::string& out, const char type[4], const std::string& data) {
+  AppendBigEndian(out, static_cast<uint32_t>(data.size()));
+  const size_t start = out.size();
+  out.append(type, 4);
+  out += data;
+  AppendBigEndian(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(out.data() + start),
+                                                   static_cast<uInt>(out.size() - start))));
+}
+
+}  // namespace
+
+// PNG through zlib: one fixed row filter ("up", good for renders with flat backgrounds) and a
+// fast compression level; stb's encoder tries five filters per row and takes ~3x as long.
 void WritePng(const std::filesystem::path& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0) ThrowFileError(path, "cannot write an empty image");
-  std::string encoded;
-  auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), size);
-  };
-  if (!stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(),
-                              image.width * 4)) {
-    ThrowFileError(path, "PNG encoding failed");
+  const size_t row = static_cast<size_t>(image.width) * 4;
+  std::string filtered(static_cast<size_t>(image.height) * (row + 1), '\0');
+  for (int y = 0; y < image.height; ++y) {
+    char* dst = &filtered[y * (row + 1)];
+    dst[0] = 2;  // filter type "up"
+    const uint8_t* cur = image.Pixel(0, y);
+    const uint8_t* prev = y > 0 ? image.Pixel(0, y - 1) : nullptr;
+    for (size_t i = 0; i < row; ++i) dst[1 + i] = static_cast<char>(cur[i] - (prev ? prev[i] : 0));
   }
-  WriteTextAtomically(path, encoded);
+  uLongf packed_size = compressBound(static_cast<uLong>(filtered.size()));
+  std::string packed(packed_size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
+                reinterpret_cast<const Bytef*>(filtered.data()), static_cast<uLong>(filtered.size()), 3) != Z_OK) {
+    ThrowFileError(path, "PNG compression failed");
+  }
+  packed.resize(packed_size);
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  std::string header;
+  AppendBigEndian(header, static_cast<uint32_t>(image.width));
+  AppendBigEndian(header, static_cast<uint32_t>(image.height));
+  header += std::string("\x08\x06\x00\x00\x00", 5);  // 8-bit RGBA, deflate, no interlace
+  AppendChunk(png, "IHDR", header);
+  AppendChunk(png, "IDAT", packed);
+  AppendChunk(png, "IEND", "");
+  WriteTextAtomically(path, png);
 }
 
 Image ReadPng(const std::filesystem::path& path) {

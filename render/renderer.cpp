@@ -83,14 +83,15 @@ float GridStep(float extent) {
 
 }  // namespace
 
-Renderer::Renderer(GlContext& context) : context_(context), gl_((context.MakeCurrent(), context.Gl())) {
+Renderer::Renderer(GlContext& context, int samples)
+    : context_(context), gl_((context.MakeCurrent(), context.Gl())) {
   mesh_program_ = std::make_unique<Program>(gl_, "mesh.vert", "mesh.frag");
   sphere_program_ = std::make_unique<Program>(gl_, "sphere.vert", "sphere.frag");
   line_program_ = std::make_unique<Program>(gl_, "line.vert", "line.frag");
   overlay_program_ = std::make_unique<Program>(gl_, "overlay.vert", "line.frag");
   GLint max_samples = 0;
   gl_.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  samples_ = std::clamp(max_samples, 1, 4);
+  samples_ = std::clamp(samples, 1, std::max(max_samples, 1));
 
   const float quad[] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
   gl_.GenVertexArrays(1, &quad_vao_);
@@ -341,9 +342,12 @@ void Renderer::DrawOverlay(const Scene& scene, const Eigen::Matrix4f& view_proj,
       const float ya = y0 + (y1 - y0) * i / steps, yb = y0 + (y1 - y0) * (i + 1) / steps;
       AppendRect(v, x0, ya, x1, yb, ct, ct, cb, cb);
     }
+    // Enough decimals to tell the three labels apart, no more.
+    const float range = std::max(std::abs(bar.max - bar.min), 1e-30f);
+    const int decimals = std::clamp(2 - static_cast<int>(std::floor(std::log10(range))), 0, 12);
     auto label = [&](float value, float y) {
-      char text[32];
-      std::snprintf(text, sizeof(text), "%.3g", value);
+      char text[48];
+      std::snprintf(text, sizeof(text), "%.*f", decimals, value);
       AppendText(v, text, x0 - 8 - TextWidth(text, 2), y - 7, 2, ink);
     };
     label(bar.max, y0);
@@ -420,19 +424,22 @@ Image Renderer::Render(const Scene& scene, int width, int height) {
   image.rgba.resize(static_cast<size_t>(width) * height * 4);
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, targets_->resolve_fbo);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl_.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  // BGRA is Mesa's native order (a plain copy); one pass then swizzles, makes alpha opaque and
+  // flips rows, since GL's first row is the bottom one and images here start at the top.
+  std::vector<uint8_t> bgra(image.rgba.size());
+  gl_.ReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data());
   gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
-  // GL's first row is the bottom one; images here start at the top. Alpha is opaque.
   const size_t row = static_cast<size_t>(width) * 4;
-  std::vector<uint8_t> tmp(row);
-  for (int y = 0; y < height / 2; ++y) {
-    uint8_t* a = &image.rgba[y * row];
-    uint8_t* b = &image.rgba[(height - 1 - y) * row];
-    std::memcpy(tmp.data(), a, row);
-    std::memcpy(a, b, row);
-    std::memcpy(b, tmp.data(), row);
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* src = &bgra[(height - 1 - y) * row];
+    uint8_t* dst = &image.rgba[y * row];
+    for (int x = 0; x < width; ++x, src += 4, dst += 4) {
+      dst[0] = src[2];
+      dst[1] = src[1];
+      dst[2] = src[0];
+      dst[3] = 255;
+    }
   }
-  for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
   return image;
 }
 

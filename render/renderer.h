@@ -17,7 +17,8 @@ class Renderer {
  public:
   // Compiles the embedded shaders in `context` (made current); throws geomatch::Error with the
   // GLSL log when one fails, or when the context is not OpenGL 3.3 core capable.
-  explicit Renderer(GlContext& context);
+  // `samples`: multisample anti-aliasing samples per pixel (1 = off), capped by the driver.
+  explicit Renderer(GlContext& context, int samples = 4);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

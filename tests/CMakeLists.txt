@@ -19,7 +19,19 @@ geomatch_add_test(test_hand LABEL unit SOURCES
   test_rotation6d.cpp test_kinematics.cpp test_hand_model.cpp test_keypoints.cpp
   test_hand_cloud.cpp test_catalog.cpp test_hand_connectivity.cpp)
 
+# Rendering runs on Mesa's llvmpipe JIT, which the sanitizers do not cover: label "render".
 if(NOT GEOMATCH_SANITIZE)
+  geomatch_add_test(test_render LABEL render SOURCES test_render.cpp LIBS geomatch_app_scene)
+  target_compile_definitions(test_render PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    # The same pixels through a GLFW window on a virtual X display.
+    add_test(NAME RenderBackends.GlfwMatchesOsMesa.xvfb
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_render>
+                     --gtest_filter=RenderBackends.GlfwMatchesOsMesa)
+    set_tests_properties(RenderBackends.GlfwMatchesOsMesa.xvfb PROPERTIES LABELS render)
+  endif()
+
   geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
   add_dependencies(test_cli geomatch)

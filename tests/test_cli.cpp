@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/point_cloud_io.h"
@@ -42,7 +43,7 @@ void ExpectOneLineError(const CliRun& run, const std::string& needle) {
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun run = Geomatch("--help");
   EXPECT_EQ(run.code, 0);
-  for (const char* cmd : {"hand-info", "sample", "demo", "hands", "objects", "make-object"}) {
+  for (const char* cmd : {"hand-info", "sample", "demo", "hands", "objects", "make-object", "render"}) {
     EXPECT_NE(run.output.find(cmd), std::string::npos) << cmd;
   }
   EXPECT_NE(Geomatch("").code, 0);  // a subcommand is required
@@ -90,6 +91,47 @@ TEST(Cli, BadMeshesFailWithoutWritingOutput) {
     leftovers += e.path().string().find(".tmp.") != std::string::npos;
   }
   EXPECT_EQ(leftovers, 0);
+}
+
+bool IsPng(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  return in && std::string(magic + 1, 3) == "PNG";
+}
+
+TEST(Cli, RenderWritesAPngHeadlessly) {
+  TempDir dir;
+  const auto cloud = (dir / "c.xyz").string();
+  ASSERT_EQ(Geomatch("sample sphere -n 300 -o " + cloud).code, 0);
+  std::string scalars;
+  for (int i = 0; i < 300; ++i) scalars += std::to_string(i / 300.0) + "\n";
+  const auto values = dir.Write("s.txt", scalars);
+  const auto out = dir / "snap.png";
+  const CliRun run = Geomatch("render --hand gripper2 --object sphere --cloud " + cloud + " --scalar " +
+                              values.string() + " --view front,side,top --size 600x200 -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("osmesa"), std::string::npos) << run.output;
+  EXPECT_TRUE(IsPng(out));
+}
+
+TEST(Cli, RenderRejectsBadInputWithoutWritingAnything) {
+  TempDir dir;
+  const auto out = (dir / "x.png").string();
+  ExpectOneLineError(Geomatch("render --hand gripper2 --size 12x7000 -o " + out), "bad --size '12x7000'");
+  ExpectOneLineError(Geomatch("render --hand gripper2 --size big -o " + out), "bad --size");
+  ExpectOneLineError(Geomatch("render --hand gripper2 --view diagonal -o " + out), "unknown view 'diagonal'");
+  ExpectOneLineError(Geomatch("render --hand gripper2 --backend vulkan -o " + out), "unknown render backend");
+  ExpectOneLineError(Geomatch("render --object " + (dir / "no.stl").string() + " -o " + out), "no.stl");
+  ExpectOneLineError(Geomatch("render --hand gripper2 -o " + (dir / "x.jpg").string()), ".png");
+  const auto cloud = (dir / "c.xyz").string();
+  ASSERT_EQ(Geomatch("sample sphere -n 10 -o " + cloud).code, 0);
+  const auto few = dir.Write("few.txt", "0.1\n0.2\n");
+  ExpectOneLineError(Geomatch("render --cloud " + cloud + " --scalar " + few.string() + " -o " + out),
+                     "has 2 values, the cloud has 10 points");
+  const auto pose = dir.Write("q.json", "{\"q\": [0, 0, 0]}");
+  ExpectOneLineError(Geomatch("render --hand gripper2 --q " + pose.string() + " -o " + out), "needs 11");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(Cli, DemoRunsOnTheBuiltinDefault) {

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
+#include <unordered_map>
+#include <vector>
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
@@ -41,6 +43,40 @@ void CollectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node->mNumChildren; ++c) CollectNode(scene, node->mChildren[c], T, out);
 }
 
+// Merges vertices with bit-identical positions (assimp's JoinIdenticalVertices also compares
+// normals and texture coordinates through a spatial sort, and costs more than the parse).
+TriMesh MergeIdenticalVertices(const TriMesh& mesh) {
+  struct Hash {
+    size_t operator()(const std::array<double, 3>& p) const {
+      size_t h = 0;
+      for (double v : p) {
+        uint64_t bits;
+        std::memcpy(&bits, &v, 8);
+        h = (h ^ bits) * 0x100000001B3ull;
+      }
+      return h;
+    }
+  };
+  std::unordered_map<std::array<double, 3>, int, Hash> index;
+  index.reserve(mesh.NumVertices());
+  std::vector<int> remap(mesh.NumVertices());
+  TriMesh out;
+  out.vertices.resize(mesh.NumVertices(), 3);
+  int kept = 0;
+  for (int i = 0; i < mesh.NumVertices(); ++i) {
+    const std::array<double, 3> p = {mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2)};
+    auto [it, inserted] = index.emplace(p, kept);
+    if (inserted) out.vertices.row(kept++) = mesh.vertices.row(i);
+    remap[i] = it->second;
+  }
+  out.vertices.conservativeResize(kept, 3);
+  out.faces.resize(mesh.NumFaces(), 3);
+  for (int f = 0; f < mesh.NumFaces(); ++f) {
+    for (int c = 0; c < 3; ++c) out.faces(f, c) = remap[mesh.faces(f, c)];
+  }
+  return out;
+}
+
 }  // namespace
 
 TriMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -50,9 +86,7 @@ TriMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& optio
   if (std::filesystem::file_size(path, ec) == 0) ThrowFileError(path, "mesh file is empty");
 
   Assimp::Importer importer;
-  unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
-  if (options.merge_vertices) flags |= aiProcess_JoinIdenticalVertices;
-  const aiScene* scene = importer.ReadFile(path.string(), flags);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown reason";
@@ -62,7 +96,7 @@ TriMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& optio
   CollectNode(scene, scene->mRootNode, aiMatrix4x4(), mesh);
   if (mesh.Empty()) ThrowFileError(path, "mesh has no triangles");
   if (!mesh.vertices.allFinite()) ThrowFileError(path, "mesh has non-finite (NaN/Inf) vertices");
-  return mesh;
+  return options.merge_vertices ? MergeIdenticalVertices(mesh) : mesh;
 }
 
 void WriteObj(const std::filesystem::path& path, const TriMesh& mesh) {

@@ -1,0 +1,232 @@
+// Renderer tests on the offscreen OSMesa context: golden images (tolerance compare), not-blank
+// checks, the driver really being Mesa's, camera fitting, and the five data-set hands at rest.
+// Regenerate the golden images after an intended change of the pictures:
+//   GEOMATCH_UPDATE_GOLDEN=1 build/tests/test_render --gtest_filter='Golden*'
+// Set GEOMATCH_RENDER_OUT=DIR to keep every picture the tests make, for looking at them.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "app/scene_builder.h"
+#include "core/common/error.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/hand/keypoints.h"
+#include "core/hand/kinematics.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+using render::Image;
+
+std::filesystem::path GoldenDir() { return std::filesystem::path(GEOMATCH_SOURCE_DIR) / "tests" / "golden"; }
+
+void Keep(const Image& image, const std::string& name) {
+  if (const char* dir = std::getenv("GEOMATCH_RENDER_OUT"); dir && *dir) {
+    std::filesystem::create_directories(dir);
+    render::WritePng(std::filesystem::path(dir) / (name + ".png"), image);
+  }
+}
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    context_ = render::CreateContext("osmesa", {64, 64}).release();
+    renderer_ = new render::Renderer(*context_);
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete context_;
+  }
+  static Image Shoot(render::Scene scene, const std::string& view, int w = 480, int h = 360) {
+    render::OrbitCamera camera;
+    camera.SetView(view);
+    camera.Fit(render::SceneBounds(scene), float(w) / float(h));
+    scene.camera = camera.ToCamera();
+    return renderer_->Render(scene, w, h);
+  }
+  static render::GlContext* context_;
+  static render::Renderer* renderer_;
+};
+render::GlContext* RenderTest::context_ = nullptr;
+render::Renderer* RenderTest::renderer_ = nullptr;
+
+render::Scene GripperWithKeypoints() {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const auto T = LinkTransforms(hand, RestPose(hand));
+  render::Scene scene;
+  app::HandDrawable(hand).Draw(scene, T);
+  KeypointSet set;
+  for (const char* link : {"a_distal", "b_distal", "c_distal", "a_proximal", "b_proximal", "c_proximal"}) {
+    set.keypoints.push_back({link, Eigen::Vector3d(-0.008, 0, 0.03)});
+  }
+  app::AddKeypointMarkers(scene, KeypointPositions(hand, set, T), 0.004f);
+  return scene;
+}
+
+render::Scene SphereHeatmap() {
+  const TriMesh sphere = LoadMesh(ResolveObject("sphere", std::nullopt));
+  render::Scene scene;
+  app::AddObject(scene, app::ToGeometry(sphere));
+  const PointCloud cloud = SampleSurface(sphere, 2048, 0).cloud;
+  std::vector<float> z(cloud.Size());
+  for (int i = 0; i < cloud.Size(); ++i) z[i] = static_cast<float>(cloud.points(i, 2));
+  app::AddHeatmap(scene, cloud.points, z, render::Colormap::kViridis, "z (m)", 0.0015f);
+  return scene;
+}
+
+void ExpectMatchesGolden(const Image& image, const std::string& name) {
+  Keep(image, name);
+  const auto path = GoldenDir() / (name + ".png");
+  if (const char* update = std::getenv("GEOMATCH_UPDATE_GOLDEN"); update && std::string(update) == "1") {
+    render::WritePng(path, image);
+    GTEST_SKIP() << "golden image rewritten: " << path;
+  }
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing; see the header of this file";
+  const Image golden = render::ReadPng(path);
+  const double within = render::FractionWithin(image, golden, 2);
+  EXPECT_GE(within, 0.99) << name << ": only " << within * 100 << "% of channel values within 2";
+}
+
+// Fraction of pixels that differ from the background colour.
+double Coverage(const Image& image) {
+  const uint8_t* bg = image.Pixel(0, image.height - 1);
+  size_t differ = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* p = image.Pixel(x, y);
+      differ += std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) > 24;
+    }
+  }
+  return double(differ) / (double(image.width) * image.height);
+}
+
+TEST_F(RenderTest, ContextIsOsMesaOnMesa) {
+  EXPECT_EQ(context_->Name(), "osmesa");
+  EXPECT_TRUE(context_->Headless());
+  const std::string driver = renderer_->DriverInfo();
+  EXPECT_NE(driver.find("Mesa"), std::string::npos) << driver;
+  EXPECT_NE(driver.find("Core Profile"), std::string::npos) << driver;
+  EXPECT_GE(renderer_->Samples(), 2) << "multisampling unavailable";
+}
+
+TEST_F(RenderTest, GoldenGripperAtRestWithKeypoints) {
+  const Image image = Shoot(GripperWithKeypoints(), "iso");
+  EXPECT_GT(render::DistinctColors(image), 200);
+  EXPECT_GT(Coverage(image), 0.05);
+  ExpectMatchesGolden(image, "gripper3_rest_keypoints");
+}
+
+TEST_F(RenderTest, GoldenSphereHeatmap) {
+  const Image image = Shoot(SphereHeatmap(), "front");
+  EXPECT_GT(render::DistinctColors(image), 200);
+  // The top of the sphere is yellow (high z), the bottom purple (low z), as viridis says.
+  const int x = image.width / 2 - 40;
+  const uint8_t* bg = image.Pixel(2, 2);
+  auto is_background = [&](int y) {
+    const uint8_t* p = image.Pixel(x, y);
+    return std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) < 24;
+  };
+  // The fitted sphere is centred in the picture (the grid below it is not background either).
+  int top = 0;
+  while (top < image.height && is_background(top)) ++top;
+  const int bottom = image.height - 1 - top;
+  ASSERT_LT(top + 20, bottom);
+  const uint8_t* high = image.Pixel(x, top + 6);
+  const uint8_t* low = image.Pixel(x, bottom - 6);
+  EXPECT_GT(high[1], low[1] + 60) << "top should be yellow-green, bottom purple";
+  EXPECT_GT(low[2], low[1]) << "bottom should be purple";
+  ExpectMatchesGolden(image, "sphere_heatmap");
+}
+
+TEST_F(RenderTest, SameSceneSamePixels) {
+  const Image a = Shoot(GripperWithKeypoints(), "side");
+  const Image b = Shoot(GripperWithKeypoints(), "side");
+  EXPECT_EQ(render::FractionWithin(a, b, 0), 1.0);
+}
+
+TEST_F(RenderTest, EmptySceneIsUniformBackground) {
+  const Image image = renderer_->Render(render::Scene{}, 64, 48);
+  EXPECT_EQ(render::DistinctColors(image), 1);
+  EXPECT_THROW(renderer_->Render(render::Scene{}, 0, 10), Error);
+}
+
+TEST_F(RenderTest, FitKeepsTheWholeSceneInView) {
+  const render::Scene scene = SphereHeatmap();
+  const render::Bounds3f b = render::SceneBounds(scene);
+  for (const std::string& view : render::OrbitCamera::ViewNames()) {
+    render::OrbitCamera camera;
+    camera.SetView(view);
+    camera.Fit(b, 16.0f / 9.0f);
+    const render::Camera cam = camera.ToCamera();
+    const Eigen::Matrix4f vp = render::ProjectionMatrix(cam, 16.0f / 9.0f) * render::ViewMatrix(cam);
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3f p((corner & 1 ? b.max : b.min).x(), (corner & 2 ? b.max : b.min).y(),
+                              (corner & 4 ? b.max : b.min).z());
+      const Eigen::Vector4f clip = vp * p.homogeneous();
+      EXPECT_LE(std::abs(clip.x() / clip.w()), 1.0f) << view;
+      EXPECT_LE(std::abs(clip.y() / clip.w()), 1.0f) << view;
+    }
+  }
+  EXPECT_THROW(render::OrbitCamera().SetView("diagonal"), Error);
+}
+
+TEST_F(RenderTest, EveryDataHandRendersAtRest) {
+  GEOMATCH_REQUIRE_DATA(data);
+  for (const auto& info : testing::kDataHands) {
+    const HandModel hand = LoadHand(info.name, data);
+    render::Scene scene;
+    app::HandDrawable(hand).Draw(scene, LinkTransforms(hand, RestPose(hand)));
+    const Image image = Shoot(scene, "iso", 400, 300);
+    Keep(image, std::string("hand_") + info.name);
+    EXPECT_GT(render::DistinctColors(image), 100) << info.name;
+    // Fitted to the view, a hand fills a fair part of the picture, but not all of it.
+    const double coverage = Coverage(image);
+    EXPECT_GT(coverage, 0.08) << info.name;
+    EXPECT_LT(coverage, 0.9) << info.name;
+  }
+}
+
+TEST(RenderBackends, UnknownNamesListTheValidOnes) {
+  try {
+    render::CreateContext("vulkan", {});
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("osmesa, glfw"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RenderBackends, ShadersAreEmbedded) {
+  for (const char* name : {"mesh.vert", "mesh.frag", "sphere.vert", "sphere.frag", "line.vert",
+                           "line.frag", "overlay.vert"}) {
+    EXPECT_NE(render::ShaderSource(name), nullptr) << name;
+  }
+}
+
+// The GLFW window context draws the same pixels as OSMesa. Needs a display (ctest runs it
+// under xvfb-run); skipped without one.
+TEST(RenderBackends, GlfwMatchesOsMesa) {
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display) GTEST_SKIP() << "no DISPLAY";
+  const render::Scene scene = GripperWithKeypoints();
+  auto shoot = [&](const std::string& backend) {
+    auto context = render::CreateContext(backend, {320, 240});
+    render::Renderer renderer(*context);
+    render::Scene s = scene;
+    render::OrbitCamera camera;
+    camera.SetView("iso");
+    camera.Fit(render::SceneBounds(s), 320.0f / 240.0f);
+    s.camera = camera.ToCamera();
+    return renderer.Render(s, 320, 240);
+  };
+  const Image offscreen = shoot("osmesa");
+  const Image window = shoot("glfw");
+  Keep(window, "glfw_gripper3");
+  EXPECT_GE(render::FractionWithin(offscreen, window, 2), 0.99);
+}
+
+}  // namespace
+}  // namespace geomatch
