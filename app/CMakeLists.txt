@@ -10,5 +10,6 @@ add_executable(geomatch
   cmd_catalog.cpp
   cmd_demo.cpp
   cmd_make_object.cpp
-  cmd_render.cpp)
+  cmd_render.cpp
+  cmd_keypoints.cpp)
 target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene CLI11::CLI11)

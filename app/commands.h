@@ -11,5 +11,6 @@ void AddCatalogCommands(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddMakeObjectCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+void AddKeypointsCommand(CLI::App& app);
 
 }  // namespace geomatch::app

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddDemoCommand(app);
   geomatch::app::AddMakeObjectCommand(app);
   geomatch::app::AddRenderCommand(app);
+  geomatch::app::AddKeypointsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,7 +18,8 @@ add_library(geomatch_geometry
   geometry/surface_sampler.cpp
   geometry/kd_tree.cpp
   geometry/knn_graph.cpp
-  geometry/point_cloud_io.cpp)
+  geometry/point_cloud_io.cpp
+  geometry/ray_pick.cpp)
 target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)
 
@@ -30,7 +31,8 @@ add_library(geomatch_hand
   hand/kinematics.cpp
   hand/keypoints.cpp
   hand/hand_cloud.cpp
-  hand/pose_io.cpp)
+  hand/pose_io.cpp
+  hand/keypoint_suggest.cpp)
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
 
 add_library(geomatch_data

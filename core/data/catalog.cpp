@@ -99,6 +99,17 @@ HandModel LoadHand(const std::string& name_or_urdf, const DataRoot& data) {
   return HandModel::Load(source.urdf, source.name, source.profile, source.mesh_roots);
 }
 
+std::optional<fs::path> DefaultKeypointFile(const HandModel& hand) {
+  const HandProfile& profile = hand.profile();
+  if (!profile.keypoints.empty() && !profile.source.empty()) {
+    const fs::path p = profile.source.parent_path() / profile.keypoints;
+    if (fs::exists(p)) return p;
+  }
+  const fs::path p = AssetsDir() / "keypoints" / (hand.name() + ".json");
+  if (fs::exists(p)) return p;
+  return std::nullopt;
+}
+
 std::vector<std::string> KnownObjects(const DataRoot& data) {
   std::vector<std::string> names;
   const fs::path dir = AssetsDir() / "objects";

@@ -27,6 +27,10 @@ HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data);
 HandModel LoadHand(const std::string& name_or_urdf, const DataRoot& data);
 std::vector<std::string> KnownHands(const DataRoot& data);
 
+// The hand's keypoint file: its profile's "keypoints" entry, else assets/keypoints/<name>.json;
+// nullopt when neither exists.
+std::optional<std::filesystem::path> DefaultKeypointFile(const HandModel& hand);
+
 std::filesystem::path ResolveObject(const std::string& name_or_mesh, const DataRoot& data);
 std::vector<std::string> KnownObjects(const DataRoot& data);
 

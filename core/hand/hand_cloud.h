@@ -9,6 +9,8 @@
 namespace geomatch {
 
 constexpr int kHandCloudSize = 1000;
+// The seed of the hand cloud the network, the annotations and the inspector share.
+constexpr uint64_t kHandCloudSeed = 0;
 
 struct HandCloud {
   std::vector<int> link;  // link index per point

@@ -1,0 +1,119 @@
+// geomatch keypoints suggest | check | sheet: keypoint files for hands, without the GUI.
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/scene_builder.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/geometry/kd_tree.h"
+#include "core/hand/keypoint_suggest.h"
+#include "core/hand/kinematics.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+
+namespace geomatch::app {
+namespace {
+
+nlohmann::json ToJson(const KeypointSet& set) {
+  nlohmann::json j;
+  j["hand"] = set.hand;
+  j["keypoints"] = nlohmann::json::array();
+  auto lp = [](const LinkPoint& p) {
+    return nlohmann::json{{"link", p.link}, {"point", {p.p_link.x(), p.p_link.y(), p.p_link.z()}}};
+  };
+  for (const auto& kp : set.keypoints) j["keypoints"].push_back(lp(kp));
+  if (set.palm_center) j["palm_center"] = lp(*set.palm_center);
+  return j;
+}
+
+void Check(const HandModel& hand, const std::filesystem::path& file) {
+  const KeypointSet set = LoadKeypoints(file, hand);
+  const auto T = LinkTransforms(hand, RestPose(hand));
+  const PointCloud surface = HandCloudInWorld(SampleHandCloud(hand, RestPose(hand), 20000, 1), T);
+  const KdTree tree(surface.points);
+  const auto points = KeypointPositions(hand, set, T);
+  std::cout << file.string() << ": " << set.keypoints.size() << " keypoints valid for " << hand.name() << "\n";
+  for (int i = 0; i < points.rows(); ++i) {
+    double d2 = 0;
+    tree.NearestOne(points.row(i).transpose(), &d2);
+    std::cout << "  " << i << "  " << set.keypoints[i].link << "  rest (" << points.row(i) << ")  "
+              << "off surface " << std::sqrt(d2) * 1000 << " mm\n";
+  }
+  if (!set.palm_center) std::cout << "  warning: no palm_center (IK starts need one)\n";
+}
+
+render::Image Snapshot(render::Renderer& renderer, const HandModel& hand, const KeypointSet& set,
+                       int w, int h) {
+  const auto T = LinkTransforms(hand, RestPose(hand));
+  render::Scene scene;
+  HandDrawable(hand).Draw(scene, T, 0.8f);
+  const render::Bounds3f b = render::SceneBounds(scene);
+  AddKeypointMarkers(scene, KeypointPositions(hand, set, T), 0.02f * (b.max - b.min).norm());
+  scene.texts.push_back({hand.name(), {10, 8}});
+  render::OrbitCamera camera;
+  camera.SetView("iso");
+  camera.Fit(render::SceneBounds(scene), float(w) / float(h));
+  scene.camera = camera.ToCamera();
+  return renderer.Render(scene, w, h);
+}
+
+}  // namespace
+
+void AddKeypointsCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("keypoints", "Suggest, check, or picture hand keypoint files");
+  cmd->require_subcommand(1);
+  std::string* data = AddDataOption(cmd);
+
+  auto* suggest = cmd->add_subcommand("suggest", "Suggest 6 keypoints and a palm centre for a hand");
+  static std::string hand_name, out, file;
+  suggest->add_option("hand", hand_name, "hand name or URDF")->required();
+  suggest->add_option("-o,--out", out, "write the keypoint JSON here (default: print it)");
+  suggest->callback([data] {
+    const HandModel hand = LoadHand(hand_name, ResolveDataRoot(*data));
+    const KeypointSet set =
+        SuggestKeypoints(hand, SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed));
+    if (out.empty()) {
+      std::cout << ToJson(set).dump(2) << "\n";
+    } else {
+      SaveKeypoints(out, set, hand);
+      std::cout << "suggested keypoints for " << hand.name() << " -> " << out << "\n";
+    }
+  });
+
+  auto* check = cmd->add_subcommand("check", "Validate a keypoint file against a hand");
+  check->add_option("hand", hand_name, "hand name or URDF")->required();
+  check->add_option("file", file, "keypoint JSON")->required();
+  check->callback([data] { Check(LoadHand(hand_name, ResolveDataRoot(*data)), file); });
+
+  auto* sheet = cmd->add_subcommand("sheet", "Contact sheet: each hand at rest with numbered keypoints");
+  static std::vector<std::string> hands;
+  sheet->add_option("hands", hands, "hands (their keypoint files come from assets/keypoints)")->required();
+  sheet->add_option("-o,--out", out, "output PNG")->required();
+  sheet->callback([data] {
+    const DataRoot root = ResolveDataRoot(*data);
+    std::vector<std::pair<HandModel, KeypointSet>> items;
+    for (const auto& name : hands) {
+      HandModel hand = LoadHand(name, root);
+      const auto file = DefaultKeypointFile(hand);
+      if (!file) throw Error("hand '" + name + "' has no keypoint file in assets/keypoints");
+      KeypointSet set = LoadKeypoints(*file, hand);
+      items.emplace_back(std::move(hand), std::move(set));
+    }
+    const int cols = std::min<int>(3, static_cast<int>(items.size()));
+    const int rows = (static_cast<int>(items.size()) + cols - 1) / cols;
+    const int w = 480, h = 400;
+    auto context = render::CreateContext("osmesa", {w, h});
+    render::Renderer renderer(*context);
+    render::Image canvas{w * cols, h * rows, {}};
+    canvas.rgba.assign(static_cast<size_t>(canvas.width) * canvas.height * 4, 255);
+    for (size_t i = 0; i < items.size(); ++i) {
+      render::Blit(canvas, Snapshot(renderer, items[i].first, items[i].second, w, h),
+                   int(i % cols) * w, int(i / cols) * h);
+    }
+    render::WritePng(out, canvas);
+    std::cout << "contact sheet of " << items.size() << " hands -> " << out << "\n";
+  });
+}
+
+}  // namespace geomatch::app

@@ -1,0 +1,183 @@
+#include "core/hand/keypoint_suggest.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <map>
+
+#include "core/common/error.h"
+#include "core/hand/kinematics.h"
+
+namespace geomatch {
+namespace {
+
+struct Finger {
+  int tip_link;
+  int base_joint;  // the joint where this finger's chain leaves the palm link
+  Eigen::Vector3d tip;
+  int tip_vertex;
+  double lateral = 0;
+};
+
+using PointsByLink = std::map<int, std::vector<int>>;
+
+// Nearest ancestor link (excluding `link`) that received cloud points, or -1. Links with tiny
+// geometry (the shadowhand's 1 mm thumb-base box) may get none and are skipped.
+int GeometricParent(const HandModel& hand, const PointsByLink& by_link, int link) {
+  while (link > 0) {
+    link = hand.joints()[hand.links()[link].parent_joint].parent_link;
+    if (by_link.count(link)) return link;
+  }
+  return -1;
+}
+
+}  // namespace
+
+int NearestCloudVertex(const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T_world_links,
+                       const Eigen::Vector3d& p_world) {
+  int best = -1;
+  double best_d2 = 1e300;
+  for (int i = 0; i < cloud.Size(); ++i) {
+    const double d2 = (T_world_links[cloud.link[i]] * cloud.p_link.row(i).transpose() - p_world).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  return best;
+}
+
+KeypointSet SuggestKeypoints(const HandModel& hand, const HandCloud& cloud) {
+  const auto T = LinkTransforms(hand, RestPose(hand));
+  std::vector<Eigen::Vector3d> world(cloud.Size());
+  PointsByLink by_link;
+  for (int i = 0; i < cloud.Size(); ++i) {
+    world[i] = T[cloud.link[i]] * cloud.p_link.row(i).transpose();
+    by_link[cloud.link[i]].push_back(i);
+  }
+  const int n = static_cast<int>(hand.links().size());
+  if (by_link.empty()) throw Error("hand '" + hand.name() + "' has no surface points to place keypoints on");
+
+  // Tip links: sampled links that are no other sampled link's geometric parent.
+  std::vector<bool> is_parent(n, false);
+  for (const auto& [l, pts] : by_link) {
+    if (const int p = GeometricParent(hand, by_link, l); p >= 0) is_parent[p] = true;
+  }
+  std::vector<int> tips;
+  for (const auto& [l, pts] : by_link) {
+    if (!is_parent[l]) tips.push_back(l);
+  }
+  if (tips.size() < 2) {
+    throw Error("hand '" + hand.name() + "': found " + std::to_string(tips.size()) +
+                " fingertip link(s); suggestion needs at least two");
+  }
+  // The palm: the deepest link that every finger hangs from (with surface points), so a
+  // forearm or wrist above it is not mistaken for the palm.
+  auto ancestors = [&](int link) {
+    std::vector<bool> up(n, false);
+    for (int l = link; l > 0;) {
+      l = hand.joints()[hand.links()[l].parent_joint].parent_link;
+      up[l] = true;
+    }
+    return up;
+  };
+  std::vector<bool> common = ancestors(tips[0]);
+  for (int t : tips) {
+    const std::vector<bool> up = ancestors(t);
+    for (int l = 0; l < n; ++l) common[l] = common[l] && up[l];
+  }
+  int palm = 0;
+  for (int l = 0; l < n; ++l) {
+    if (common[l]) palm = l;  // topological order: the last common ancestor is the deepest
+  }
+  while (palm > 0 && !by_link.count(palm)) palm = hand.joints()[hand.links()[palm].parent_joint].parent_link;
+  if (!by_link.count(palm)) throw Error("hand '" + hand.name() + "': the palm link has no surface points");
+
+  std::vector<Finger> fingers;
+  for (int l : tips) {
+    const std::vector<int>& pts = by_link[l];
+    int joint = hand.links()[l].parent_joint;
+    while (hand.joints()[joint].parent_link != palm && hand.joints()[joint].parent_link > 0) {
+      joint = hand.links()[hand.joints()[joint].parent_link].parent_joint;
+    }
+    const Eigen::Vector3d base = T[hand.joints()[joint].child_link].translation();
+    int tip = pts[0];
+    for (int i : pts) {
+      if ((world[i] - base).squaredNorm() > (world[tip] - base).squaredNorm()) tip = i;
+    }
+    fingers.push_back({l, joint, world[tip], tip});
+  }
+
+  Eigen::Vector3d palm_centroid = Eigen::Vector3d::Zero();
+  for (int i : by_link[palm]) palm_centroid += world[i];
+  palm_centroid /= static_cast<double>(by_link[palm].size());
+  Eigen::Vector3d mean_tip = Eigen::Vector3d::Zero();
+  for (const Finger& f : fingers) mean_tip += f.tip;
+  mean_tip /= static_cast<double>(fingers.size());
+  const Eigen::Vector3d approach = (mean_tip - palm_centroid).normalized();
+  const Eigen::Vector3d grasp_centre = 0.5 * (palm_centroid + mean_tip);
+
+  // Principal spread of the tips across the approach direction.
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - approach * approach.transpose();
+  for (const Finger& f : fingers) {
+    const Eigen::Vector3d d = across * (f.tip - mean_tip);
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d lateral = eig.eigenvectors().col(2);
+  const bool use_y = std::abs(lateral.y()) > 0.1;
+  if ((use_y ? lateral.y() : lateral.x()) < 0) lateral = -lateral;
+  for (Finger& f : fingers) f.lateral = f.tip.dot(lateral);
+  std::sort(fingers.begin(), fingers.end(), [](const Finger& a, const Finger& b) { return a.lateral < b.lateral; });
+  if (fingers.size() > kNumKeypoints) {
+    std::vector<Finger> spread;
+    for (int k = 0; k < kNumKeypoints; ++k) spread.push_back(fingers[k * (fingers.size() - 1) / (kNumKeypoints - 1)]);
+    fingers = spread;
+  }
+
+  auto link_point = [&](int vertex) {
+    return LinkPoint{hand.links()[cloud.link[vertex]].name, cloud.p_link.row(vertex).transpose()};
+  };
+  auto inner_vertex = [&](int link) {
+    int best = by_link[link][0];
+    for (int i : by_link[link]) {
+      if ((world[i] - grasp_centre).squaredNorm() < (world[best] - grasp_centre).squaredNorm()) best = i;
+    }
+    return best;
+  };
+
+  KeypointSet set;
+  set.hand = hand.name();
+  std::vector<int> used;
+  auto add = [&](int vertex) {
+    if (static_cast<int>(set.keypoints.size()) >= kNumKeypoints) return;
+    if (std::find(used.begin(), used.end(), vertex) != used.end()) return;
+    used.push_back(vertex);
+    set.keypoints.push_back(link_point(vertex));
+  };
+  for (const Finger& f : fingers) add(f.tip_vertex);
+  const int palm_vertex = inner_vertex(palm);
+  add(palm_vertex);
+  for (const Finger& f : fingers) {
+    if (const int p = GeometricParent(hand, by_link, f.tip_link); p >= 0 && p != palm) add(inner_vertex(p));
+  }
+  for (const Finger& f : fingers) add(inner_vertex(f.tip_link));
+  for (const Finger& f : fingers) {
+    const int p = GeometricParent(hand, by_link, f.tip_link);
+    if (const int pp = p >= 0 ? GeometricParent(hand, by_link, p) : -1; pp >= 0 && pp != palm) add(inner_vertex(pp));
+  }
+  // Still short (e.g. a parallel-jaw gripper): the palm's extremes across the hand, left first.
+  std::vector<int> palm_points = by_link[palm];
+  std::sort(palm_points.begin(), palm_points.end(),
+            [&](int a, int b) { return world[a].dot(lateral) < world[b].dot(lateral); });
+  add(palm_points.front());
+  add(palm_points.back());
+  if (static_cast<int>(set.keypoints.size()) < kNumKeypoints) {
+    throw Error("hand '" + hand.name() + "': could only place " + std::to_string(set.keypoints.size()) +
+                " distinct keypoints");
+  }
+  set.palm_center = link_point(palm_vertex);
+  return set;
+}
+
+}  // namespace geomatch
