@@ -13,3 +13,18 @@ add_executable(geomatch
   cmd_render.cpp
   cmd_keypoints.cpp)
 target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene CLI11::CLI11)
+
+# The inspector: state and commands (testable without a window), then the ImGui front end.
+add_library(geomatch_inspector_state
+  inspector/keypoint_editor.cpp
+  inspector/inspector_state.cpp
+  inspector/recent_files.cpp)
+target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene)
+
+find_library(IMGUI_LIBRARY imgui REQUIRED)
+find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
+pkg_check_modules(GLFW_APP REQUIRED IMPORTED_TARGET glfw3)
+add_executable(geomatch-inspector inspector/inspector_main.cpp inspector/inspector_gui.cpp)
+target_include_directories(geomatch-inspector PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
+target_link_libraries(geomatch-inspector PRIVATE geomatch_inspector_state CLI11::CLI11 ${IMGUI_LIBRARY}
+  PkgConfig::GLFW_APP ${STB_LIBRARY} ${CMAKE_DL_LIBS})

@@ -112,6 +112,18 @@ Eigen::Matrix4f ViewMatrix(const Camera& camera) {
   return view;
 }
 
+void PixelRay(const Camera& camera, int width, int height, float px, float py,
+              Eigen::Vector3f* origin, Eigen::Vector3f* direction) {
+  const float aspect = float(width) / float(height);
+  const float tan_half = std::tan(camera.fov_y_deg * float(M_PI) / 360);
+  const float x_ndc = 2 * (px + 0.5f) / float(width) - 1;
+  const float y_ndc = 1 - 2 * (py + 0.5f) / float(height);
+  const Eigen::Vector3f d_view(x_ndc * tan_half * aspect, y_ndc * tan_half, -1);
+  const Eigen::Matrix3f R_view = ViewMatrix(camera).block<3, 3>(0, 0);
+  *origin = camera.eye;
+  *direction = (R_view.transpose() * d_view).normalized();
+}
+
 Eigen::Matrix4f ProjectionMatrix(const Camera& camera, float aspect) {
   const float f = 1.0f / std::tan(camera.fov_y_deg * float(M_PI) / 360);
   const float n = camera.near_plane, fa = camera.far_plane;

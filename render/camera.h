@@ -32,6 +32,10 @@ class OrbitCamera {
 };
 
 Eigen::Matrix4f ViewMatrix(const Camera& camera);
+// The world-space ray through pixel (px, py) of a width x height image (origin top-left):
+// starts at the eye, unit direction.
+void PixelRay(const Camera& camera, int width, int height, float px, float py,
+              Eigen::Vector3f* origin, Eigen::Vector3f* direction);
 Eigen::Matrix4f ProjectionMatrix(const Camera& camera, float aspect);
 
 }  // namespace geomatch::render

@@ -416,13 +416,30 @@ unsigned Renderer::RenderToTexture(const Scene& scene, int width, int height) {
   return targets_->resolve_tex;
 }
 
+void Renderer::BeginWindowFrame(int framebuffer_width, int framebuffer_height) {
+  context_.MakeCurrent();
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl_.Viewport(0, 0, framebuffer_width, framebuffer_height);
+  gl_.ClearColor(0.12f, 0.12f, 0.14f, 1);
+  gl_.Clear(GL_COLOR_BUFFER_BIT);
+}
+
+Image Renderer::ReadWindow(int framebuffer_width, int framebuffer_height) {
+  context_.MakeCurrent();
+  return ReadBack(0, framebuffer_width, framebuffer_height);
+}
+
 Image Renderer::Render(const Scene& scene, int width, int height) {
   Draw(scene, width, height);
+  return ReadBack(targets_->resolve_fbo, width, height);
+}
+
+Image Renderer::ReadBack(unsigned framebuffer, int width, int height) {
   Image image;
   image.width = width;
   image.height = height;
   image.rgba.resize(static_cast<size_t>(width) * height * 4);
-  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, targets_->resolve_fbo);
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
   // BGRA is Mesa's native order (a plain copy); one pass then swizzles, makes alpha opaque and
   // flips rows, since GL's first row is the bottom one and images here start at the top.

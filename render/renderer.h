@@ -29,6 +29,12 @@ class Renderer {
   // call), for a GUI to show without a read-back.
   unsigned RenderToTexture(const Scene& scene, int width, int height);
 
+  // For windows: binds the window's own framebuffer, sets the viewport and clears it, so the
+  // GUI can draw (ImGui's backend does its own drawing after this).
+  void BeginWindowFrame(int framebuffer_width, int framebuffer_height);
+  // Reads the window's framebuffer (what the user sees), e.g. for a screenshot of the whole app.
+  Image ReadWindow(int framebuffer_width, int framebuffer_height);
+
   // "vendor | renderer | version" of the context, e.g. "Mesa | llvmpipe (LLVM 15...) | 4.5 (Core Profile) Mesa 22.3.6".
   std::string DriverInfo() const;
   int Samples() const { return samples_; }
@@ -45,6 +51,7 @@ class Renderer {
   void DrawOverlay(const Scene& scene, const Eigen::Matrix4f& view_proj, int width, int height);
   GpuMesh& Upload(const std::shared_ptr<const MeshGeometry>& geometry);
   void EvictUnusedMeshes();
+  Image ReadBack(unsigned framebuffer, int width, int height);
 
   GlContext& context_;
   const GlApi& gl_;

@@ -21,6 +21,11 @@ geomatch_add_test(test_hand LABEL unit SOURCES
 
 # Rendering runs on Mesa's llvmpipe JIT, which the sanitizers do not cover: label "render".
 if(NOT GEOMATCH_SANITIZE)
+  geomatch_add_test(test_inspector_state LABEL render SOURCES test_inspector_state.cpp
+    LIBS geomatch_inspector_state)
+  # The real app under a virtual display: start on a bundled hand, run frames, screenshot.
+  add_executable(check_png check_png.cpp)
+  target_link_libraries(check_png PRIVATE geomatch_render)
   geomatch_add_test(test_render LABEL render SOURCES test_render.cpp LIBS geomatch_app_scene)
   target_compile_definitions(test_render PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_program(XVFB_RUN xvfb-run)
@@ -30,6 +35,11 @@ if(NOT GEOMATCH_SANITIZE)
              COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_render>
                      --gtest_filter=RenderBackends.GlfwMatchesOsMesa)
     set_tests_properties(RenderBackends.GlfwMatchesOsMesa.xvfb PROPERTIES LABELS render)
+    add_test(NAME Inspector.StartsRunsFramesAndScreenshots.xvfb
+             COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DINSPECTOR=$<TARGET_FILE:geomatch-inspector>
+                     -DCHECK=$<TARGET_FILE:check_png> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/inspector_shot.png
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_inspector_gui.cmake)
+    set_tests_properties(Inspector.StartsRunsFramesAndScreenshots.xvfb PROPERTIES LABELS "e2e;render")
   endif()
 
   geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp)

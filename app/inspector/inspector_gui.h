@@ -1,0 +1,21 @@
+#pragma once
+// The inspector's window: Dear ImGui panels over InspectorState, the renderer's picture in a
+// viewport, and an automation mode for tests and benchmarks under Xvfb.
+#include <string>
+
+#include "core/data/catalog.h"
+
+namespace geomatch::app {
+
+struct InspectorOptions {
+  std::string hand, object, keypoints;
+  int width = 1280, height = 800;
+  int run_frames = 0;       // > 0: quit after this many frames (automation)
+  std::string screenshot;   // with run_frames: PNG of the whole window at the end
+  int bench_frames = 0;     // > 0: orbit the camera every frame and report frame times
+};
+
+// Runs the window until closed (or the automation frames are done). Returns the exit code.
+int RunInspector(const InspectorOptions& options, const DataRoot& data);
+
+}  // namespace geomatch::app

@@ -1,0 +1,33 @@
+// geomatch-inspector: the desktop app. Loads hands and objects, annotates keypoints, shows
+// grasps. Automation for tests and benchmarks: --run-frames N --screenshot out.png, --bench-frames N.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/inspector/inspector_gui.h"
+#include "core/common/data_paths.h"
+#include "core/common/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"GeoMatch Studio inspector: annotate hand keypoints and debug grasps", "geomatch-inspector"};
+  geomatch::app::InspectorOptions o;
+  std::string data, size = "1280x800";
+  app.add_option("--hand", o.hand, "hand name or URDF to open");
+  app.add_option("--object", o.object, "object name or mesh to open");
+  app.add_option("--keypoints", o.keypoints, "keypoint JSON to open (default: the hand's own)");
+  app.add_option("--data", data, "data-set folder; default $GEOMATCH_DATA");
+  app.add_option("--size", size, "window size WIDTHxHEIGHT")->capture_default_str();
+  app.add_option("--run-frames", o.run_frames, "quit after N frames (automation)");
+  app.add_option("--screenshot", o.screenshot, "with --run-frames: write a PNG of the window at the end");
+  app.add_option("--bench-frames", o.bench_frames, "orbit the camera for N frames and report frame times");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 320 || o.height < 240) {
+      throw geomatch::Error("bad --size '" + size + "' (want WIDTHxHEIGHT, at least 320x240)");
+    }
+    return geomatch::app::RunInspector(o, geomatch::DataDir(data));
+  } catch (const geomatch::Error& e) {
+    std::cerr << "geomatch-inspector: error: " << e.what() << "\n";
+    return 1;
+  }
+}

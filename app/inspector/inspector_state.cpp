@@ -1,0 +1,189 @@
+#include "app/inspector/inspector_state.h"
+
+#include <algorithm>
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/ray_pick.h"
+#include "core/hand/keypoint_suggest.h"
+#include "core/hand/kinematics.h"
+
+namespace geomatch::app {
+namespace fs = std::filesystem;
+
+InspectorState::InspectorState(DataRoot data) : data_(std::move(data)) {}
+
+void InspectorState::LoadHand(const std::string& name_or_urdf) {
+  HandModel hand = geomatch::LoadHand(name_or_urdf, data_);
+  HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  hand_ = std::move(hand);
+  cloud_ = std::move(cloud);
+  hand_drawable_ = std::make_unique<HandDrawable>(*hand_);
+  joints_ = hand_->RestJoints();
+  keypoint_file_.clear();
+  editor_.Reset();
+  if (const auto file = DefaultKeypointFile(*hand_)) {
+    OpenKeypoints(*file);
+  }
+  message_ = "loaded hand " + hand_->name() + " (" + std::to_string(hand_->NumDof()) + " DOF)" +
+             (keypoint_file_.empty() ? ", no keypoints yet" : ", keypoints from " + keypoint_file_.string());
+}
+
+void InspectorState::LoadObject(const std::string& name_or_mesh) {
+  object_ = ToGeometry(LoadMesh(ResolveObject(name_or_mesh, data_)));
+  object_name_ = name_or_mesh;
+  message_ = "loaded object " + name_or_mesh;
+}
+
+void InspectorState::OpenFile(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (ext == ".urdf") {
+    LoadHand(path.string());
+  } else if (ext == ".json") {
+    OpenKeypoints(path);
+  } else if (ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".dae" || ext == ".off") {
+    LoadObject(path.string());
+  } else {
+    ThrowFileError(path, "cannot open this kind of file (URDF, mesh or keypoint JSON)");
+  }
+}
+
+void InspectorState::OpenKeypoints(const fs::path& path) {
+  if (!hand_) throw Error("load a hand before its keypoints");
+  const KeypointSet set = LoadKeypoints(path, *hand_);
+  editor_.Reset(KeypointEditor::FromSet(set));
+  keypoint_file_ = path;
+  message_ = "opened " + path.string();
+}
+
+void InspectorState::SaveKeypoints(const fs::path& path) {
+  if (!hand_) throw Error("no hand loaded");
+  const fs::path target = path.empty() ? keypoint_file_ : path;
+  if (target.empty()) throw Error("choose a file to save the keypoints to");
+  geomatch::SaveKeypoints(target, editor_.ToSet(hand_->name()), *hand_);
+  editor_.MarkSaved();
+  keypoint_file_ = target;
+  message_ = "saved " + target.string();
+}
+
+void InspectorState::SuggestKeypoints() {
+  if (!hand_) throw Error("no hand loaded");
+  editor_.ReplaceAll(KeypointEditor::FromSet(geomatch::SuggestKeypoints(*hand_, cloud_)));
+  message_ = "suggested keypoints: review and edit them, then save";
+}
+
+std::vector<Eigen::Isometry3d> InspectorState::Transforms() const {
+  return LinkTransforms(*hand_, MakePose(*hand_, Eigen::Isometry3d::Identity(), joints_));
+}
+
+bool InspectorState::Pick(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+  if (!hand_) return false;
+  const auto T = Transforms();
+  const TriMesh mesh = HandMeshInWorld(*hand_, T);
+  const auto hit = IntersectRay(mesh, origin, direction);
+  if (!hit) return false;
+  const int vertex = NearestCloudVertex(cloud_, T, hit->point);
+  const LinkPoint point{hand_->links()[cloud_.link[vertex]].name, cloud_.p_link.row(vertex).transpose()};
+  if (pick_palm) {
+    editor_.SetPalm(point);
+    message_ = "palm centre on " + point.link;
+  } else {
+    editor_.Assign(selected_slot, point);
+    message_ = "keypoint " + std::to_string(selected_slot) + " on " + point.link;
+    // Move on to the next empty slot, as a person annotating in order expects.
+    for (int k = 1; k <= kNumKeypoints; ++k) {
+      const int s = (selected_slot + k) % kNumKeypoints;
+      if (!editor_.annotation().slots[s]) {
+        selected_slot = s;
+        break;
+      }
+    }
+  }
+  return true;
+}
+
+bool InspectorState::PickPixel(int width, int height, float px, float py) {
+  Eigen::Vector3f origin, direction;
+  render::PixelRay(camera.ToCamera(), width, height, px, py, &origin, &direction);
+  return Pick(origin.cast<double>(), direction.cast<double>());
+}
+
+void InspectorState::SetJoint(int dof, double value) {
+  if (!hand_ || dof < 0 || dof >= hand_->NumDof()) return;
+  joints_[dof] = std::clamp(value, hand_->LowerLimits()[dof], hand_->UpperLimits()[dof]);
+}
+
+void InspectorState::ResetPose() {
+  if (hand_) joints_ = hand_->RestJoints();
+}
+
+std::string InspectorState::PoseJson() const {
+  if (!hand_) return "{}";
+  const Eigen::VectorXd q = MakePose(*hand_, Eigen::Isometry3d::Identity(), joints_);
+  return nlohmann::json({{"hand", hand_->name()}, {"q", std::vector<double>(q.data(), q.data() + q.size())}}).dump();
+}
+
+void InspectorState::SetPoseJson(const std::string& text) {
+  if (!hand_) throw Error("no hand loaded");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    throw Error("pasted pose is not JSON");
+  }
+  const nlohmann::json& q = j.is_object() && j.contains("q") ? j["q"] : j;
+  if (!q.is_array() || static_cast<int>(q.size()) != PoseSize(*hand_)) {
+    throw Error("pasted pose needs " + std::to_string(PoseSize(*hand_)) + " numbers for " + hand_->name());
+  }
+  Eigen::VectorXd joints(hand_->NumDof());
+  for (int d = 0; d < hand_->NumDof(); ++d) {
+    if (!q[kPoseJoints + d].is_number()) throw Error("pasted pose has a non-number");
+    joints[d] = q[kPoseJoints + d].get<double>();
+  }
+  for (int d = 0; d < hand_->NumDof(); ++d) SetJoint(d, joints[d]);
+  message_ = "pose pasted (the inspector shows the hand in its own base frame)";
+}
+
+void InspectorState::FitView(float aspect) { camera.Fit(render::SceneBounds(BuildScene()), aspect); }
+
+render::Scene InspectorState::BuildScene() const {
+  render::Scene scene;
+  scene.camera = camera.ToCamera();
+  if (object_ && show_object) AddObject(scene, object_, hand_ ? 0.9f : 1.0f);
+  if (!hand_) return scene;
+  const auto T = Transforms();
+  hand_drawable_->Draw(scene, T, show_cloud ? 0.55f : 1.0f);
+  const render::Bounds3f b = render::SceneBounds(scene);
+  const float size = (b.max - b.min).norm();
+  if (show_cloud) {
+    const PointCloud cloud = HandCloudInWorld(cloud_, T);
+    render::PointSetDraw points;
+    for (int i = 0; i < cloud.Size(); ++i) points.positions.push_back(cloud.points.row(i).transpose().cast<float>());
+    points.radius = 0.004f * size;
+    points.color = Eigen::Vector4f(0.15f, 0.3f, 0.55f, 1);
+    scene.points.push_back(std::move(points));
+  }
+  if (show_keypoints) {
+    auto marker = [&](const LinkPoint& p, const std::string& label, const Eigen::Vector4f& color, float r) {
+      render::MarkerDraw m;
+      m.position = (T[hand_->LinkIndex(p.link)] * p.p_link).cast<float>();
+      m.label = label;
+      m.color = color;
+      m.radius = r * size;
+      scene.markers.push_back(m);
+    };
+    const auto& a = editor_.annotation();
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      if (!a.slots[i]) continue;
+      const bool selected = !pick_palm && i == selected_slot;
+      marker(*a.slots[i], std::to_string(i), selected ? Eigen::Vector4f(1, 0.8f, 0.1f, 1) : Eigen::Vector4f(0.92f, 0.18f, 0.15f, 1),
+             selected ? 0.016f : 0.012f);
+    }
+    if (a.palm) marker(*a.palm, "palm", Eigen::Vector4f(0.2f, 0.75f, 0.3f, 1), pick_palm ? 0.016f : 0.012f);
+  }
+  return scene;
+}
+
+}  // namespace geomatch::app

@@ -1,0 +1,80 @@
+#pragma once
+// Everything the inspector knows and can do, without a window: the loaded hand and object, the
+// pose, the keypoint annotation, the camera, and the commands the GUI's buttons call. Tests
+// drive this class directly. Commands throw geomatch::Error on bad input; the GUI shows it.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/inspector/keypoint_editor.h"
+#include "app/scene_builder.h"
+#include "core/data/catalog.h"
+#include "core/hand/hand_cloud.h"
+#include "render/camera.h"
+
+namespace geomatch::app {
+
+class InspectorState {
+ public:
+  explicit InspectorState(DataRoot data);
+
+  // --- loading
+  void LoadHand(const std::string& name_or_urdf);
+  void LoadObject(const std::string& name_or_mesh);
+  // Dispatches a dropped or opened file by its extension (.urdf, meshes, .json keypoints).
+  void OpenFile(const std::filesystem::path& path);
+
+  // --- keypoints
+  void OpenKeypoints(const std::filesystem::path& path);
+  // Validates and writes atomically; `path` empty: the file the annotation came from.
+  void SaveKeypoints(const std::filesystem::path& path = {});
+  void SuggestKeypoints();
+  // Casts the ray (world) at the hand at its current pose; on a hit, snaps to the nearest
+  // hand-graph vertex and assigns it to the selected slot (or the palm centre when
+  // pick_palm). Returns whether it hit.
+  bool Pick(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
+  // Casts the ray through pixel (px, py) of a width x height view of the current camera.
+  bool PickPixel(int width, int height, float px, float py);
+  KeypointEditor& editor() { return editor_; }
+  const KeypointEditor& editor() const { return editor_; }
+  int selected_slot = 0;
+  bool pick_palm = false;
+
+  // --- pose
+  void SetJoint(int dof, double value);  // clamped to the joint's limits
+  void ResetPose();
+  const Eigen::VectorXd& joints() const { return joints_; }
+  std::string PoseJson() const;
+  void SetPoseJson(const std::string& text);  // {"q": [...]} or [...]; throws on bad input
+
+  // --- view
+  render::OrbitCamera camera;
+  bool show_cloud = true;
+  bool show_keypoints = true;
+  bool show_object = true;
+  void FitView(float aspect);
+  render::Scene BuildScene() const;
+
+  const HandModel* hand() const { return hand_ ? &*hand_ : nullptr; }
+  const std::filesystem::path& keypoint_file() const { return keypoint_file_; }
+  const std::string& object_name() const { return object_name_; }
+  const std::string& message() const { return message_; }
+  void SetMessage(std::string text) { message_ = std::move(text); }
+
+ private:
+  std::vector<Eigen::Isometry3d> Transforms() const;
+  DataRoot data_;
+  std::optional<HandModel> hand_;
+  std::unique_ptr<HandDrawable> hand_drawable_;
+  HandCloud cloud_;
+  Eigen::VectorXd joints_;
+  std::shared_ptr<const render::MeshGeometry> object_;
+  std::string object_name_;
+  KeypointEditor editor_;
+  std::filesystem::path keypoint_file_;
+  std::string message_;
+};
+
+}  // namespace geomatch::app

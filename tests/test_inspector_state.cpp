@@ -1,0 +1,159 @@
+// The inspector's state and commands, driven without a window: load, pick, reorder, undo,
+// save, reload — the annotation workflow a person follows in the GUI.
+#include <gtest/gtest.h>
+
+#include "app/inspector/inspector_state.h"
+#include "app/inspector/recent_files.h"
+#include "core/common/error.h"
+#include "core/hand/kinematics.h"
+#include "tests/test_util.h"
+
+namespace geomatch::app {
+namespace {
+
+using testing::TempDir;
+
+// A ray from 0.3 m away straight at the world point p (from +x+y+z, at the hand at rest).
+bool PickPoint(InspectorState& s, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d from = p + Eigen::Vector3d(0.0, -0.3, 0.05);
+  return s.Pick(from, p - from);
+}
+
+Eigen::Vector3d LinkCentre(const HandModel& hand, const std::string& link) {
+  const auto T = LinkTransforms(hand, RestPose(hand));
+  const int l = hand.LinkIndex(link);
+  const Visual& v = hand.links()[l].visuals.at(0);
+  return T[l] * v.T_link_visual * Bounds(v.mesh).center();
+}
+
+TEST(KeypointEditor, EditsUndoRedoAndDirtyState) {
+  KeypointEditor e;
+  EXPECT_FALSE(e.Dirty());
+  e.Assign(0, {"a", Eigen::Vector3d(1, 0, 0)});
+  e.Assign(1, {"b", Eigen::Vector3d(0, 1, 0)});
+  e.Assign(2, {"c", Eigen::Vector3d(0, 0, 1)});
+  EXPECT_TRUE(e.Dirty());
+  e.Move(2, 0);  // c, a, b
+  EXPECT_EQ(e.annotation().slots[0]->link, "c");
+  EXPECT_EQ(e.annotation().slots[1]->link, "a");
+  EXPECT_EQ(e.annotation().slots[2]->link, "b");
+  EXPECT_TRUE(e.Undo());
+  EXPECT_EQ(e.annotation().slots[0]->link, "a");
+  EXPECT_TRUE(e.Redo());
+  EXPECT_EQ(e.annotation().slots[0]->link, "c");
+  e.Clear(1);
+  EXPECT_FALSE(e.annotation().slots[1]);
+  EXPECT_FALSE(e.Complete());
+  EXPECT_THROW(e.ToSet("h"), Error);
+  EXPECT_THROW(e.Assign(6, {"a", {}}), Error);
+  const uint64_t v = e.version();
+  e.Undo();
+  EXPECT_NE(e.version(), v);
+  EXPECT_TRUE(e.annotation().slots[1]);
+  // A new edit after undo drops the redo history.
+  e.Undo();
+  e.Assign(5, {"z", Eigen::Vector3d::Zero()});
+  EXPECT_FALSE(e.CanRedo());
+}
+
+TEST(InspectorState, AnnotateANewHandEndToEnd) {
+  TempDir dir;
+  InspectorState s(std::nullopt);
+  s.LoadHand("gripper3");
+  ASSERT_NE(s.hand(), nullptr);
+  const HandModel& hand = *s.hand();
+
+  // The bundled keypoints were opened with the hand; start from nothing, as for a new hand.
+  EXPECT_TRUE(s.editor().Complete());
+  s.editor().Reset();
+  // Pick slot 0 on finger a's distal link: it lands on that link, snapped to a graph vertex.
+  s.selected_slot = 0;
+  ASSERT_TRUE(PickPoint(s, LinkCentre(hand, "a_distal")));
+  ASSERT_TRUE(s.editor().annotation().slots[0]);
+  EXPECT_EQ(s.editor().annotation().slots[0]->link, "a_distal");
+  EXPECT_EQ(s.selected_slot, 1) << "selection moves on to the next empty slot";
+  EXPECT_FALSE(s.Pick(Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(1, 0, 0))) << "a ray into nothing misses";
+
+  // The suggestion fills all six; a reorder and an undo behave.
+  s.SuggestKeypoints();
+  ASSERT_TRUE(s.editor().Complete());
+  const std::string first = s.editor().annotation().slots[0]->link;
+  s.editor().Move(0, 5);
+  EXPECT_EQ(s.editor().annotation().slots[5]->link, first);
+  s.editor().Undo();
+  EXPECT_EQ(s.editor().annotation().slots[0]->link, first);
+
+  // Refine slot 3 by picking again, and the palm centre.
+  s.selected_slot = 3;
+  ASSERT_TRUE(PickPoint(s, LinkCentre(hand, "b_proximal")));
+  EXPECT_EQ(s.editor().annotation().slots[3]->link, "b_proximal");
+  s.pick_palm = true;
+  ASSERT_TRUE(PickPoint(s, LinkCentre(hand, "palm") + Eigen::Vector3d(0, 0, 0.005)));
+  EXPECT_TRUE(s.editor().annotation().palm);
+
+  // Save, then reopen in a fresh state: the same annotation comes back, nothing unsaved.
+  EXPECT_TRUE(s.editor().Dirty());
+  s.SaveKeypoints(dir / "gripper3_kp.json");
+  EXPECT_FALSE(s.editor().Dirty());
+  InspectorState reopened(std::nullopt);
+  reopened.LoadHand("gripper3");
+  reopened.OpenKeypoints(dir / "gripper3_kp.json");
+  EXPECT_TRUE(reopened.editor().annotation() == s.editor().annotation());
+  EXPECT_FALSE(reopened.editor().Dirty());
+}
+
+TEST(InspectorState, IncompleteOrBadInputIsRefusedWithAMessage) {
+  TempDir dir;
+  InspectorState s(std::nullopt);
+  EXPECT_THROW(s.SuggestKeypoints(), Error);  // no hand yet
+  s.LoadHand(dir.Write("probe/probe.urdf", R"(<robot name="probe">
+    <link name="base"><visual><geometry><box size="0.04 0.04 0.01"/></geometry></visual></link>
+    <link name="f1"><visual><origin xyz="0 0 0.02"/><geometry><box size="0.01 0.01 0.04"/></geometry></visual></link>
+    <link name="f2"><visual><origin xyz="0 0 0.02"/><geometry><box size="0.01 0.01 0.04"/></geometry></visual></link>
+    <joint name="j1" type="revolute"><parent link="base"/><child link="f1"/><origin xyz="-0.015 0 0.005"/>
+      <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <joint name="j2" type="revolute"><parent link="base"/><child link="f2"/><origin xyz="0.015 0 0.005"/>
+      <axis xyz="0 -1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  </robot>)").string());
+  ASSERT_NE(s.hand(), nullptr);
+  EXPECT_EQ(s.hand()->name(), "probe");
+  EXPECT_THROW(s.SaveKeypoints(dir / "x.json"), Error);  // nothing annotated yet
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+  s.SuggestKeypoints();  // a hand the project has never seen still gets a starting set
+  EXPECT_TRUE(s.editor().Complete());
+  s.SaveKeypoints(dir / "probe.json");
+  EXPECT_THROW(s.OpenFile(dir / "notes.txt"), Error);
+  EXPECT_THROW(s.SetPoseJson("[1, 2]"), Error);
+  s.SetPoseJson(s.PoseJson());
+}
+
+TEST(InspectorState, JointsStayWithinLimitsAndTheSceneFollows) {
+  InspectorState s(std::nullopt);
+  s.LoadHand("gripper2");
+  s.SetJoint(0, 5.0);
+  EXPECT_DOUBLE_EQ(s.joints()[0], s.hand()->UpperLimits()[0]);
+  s.LoadObject("box");
+  const render::Scene scene = s.BuildScene();
+  EXPECT_EQ(scene.meshes.size(), 4u);  // box + palm + 2 fingers
+  EXPECT_EQ(scene.points.at(0).positions.size(), 1000u);
+  EXPECT_EQ(scene.markers.size(), 7u);  // the bundled keypoints and the palm centre
+  s.ResetPose();
+  EXPECT_TRUE(s.joints().isApprox(s.hand()->RestJoints()));
+}
+
+TEST(RecentFiles, NewestFirstAndPersistent) {
+  TempDir dir;
+  {
+    RecentFiles r(dir / "cfg" / "recent.json");
+    r.Add("a.urdf");
+    r.Add("b.stl");
+    r.Add("a.urdf");
+    EXPECT_EQ(r.items(), (std::vector<std::string>{"a.urdf", "b.stl"}));
+  }
+  EXPECT_EQ(RecentFiles(dir / "cfg" / "recent.json").items().size(), 2u);
+  dir.Write("bad.json", "{ not json");
+  EXPECT_TRUE(RecentFiles(dir / "bad.json").items().empty());
+}
+
+}  // namespace
+}  // namespace geomatch::app
