@@ -44,15 +44,15 @@ void Check(const HandModel& hand, const std::filesystem::path& file) {
 }
 
 render::Image Snapshot(render::Renderer& renderer, const HandModel& hand, const KeypointSet& set,
-                       int w, int h) {
+                       const std::string& view, int w, int h) {
   const auto T = LinkTransforms(hand, RestPose(hand));
   render::Scene scene;
   HandDrawable(hand).Draw(scene, T, 0.8f);
   const render::Bounds3f b = render::SceneBounds(scene);
   AddKeypointMarkers(scene, KeypointPositions(hand, set, T), 0.02f * (b.max - b.min).norm());
-  scene.texts.push_back({hand.name(), {10, 8}});
+  scene.texts.push_back({hand.name() + " (" + view + ")", {10, 8}});
   render::OrbitCamera camera;
-  camera.SetView("iso");
+  camera.SetView(view);
   camera.Fit(render::SceneBounds(scene), float(w) / float(h));
   scene.camera = camera.ToCamera();
   return renderer.Render(scene, w, h);
@@ -100,16 +100,22 @@ void AddKeypointsCommand(CLI::App& app) {
       KeypointSet set = LoadKeypoints(*file, hand);
       items.emplace_back(std::move(hand), std::move(set));
     }
-    const int cols = std::min<int>(3, static_cast<int>(items.size()));
-    const int rows = (static_cast<int>(items.size()) + cols - 1) / cols;
-    const int w = 480, h = 400;
+    // Two hands per row, each from two sides, so no keypoint hides behind a finger.
+    const std::vector<std::string> views = {"iso", "back"};
+    const int per_row = std::min<int>(2, static_cast<int>(items.size()));
+    const int cols = per_row * static_cast<int>(views.size());
+    const int rows = (static_cast<int>(items.size()) + per_row - 1) / per_row;
+    const int w = 400, h = 340;
     auto context = render::CreateContext("osmesa", {w, h});
     render::Renderer renderer(*context);
     render::Image canvas{w * cols, h * rows, {}};
     canvas.rgba.assign(static_cast<size_t>(canvas.width) * canvas.height * 4, 255);
     for (size_t i = 0; i < items.size(); ++i) {
-      render::Blit(canvas, Snapshot(renderer, items[i].first, items[i].second, w, h),
-                   int(i % cols) * w, int(i / cols) * h);
+      for (size_t v = 0; v < views.size(); ++v) {
+        const int col = int(i % per_row) * int(views.size()) + int(v);
+        render::Blit(canvas, Snapshot(renderer, items[i].first, items[i].second, views[v], w, h), col * w,
+                     int(i / per_row) * h);
+      }
     }
     render::WritePng(out, canvas);
     std::cout << "contact sheet of " << items.size() << " hands -> " << out << "\n";
