@@ -6,3 +6,6 @@ add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE geomatch_data geomatch_app_scene benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
 add_dependencies(bench_render geomatch)
+
+add_executable(bench_ik bench_ik.cpp)
+target_link_libraries(bench_ik PRIVATE geomatch_data geomatch_ik benchmark::benchmark)

@@ -19,7 +19,8 @@ add_library(geomatch_geometry
   geometry/kd_tree.cpp
   geometry/knn_graph.cpp
   geometry/point_cloud_io.cpp
-  geometry/ray_pick.cpp)
+  geometry/ray_pick.cpp
+  geometry/surface_distance.cpp)
 target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)
 
@@ -38,3 +39,9 @@ target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::
 add_library(geomatch_data
   data/catalog.cpp)
 target_link_libraries(geomatch_data PUBLIC geomatch_hand)
+
+find_package(Ceres REQUIRED)
+add_library(geomatch_ik
+  ik/ik_solver.cpp
+  ik/contacts_io.cpp)
+target_link_libraries(geomatch_ik PUBLIC geomatch_hand PRIVATE Ceres::ceres)

@@ -68,19 +68,25 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> PointJacobian(
   const Eigen::Vector3d p_base = T_world_links[0].inverse() * p_world;
   const Eigen::Matrix<double, 9, 6> dR = RotationFrom6dJacobian(q.segment<6>(kPoseRotation));
   for (int k = 0; k < 3; ++k) J.block<3, 6>(0, kPoseRotation) += p_base[k] * dR.block<3, 6>(3 * k, 0);
+  JointJacobian(hand, T_world_links, link, p_world, J.rightCols(hand.NumDof()));
+  return J;
+}
+
+void JointJacobian(const HandModel& hand, const std::vector<Eigen::Isometry3d>& T_world_links, int link,
+                   const Eigen::Vector3d& p_world, Eigen::Ref<Eigen::Matrix<double, 3, Eigen::Dynamic>> J_joints) {
+  J_joints.setZero();
   for (int l = link; l > 0;) {
     const Joint& joint = hand.joints()[hand.links()[l].parent_joint];
     if (joint.dof >= 0) {
       const Eigen::Vector3d axis_world = T_world_links[l].linear() * joint.axis;
       if (joint.type == JointType::kPrismatic) {
-        J.col(kPoseJoints + joint.dof) = axis_world;
+        J_joints.col(joint.dof) = axis_world;
       } else {
-        J.col(kPoseJoints + joint.dof) = axis_world.cross(p_world - T_world_links[l].translation());
+        J_joints.col(joint.dof) = axis_world.cross(p_world - T_world_links[l].translation());
       }
     }
     l = joint.parent_link;
   }
-  return J;
 }
 
 }  // namespace geomatch

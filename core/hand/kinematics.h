@@ -31,4 +31,9 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> PointJacobian(
     const HandModel& hand, const std::vector<Eigen::Isometry3d>& T_world_links,
     const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_link);
 
+// The joint columns only: writes d p_world / d joint_d into column d of `J_joints`
+// (3 x NumDof, zeroed first) for the point p_world fixed in link `link`.
+void JointJacobian(const HandModel& hand, const std::vector<Eigen::Isometry3d>& T_world_links, int link,
+                   const Eigen::Vector3d& p_world, Eigen::Ref<Eigen::Matrix<double, 3, Eigen::Dynamic>> J_joints);
+
 }  // namespace geomatch

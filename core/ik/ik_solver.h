@@ -1,0 +1,84 @@
+#pragma once
+// Inverse kinematics from contact targets (PROTOCOL.md "Inference" 4-5): a bounded nonlinear
+// least-squares problem solved with Ceres (Levenberg-Marquardt, exact Jacobians):
+//   variables  root translation t (each component within +-translation_bound, metres), root
+//              rotation (unit quaternion on its manifold), joint angles within URDF limits
+//              (mimic joints independent, as in the data set); the bounds hold by construction
+//              (x = mid + half sin u, see ik_solver.cpp), so no solver step can leave them;
+//   residuals  w_i (keypoint_i(q) - target_i), 6 x 3; optionally w_pen * max(0, -sdf(p)) for
+//              sampled hand surface points p, which pushes the hand out of the object.
+// A solve runs from a heuristic start (palm centre facing the object, joints at rest) and a few
+// restarts rolled about the approach axis, keeping the best.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry/surface_distance.h"
+#include "core/hand/hand_cloud.h"
+#include "core/hand/keypoints.h"
+
+namespace geomatch {
+
+struct IkOptions {
+  int restarts = 4;              // starts in all, rolled 360/restarts degrees apart
+  int max_iterations = 60;       // per start
+  double min_damping = 1e-2;     // Ceres min_lm_diagonal: damping floor of every direction
+  double translation_bound = 0.5;
+  double stop_error = 2e-4;      // metres: a start this good ends the search early
+  bool penetration = false;      // penalise hand points inside the object (needs an object)
+  double penetration_weight = 3.0;
+  int penetration_points = 128;  // hand cloud points used by the penalty
+};
+
+struct IkProblem {
+  Eigen::Matrix<double, kNumKeypoints, 3> targets;   // world, metres
+  std::vector<double> weights = std::vector<double>(kNumKeypoints, 1.0);
+  // The object: its centre orients the start (the palm faces it); its surface feeds the
+  // penetration penalty. Without one, the start faces the targets' centroid from `approach`.
+  std::optional<Eigen::Vector3d> object_centre;
+  const SurfaceDistance* object_surface = nullptr;
+};
+
+struct IkResult {
+  Eigen::VectorXd q;                 // MultiDex layout
+  double rms_error = 0;              // metres, over the 6 keypoints (unweighted)
+  double max_error = 0;              // metres
+  double max_penetration = 0;        // metres, of the penalised hand points (0 without object)
+  int iterations = 0;                // over all starts
+  int starts = 0;                    // starts run
+  int best_start = 0;
+  double seconds = 0;
+  std::string termination;           // Ceres's reason for the best start
+};
+
+class IkSolver {
+ public:
+  // Throws geomatch::Error if the keypoint set does not fit the hand or has no palm centre.
+  IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOptions options = {});
+  ~IkSolver();
+
+  // Throws geomatch::Error on non-finite targets or weights, or a wrong weight count.
+  IkResult Solve(const IkProblem& problem) const;
+  // The heuristic start with roll `roll` (radians) about the approach direction.
+  Eigen::VectorXd InitialPose(const IkProblem& problem, double roll) const;
+
+  const HandModel& hand() const { return hand_; }
+
+ private:
+  const HandModel& hand_;
+  KeypointSet keypoints_;
+  IkOptions options_;
+  std::vector<int> keypoint_links_;
+  HandCloud penalty_points_;
+  Eigen::Vector3d palm_centre_rest_;    // base frame, rest pose
+  Eigen::Vector3d keypoint_mean_rest_;  // base frame, rest pose
+};
+
+// Contacts as the predictor writes them, turned into IK targets: each point pushed
+// `offset` metres out along its normal (PROTOCOL: 5 mm).
+Eigen::Matrix<double, kNumKeypoints, 3> ContactTargets(const Eigen::Matrix<double, kNumKeypoints, 3>& points,
+                                                       const Eigen::Matrix<double, kNumKeypoints, 3>& normals,
+                                                       double offset = 0.005);
+
+}  // namespace geomatch

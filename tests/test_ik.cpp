@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/common/rng.h"
+#include "core/geometry/primitives.h"
+#include "core/geometry/surface_distance.h"
+#include "core/hand/kinematics.h"
+#include "core/ik/ik_solver.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+Eigen::Quaterniond RandomRotation(Rng& rng) {
+  Eigen::Quaterniond q(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
+  return q.normalized();
+}
+
+// A random reachable pose: joints uniform within their limits, any base rotation, base within
+// 0.2 m of the origin.
+Eigen::VectorXd RandomPose(const HandModel& hand, Rng& rng) {
+  const Eigen::VectorXd lo = hand.LowerLimits(), hi = hand.UpperLimits();
+  Eigen::VectorXd joints(hand.NumDof());
+  for (int d = 0; d < hand.NumDof(); ++d) joints[d] = lo[d] + rng.Uniform() * (hi[d] - lo[d]);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = RandomRotation(rng).toRotationMatrix();
+  base.translation() = Eigen::Vector3d(rng.Uniform() - 0.5, rng.Uniform() - 0.5, rng.Uniform() - 0.5) * 0.4;
+  return MakePose(hand, base, joints);
+}
+
+struct RoundTrip {
+  int solved = 0;
+  int trials = 0;
+  double worst_bound_violation = 0;
+};
+
+// FK keypoints of random poses as targets; the object centre sits 5 cm beyond the keypoints
+// along the true approach direction, as a real object would in front of the palm.
+RoundTrip RunRoundTrip(const HandModel& hand, const KeypointSet& keypoints, int trials, uint64_t seed) {
+  IkSolver solver(hand, keypoints);
+  Rng rng(seed);
+  RoundTrip out;
+  const auto T_rest = LinkTransforms(hand, RestPose(hand));
+  const Eigen::Vector3d palm_rest = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
+  const Eigen::Vector3d mean_rest = KeypointPositions(hand, keypoints, T_rest).colwise().mean().transpose();
+  const Eigen::Vector3d approach_hand = (mean_rest - palm_rest).normalized();
+  const Eigen::VectorXd lo = hand.LowerLimits(), hi = hand.UpperLimits();
+  for (int k = 0; k < trials; ++k) {
+    const Eigen::VectorXd q_true = RandomPose(hand, rng);
+    IkProblem problem;
+    problem.targets = KeypointPositions(hand, keypoints, LinkTransforms(hand, q_true));
+    problem.object_centre = Eigen::Vector3d(problem.targets.colwise().mean().transpose() +
+                                            0.05 * (BaseTransform(q_true).linear() * approach_hand));
+    const IkResult r = solver.Solve(problem);
+    ++out.trials;
+    if (r.max_error < 0.002) ++out.solved;
+    const Eigen::VectorXd joints = r.q.tail(hand.NumDof());
+    const double v = std::max({(lo - joints).maxCoeff(), (joints - hi).maxCoeff(),
+                               r.q.segment<3>(kPoseTranslation).cwiseAbs().maxCoeff() - 0.5, 0.0});
+    out.worst_bound_violation = std::max(out.worst_bound_violation, v);
+    // The reported error is the real one at the returned q.
+    const auto reached = KeypointPositions(hand, keypoints, LinkTransforms(hand, r.q));
+    EXPECT_NEAR((reached - problem.targets).rowwise().norm().maxCoeff(), r.max_error, 1e-9);
+  }
+  return out;
+}
+
+TEST(Ik, RoundTripOnTheBundledGripper) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  const RoundTrip rt = RunRoundTrip(hand, keypoints, 60, 7);
+  EXPECT_GE(rt.solved, 0.95 * rt.trials) << rt.solved << "/" << rt.trials;
+  EXPECT_EQ(rt.worst_bound_violation, 0.0);
+}
+
+TEST(Ik, RoundTripOnTheFiveDataHands) {
+  GEOMATCH_REQUIRE_DATA(root);
+  for (const auto& info : testing::kDataHands) {
+    const HandModel hand = LoadHand(info.name, root);
+    const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+    const RoundTrip rt = RunRoundTrip(hand, keypoints, 100, 11);
+    EXPECT_GE(rt.solved, 0.95 * rt.trials) << info.name << ": " << rt.solved << "/" << rt.trials;
+    EXPECT_EQ(rt.worst_bound_violation, 0.0) << info.name;
+    std::printf("%-16s round trip %d/%d within 2 mm\n", info.name, rt.solved, rt.trials);
+  }
+}
+
+TEST(Ik, UnreachableTargetsStayWithinBounds) {
+  // Targets 2 m away: the translation bound stops the hand, joints stay within limits.
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  IkSolver solver(hand, keypoints);
+  IkProblem problem;
+  problem.targets = KeypointPositions(hand, keypoints, LinkTransforms(hand, RestPose(hand)));
+  problem.targets.col(0).array() += 2.0;
+  const IkResult r = solver.Solve(problem);
+  EXPECT_LE(r.q.segment<3>(kPoseTranslation).cwiseAbs().maxCoeff(), 0.5 + 1e-12);
+  const Eigen::VectorXd joints = r.q.tail(hand.NumDof());
+  EXPECT_TRUE((joints.array() >= hand.LowerLimits().array()).all());
+  EXPECT_TRUE((joints.array() <= hand.UpperLimits().array()).all());
+  EXPECT_GT(r.max_error, 1.0);
+  EXPECT_EQ(r.starts, 4);  // no start was good enough to stop early
+}
+
+TEST(Ik, DiagnosticsAreReported) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  IkSolver solver(hand, keypoints);
+  IkProblem problem;
+  Eigen::VectorXd joints = hand.RestJoints();
+  joints.array() += 0.2;
+  problem.targets = KeypointPositions(hand, keypoints, LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), joints)));
+  const IkResult r = solver.Solve(problem);
+  EXPECT_LT(r.max_error, 0.002);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_GE(r.starts, 1);
+  EXPECT_GT(r.seconds, 0.0);
+  EXPECT_FALSE(r.termination.empty());
+  EXPECT_EQ(r.q.size(), PoseSize(hand));
+}
+
+TEST(Ik, BadInputIsRejectedWithAClearError) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  IkSolver solver(hand, keypoints);
+  IkProblem problem;
+  problem.targets.setZero();
+  problem.targets(2, 1) = std::nan("");
+  EXPECT_THROW(
+      {
+        try {
+          solver.Solve(problem);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+  problem.targets.setZero();
+  problem.weights = {1, 1, 1};
+  EXPECT_THROW(solver.Solve(problem), Error);
+  problem.weights = {1, 1, 1, 1, 1, -1};
+  EXPECT_THROW(solver.Solve(problem), Error);
+
+  KeypointSet five = keypoints;
+  five.keypoints.pop_back();
+  EXPECT_THROW(IkSolver(hand, five), Error);
+  KeypointSet no_palm = keypoints;
+  no_palm.palm_center.reset();
+  EXPECT_THROW(IkSolver(hand, no_palm), Error);
+  EXPECT_THROW(LoadHand("no_such_hand", std::nullopt), Error);
+}
+
+TEST(Ik, ContactTargetsArePushedOutAlongTheNormal) {
+  Eigen::Matrix<double, kNumKeypoints, 3> points = Eigen::Matrix<double, kNumKeypoints, 3>::Zero();
+  Eigen::Matrix<double, kNumKeypoints, 3> normals = Eigen::Matrix<double, kNumKeypoints, 3>::Zero();
+  normals.col(2).setConstant(2.0);  // not unit: only the direction counts
+  normals.row(5).setZero();         // no normal: left in place
+  const auto targets = ContactTargets(points, normals);
+  EXPECT_NEAR(targets(0, 2), 0.005, 1e-15);
+  EXPECT_NEAR(targets(4, 2), 0.005, 1e-15);
+  EXPECT_EQ(targets(5, 2), 0.0);
+}
+
+TEST(Ik, PenetrationTermPushesTheHandOutOfTheObject) {
+  // Keypoint targets taken from a pose whose palm is buried in a sphere: without the penalty
+  // the solver reproduces the buried pose; with it, the hand comes out while the keypoints
+  // stay close.
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  const auto T_rest = LinkTransforms(hand, RestPose(hand));
+  const Eigen::Vector3d palm = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
+  const TriMesh sphere = Transformed(MakeSphere(0.03, 24, 48), Eigen::Isometry3d(Eigen::Translation3d(palm)));
+  const SurfaceDistance sdf(sphere);
+
+  IkProblem problem;
+  problem.targets = KeypointPositions(hand, keypoints, T_rest);
+  problem.object_centre = palm;
+  problem.object_surface = &sdf;
+  IkOptions plain;
+  IkOptions penalised;
+  penalised.penetration = true;
+  const IkResult without = IkSolver(hand, keypoints, plain).Solve(problem);
+  const IkResult with = IkSolver(hand, keypoints, penalised).Solve(problem);
+  EXPECT_LT(without.max_error, 0.002);
+  EXPECT_GT(without.max_penetration, 0.01);
+  EXPECT_LT(with.max_penetration, 0.5 * without.max_penetration)
+      << "with " << with.max_penetration << " without " << without.max_penetration;
+}
+
+}  // namespace
+}  // namespace geomatch
