@@ -11,15 +11,16 @@ add_executable(geomatch
   cmd_demo.cpp
   cmd_make_object.cpp
   cmd_render.cpp
-  cmd_keypoints.cpp)
-target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene CLI11::CLI11)
+  cmd_keypoints.cpp
+  cmd_ik.cpp)
+target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik CLI11::CLI11)
 
 # The inspector: state and commands (testable without a window), then the ImGui front end.
 add_library(geomatch_inspector_state
   inspector/keypoint_editor.cpp
   inspector/inspector_state.cpp
   inspector/recent_files.cpp)
-target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene)
+target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik)
 
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)

@@ -12,5 +12,7 @@ void AddDemoCommand(CLI::App& app);
 void AddMakeObjectCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddKeypointsCommand(CLI::App& app);
+void AddIkCommand(CLI::App& app);
+void AddContactsCommand(CLI::App& app);
 
 }  // namespace geomatch::app

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   geomatch::app::AddMakeObjectCommand(app);
   geomatch::app::AddRenderCommand(app);
   geomatch::app::AddKeypointsCommand(app);
+  geomatch::app::AddIkCommand(app);
+  geomatch::app::AddContactsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

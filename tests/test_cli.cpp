@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/point_cloud_io.h"
+#include "core/hand/keypoints.h"
+#include "core/hand/kinematics.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -148,6 +150,60 @@ TEST(Cli, DataHandsLoadFromTheCommandLine) {
     EXPECT_EQ(nlohmann::json::parse(run.output)["num_dof"], info.dof);
   }
   ExpectOneLineError(Geomatch("hands --data /no/such/folder"), "/no/such/folder");
+}
+
+// Contacts that gripper3 can reach exactly: its keypoints at a bent, moved pose.
+std::string ReachableContactsJson() {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  Eigen::VectorXd joints = hand.RestJoints();
+  joints.array() += 0.15;
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = Eigen::Vector3d(0.02, -0.01, 0.05);
+  base.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  const auto p = KeypointPositions(hand, keypoints, LinkTransforms(hand, MakePose(hand, base, joints)));
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < p.rows(); ++i) rows.push_back({p(i, 0), p(i, 1), p(i, 2)});
+  return nlohmann::json({{"hand", "gripper3"}, {"contacts", rows}}).dump();
+}
+
+TEST(Cli, IkSolvesContactsAndWritesARenderablePose) {
+  TempDir dir;
+  const auto contacts = dir.Write("contacts.json", ReachableContactsJson());
+  const auto out = dir / "q.json";
+  const CliRun run = Geomatch("ik --hand gripper3 --object sphere --contacts " + contacts.string() + " --out " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("ik gripper3: rms"), std::string::npos) << run.output;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["q"].size(), 15u);
+  EXPECT_LT(j["ik"]["max_error_m"].get<double>(), 0.002);
+  EXPECT_EQ(j["ik"]["keypoint_errors_m"].size(), 6u);
+  EXPECT_GE(j["ik"]["starts"].get<int>(), 1);
+  EXPECT_FALSE(j["ik"]["termination"].get<std::string>().empty());
+  // The result is a pose file the renderer takes as it is.
+  const auto png = dir / "ik.png";
+  const CliRun render = Geomatch("render --hand gripper3 --q " + out.string() + " --size 160x120 -o " + png.string());
+  EXPECT_EQ(render.code, 0) << render.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+}
+
+TEST(Cli, IkRejectsBadInputWithoutWritingAnything) {
+  TempDir dir;
+  const auto out = dir / "q.json";
+  const auto five = dir.Write("five.json", "{\"contacts\": [[0,0,0],[0,0,0],[0,0,0],[0,0,0],[0,0,0]]}");
+  ExpectOneLineError(Geomatch("ik --hand gripper3 --contacts " + five.string() + " --out " + out.string()),
+                     "five.json");
+  const auto nan = dir.Write("nan.json", "{\"contacts\": [[0,0,0],[0,0,0],[0,0,0],[0,0,0],[0,0,0],[0,0,NaN]]}");
+  ExpectOneLineError(Geomatch("ik --hand gripper3 --contacts " + nan.string() + " --out " + out.string()), "nan.json");
+  const auto good = dir.Write("good.json", ReachableContactsJson());
+  ExpectOneLineError(Geomatch("ik --hand no_such_hand --contacts " + good.string() + " --out " + out.string()),
+                     "no_such_hand");
+  ExpectOneLineError(Geomatch("ik --hand gripper2 --contacts " + good.string() + " --out " + out.string()),
+                     "'gripper3', not 'gripper2'");
+  ExpectOneLineError(Geomatch("ik --hand gripper3 --penetration --contacts " + good.string() + " --out " + out.string()),
+                     "--penetration needs --object");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

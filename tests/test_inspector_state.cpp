@@ -141,6 +141,44 @@ TEST(InspectorState, JointsStayWithinLimitsAndTheSceneFollows) {
   EXPECT_TRUE(s.joints().isApprox(s.hand()->RestJoints()));
 }
 
+TEST(InspectorState, IkReachesTargetsTakenFromAPose) {
+  // The debugging loop of the IK panel: pose the hand, take its keypoints as targets, go back
+  // to rest, solve; the hand returns to keypoints on the targets, and the scene shows them.
+  TempDir dir;
+  InspectorState s(std::nullopt);
+  s.LoadHand("gripper3");
+  EXPECT_THROW(s.SolveIk(), Error);  // no targets yet
+  for (int d = 0; d < s.hand()->NumDof(); ++d) s.SetJoint(d, s.joints()[d] + 0.2);
+  s.TargetsFromPose();
+  const Eigen::VectorXd posed = s.joints();
+  s.ResetPose();
+  EXPECT_GT(s.IkErrors().maxCoeff(), 0.005);
+  s.SolveIk();
+  ASSERT_TRUE(s.ik_result());
+  EXPECT_LT(s.IkErrors().maxCoeff(), 0.002);
+  EXPECT_LT(s.ik_result()->max_error, 0.002);
+  EXPECT_GT((s.joints() - s.hand()->RestJoints()).norm(), 0.1);
+  const render::Scene scene = s.BuildScene();
+  EXPECT_EQ(scene.markers.size(), 7u + 6u);  // keypoints, palm, and the six targets
+  ASSERT_EQ(scene.lines.size(), 1u);          // residual segments
+  EXPECT_EQ(scene.lines[0].points.size(), 12u);
+  // The solved pose pastes back with its base placement.
+  const std::string q = s.PoseJson();
+  s.ResetPose();
+  s.SetPoseJson(q);
+  EXPECT_LT(s.IkErrors().maxCoeff(), 0.002);
+
+  // Contacts from a file, dispatched by content when dropped; bad ones are refused.
+  s.ClearIk();
+  const auto contacts = dir.Write("c.json", R"({"hand": "gripper3", "contacts": [[0,0,0.1],[0,0,0.1],[0,0,0.1],[0,0,0.1],[0,0,0.1],[0,0,0.1]]})");
+  s.OpenFile(contacts);
+  ASSERT_TRUE(s.ik_targets());
+  EXPECT_DOUBLE_EQ((*s.ik_targets())(3, 2), 0.1);
+  EXPECT_THROW(s.OpenContacts(dir.Write("b.json", R"({"hand": "barrett", "contacts": []})")), Error);
+  EXPECT_THROW(s.OpenContacts(dir.Write("f.json", R"({"contacts": [[0,0,0]]})")), Error);
+  EXPECT_DOUBLE_EQ((*s.ik_targets())(3, 2), 0.1);  // a refused file leaves the targets alone
+}
+
 TEST(RecentFiles, NewestFirstAndPersistent) {
   TempDir dir;
   {

@@ -31,7 +31,7 @@ struct Gui {
   InspectorState& state;
   render::Renderer& renderer;
   RecentFiles recent;
-  std::string hand_input, object_input, save_path;
+  std::string hand_input, object_input, save_path, contacts_path;
   bool error = false;
   bool confirm_close = false;
   bool want_quit = false;
@@ -67,6 +67,9 @@ std::string Signature(const Gui& gui) {
     sig += std::to_string(v) + ",";
   }
   for (int i = 0; i < s.joints().size(); ++i) sig += std::to_string(s.joints()[i]) + ",";
+  const Eigen::Matrix4d base = s.base().matrix();
+  for (int i = 0; i < 12; ++i) sig += std::to_string(base(i % 3, i / 3)) + ",";
+  sig += "ik" + std::to_string(s.ik_version()) + ",";
   sig += std::to_string(s.editor().version()) + "|" + std::to_string(s.selected_slot) + s.object_name() +
          std::to_string(s.pick_palm) + std::to_string(s.show_cloud) + std::to_string(s.show_keypoints) +
          std::to_string(s.show_object) + std::to_string(gui.view_w) + "x" + std::to_string(gui.view_h) +
@@ -173,6 +176,45 @@ void JointPanel(Gui& gui) {
     Try(gui, [&] { s.SetPoseJson(clip ? clip : ""); });
   }
   ImGui::TextWrapped("q (MultiDex order): %s", s.PoseJson().c_str());
+}
+
+void IkPanel(Gui& gui) {
+  InspectorState& s = gui.state;
+  if (s.ik_targets()) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  if (!ImGui::CollapsingHeader("Inverse kinematics") || !s.hand()) return;
+  ImGui::TextWrapped("Targets (blue, T0-T5) from a contacts file, or from the keypoints at the current pose; "
+                     "Solve moves the hand so its keypoints reach them. Lines show what is left.");
+  ImGui::InputTextWithHint("##contacts", "contacts file (.json)", &gui.contacts_path);
+  ImGui::SameLine();
+  if (ImGui::Button("Open##contacts")) Try(gui, [&] { s.OpenContacts(gui.contacts_path); });
+  if (ImGui::Button("Targets from pose")) Try(gui, [&] { s.TargetsFromPose(); });
+  ImGui::SameLine();
+  if (ImGui::Button("Solve IK")) Try(gui, [&] { s.SolveIk(); });
+  ImGui::SameLine();
+  if (ImGui::Button("Clear")) s.ClearIk();
+  ImGui::SliderInt("starts", &s.ik_restarts, 1, 16);
+  ImGui::Checkbox("keep the hand out of the object", &s.ik_penetration);
+  const Eigen::VectorXd errors = s.IkErrors();
+  if (errors.size() == kNumKeypoints && ImGui::BeginTable("ik_errors", 2, ImGuiTableFlags_Borders)) {
+    ImGui::TableSetupColumn("keypoint");
+    ImGui::TableSetupColumn("error (mm)");
+    ImGui::TableHeadersRow();
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      ImGui::Text("%d", i);
+      ImGui::TableSetColumnIndex(1);
+      const double mm = 1000 * errors[i];
+      ImGui::TextColored(mm < 2 ? ImVec4(0.5f, 0.9f, 0.5f, 1) : ImVec4(1, 0.6f, 0.3f, 1), "%.2f", mm);
+    }
+    ImGui::EndTable();
+  }
+  if (const auto& r = s.ik_result()) {
+    ImGui::Text("rms %.2f mm, max %.2f mm", 1000 * r->rms_error, 1000 * r->max_error);
+    ImGui::Text("%d iterations, %d start(s) (best %d), %.1f ms", r->iterations, r->starts, r->best_start, 1000 * r->seconds);
+    ImGui::Text("%s", r->termination.c_str());
+    if (s.object_name().size()) ImGui::Text("deepest hand point: %.1f mm inside", 1000 * r->max_penetration);
+  }
 }
 
 void ViewPanel(Gui& gui) {
@@ -287,6 +329,7 @@ void Frame(Gui& gui, int width, int height) {
   FilesPanel(gui);
   KeypointPanel(gui);
   JointPanel(gui);
+  IkPanel(gui);
   ViewPanel(gui);
   ImGui::End();
 
@@ -325,6 +368,8 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
   if (!options.hand.empty()) state.LoadHand(options.hand);
   if (!options.object.empty()) state.LoadObject(options.object);
   if (!options.keypoints.empty()) state.OpenKeypoints(options.keypoints);
+  if (!options.contacts.empty()) state.OpenContacts(options.contacts);
+  if (options.solve_ik) state.SolveIk();
 
   auto context = render::CreateContext("glfw", {options.width, options.height, true, "GeoMatch Studio inspector"});
   render::Renderer renderer(*context);

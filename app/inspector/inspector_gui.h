@@ -8,7 +8,8 @@
 namespace geomatch::app {
 
 struct InspectorOptions {
-  std::string hand, object, keypoints;
+  std::string hand, object, keypoints, contacts;
+  bool solve_ik = false;    // solve IK for the contacts before the first frame
   int width = 1280, height = 800;
   int run_frames = 0;       // > 0: quit after this many frames (automation)
   std::string screenshot;   // with run_frames: PNG of the whole window at the end

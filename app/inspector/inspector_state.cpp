@@ -21,6 +21,8 @@ void InspectorState::LoadHand(const std::string& name_or_urdf) {
   cloud_ = std::move(cloud);
   hand_drawable_ = std::make_unique<HandDrawable>(*hand_);
   joints_ = hand_->RestJoints();
+  base_ = Eigen::Isometry3d::Identity();
+  ClearIk();
   keypoint_file_.clear();
   editor_.Reset();
   if (const auto file = DefaultKeypointFile(*hand_)) {
@@ -31,7 +33,10 @@ void InspectorState::LoadHand(const std::string& name_or_urdf) {
 }
 
 void InspectorState::LoadObject(const std::string& name_or_mesh) {
-  object_ = ToGeometry(LoadMesh(ResolveObject(name_or_mesh, data_)));
+  auto mesh = std::make_shared<const TriMesh>(LoadMesh(ResolveObject(name_or_mesh, data_)));
+  object_ = ToGeometry(*mesh);
+  object_mesh_ = std::move(mesh);
+  object_distance_.reset();
   object_name_ = name_or_mesh;
   message_ = "loaded object " + name_or_mesh;
 }
@@ -42,7 +47,13 @@ void InspectorState::OpenFile(const fs::path& path) {
   if (ext == ".urdf") {
     LoadHand(path.string());
   } else if (ext == ".json") {
-    OpenKeypoints(path);
+    // Contacts files have a "contacts" array; anything else is taken for keypoints.
+    const nlohmann::json j = ReadJsonFile(path);
+    if (j.is_object() && j.contains("contacts")) {
+      OpenContacts(path);
+    } else {
+      OpenKeypoints(path);
+    }
   } else if (ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".dae" || ext == ".off") {
     LoadObject(path.string());
   } else {
@@ -75,7 +86,71 @@ void InspectorState::SuggestKeypoints() {
 }
 
 std::vector<Eigen::Isometry3d> InspectorState::Transforms() const {
-  return LinkTransforms(*hand_, MakePose(*hand_, Eigen::Isometry3d::Identity(), joints_));
+  return LinkTransforms(*hand_, MakePose(*hand_, base_, joints_));
+}
+
+void InspectorState::OpenContacts(const fs::path& path) {
+  if (!hand_) throw Error("load a hand before contacts");
+  const ContactSet c = ReadContacts(path);
+  if (!c.hand.empty() && c.hand != hand_->name()) {
+    ThrowFileError(path, "contacts are for hand '" + c.hand + "', not '" + hand_->name() + "'");
+  }
+  if (!c.object.empty() && c.object != object_name_) LoadObject(c.object);
+  ik_targets_ = c.has_normals ? ContactTargets(c.points, c.normals) : c.points;
+  ik_weights_ = c.weights;
+  ik_result_.reset();
+  ++ik_version_;
+  message_ = "IK targets from " + path.string() + (c.has_normals ? " (5 mm out along the normals)" : "");
+}
+
+void InspectorState::TargetsFromPose() {
+  if (!hand_) throw Error("no hand loaded");
+  const KeypointSet set = editor_.ToSet(hand_->name());
+  ik_targets_ = KeypointPositions(*hand_, set, Transforms());
+  ik_weights_.assign(kNumKeypoints, 1.0);
+  ik_result_.reset();
+  ++ik_version_;
+  message_ = "IK targets: the keypoints at the current pose; change the pose, then solve";
+}
+
+void InspectorState::SolveIk() {
+  if (!hand_) throw Error("no hand loaded");
+  if (!ik_targets_) throw Error("no IK targets: open a contacts file or take them from the pose");
+  const KeypointSet set = editor_.ToSet(hand_->name());
+  if (!set.palm_center) throw Error("IK needs a palm centre: pick one in the keypoint panel");
+  IkOptions options;
+  options.restarts = std::max(1, ik_restarts);
+  options.penetration = ik_penetration && object_mesh_;
+  const IkSolver solver(*hand_, set, options);
+  IkProblem problem;
+  problem.targets = *ik_targets_;
+  problem.weights = ik_weights_;
+  if (object_mesh_) {
+    problem.object_centre = Bounds(*object_mesh_).center();
+    if (!object_distance_) object_distance_ = std::make_shared<const SurfaceDistance>(*object_mesh_);
+    problem.object_surface = object_distance_.get();
+  }
+  const IkResult r = solver.Solve(problem);
+  base_ = BaseTransform(r.q);
+  joints_ = r.q.tail(hand_->NumDof());
+  ik_result_ = r;
+  ++ik_version_;
+  char text[160];
+  std::snprintf(text, sizeof text, "IK: max error %.2f mm, %d iterations, %d start(s), %.1f ms (%s)",
+                1000 * r.max_error, r.iterations, r.starts, 1000 * r.seconds, r.termination.c_str());
+  message_ = text;
+}
+
+void InspectorState::ClearIk() {
+  ik_targets_.reset();
+  ik_result_.reset();
+  ++ik_version_;
+}
+
+Eigen::VectorXd InspectorState::IkErrors() const {
+  if (!hand_ || !ik_targets_ || !editor_.Complete()) return {};
+  const auto p = KeypointPositions(*hand_, editor_.ToSet(hand_->name()), Transforms());
+  return (p - *ik_targets_).rowwise().norm();
 }
 
 bool InspectorState::Pick(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
@@ -116,12 +191,14 @@ void InspectorState::SetJoint(int dof, double value) {
 }
 
 void InspectorState::ResetPose() {
-  if (hand_) joints_ = hand_->RestJoints();
+  if (!hand_) return;
+  joints_ = hand_->RestJoints();
+  base_ = Eigen::Isometry3d::Identity();
 }
 
 std::string InspectorState::PoseJson() const {
   if (!hand_) return "{}";
-  const Eigen::VectorXd q = MakePose(*hand_, Eigen::Isometry3d::Identity(), joints_);
+  const Eigen::VectorXd q = MakePose(*hand_, base_, joints_);
   return nlohmann::json({{"hand", hand_->name()}, {"q", std::vector<double>(q.data(), q.data() + q.size())}}).dump();
 }
 
@@ -137,13 +214,18 @@ void InspectorState::SetPoseJson(const std::string& text) {
   if (!q.is_array() || static_cast<int>(q.size()) != PoseSize(*hand_)) {
     throw Error("pasted pose needs " + std::to_string(PoseSize(*hand_)) + " numbers for " + hand_->name());
   }
-  Eigen::VectorXd joints(hand_->NumDof());
-  for (int d = 0; d < hand_->NumDof(); ++d) {
-    if (!q[kPoseJoints + d].is_number()) throw Error("pasted pose has a non-number");
-    joints[d] = q[kPoseJoints + d].get<double>();
+  Eigen::VectorXd values(q.size());
+  for (size_t i = 0; i < q.size(); ++i) {
+    if (!q[i].is_number()) throw Error("pasted pose has a non-number at " + std::to_string(i));
+    values[i] = q[i].get<double>();
   }
-  for (int d = 0; d < hand_->NumDof(); ++d) SetJoint(d, joints[d]);
-  message_ = "pose pasted (the inspector shows the hand in its own base frame)";
+  if (!values.allFinite()) throw Error("pasted pose has non-finite values");
+  if (values.segment<3>(kPoseRotation).norm() < 1e-9 || values.segment<3>(kPoseRotation + 3).norm() < 1e-9) {
+    throw Error("pasted pose has a zero rotation column");
+  }
+  base_ = BaseTransform(values);
+  for (int d = 0; d < hand_->NumDof(); ++d) SetJoint(d, values[kPoseJoints + d]);
+  message_ = "pose pasted";
 }
 
 void InspectorState::FitView(float aspect) { camera.Fit(render::SceneBounds(BuildScene()), aspect); }
@@ -182,6 +264,26 @@ render::Scene InspectorState::BuildScene() const {
              selected ? 0.016f : 0.012f);
     }
     if (a.palm) marker(*a.palm, "palm", Eigen::Vector4f(0.2f, 0.75f, 0.3f, 1), pick_palm ? 0.016f : 0.012f);
+  }
+  if (ik_targets_) {
+    // Targets in blue, each joined to its keypoint by a line: the residuals, seen.
+    const Eigen::VectorXd errors = IkErrors();
+    render::LineSetDraw residuals;
+    residuals.color = Eigen::Vector4f(0.2f, 0.45f, 1.0f, 1);
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      render::MarkerDraw m;
+      m.position = ik_targets_->row(i).transpose().cast<float>();
+      m.label = "T" + std::to_string(i);
+      m.color = Eigen::Vector4f(0.2f, 0.45f, 1.0f, 1);
+      m.radius = 0.008f * size;
+      scene.markers.push_back(m);
+      if (errors.size() == kNumKeypoints && editor_.annotation().slots[i]) {
+        const LinkPoint& p = *editor_.annotation().slots[i];
+        residuals.points.push_back(m.position);
+        residuals.points.push_back((T[hand_->LinkIndex(p.link)] * p.p_link).cast<float>());
+      }
+    }
+    if (!residuals.points.empty()) scene.lines.push_back(std::move(residuals));
   }
   return scene;
 }

@@ -11,7 +11,10 @@
 #include "app/inspector/keypoint_editor.h"
 #include "app/scene_builder.h"
 #include "core/data/catalog.h"
+#include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
+#include "core/ik/contacts_io.h"
+#include "core/ik/ik_solver.h"
 #include "render/camera.h"
 
 namespace geomatch::app {
@@ -49,6 +52,21 @@ class InspectorState {
   std::string PoseJson() const;
   void SetPoseJson(const std::string& text);  // {"q": [...]} or [...]; throws on bad input
 
+  // --- IK: targets from a contacts file or from the current pose, solved with the current
+  // annotation (so a fresh annotation can be tried before it is saved).
+  void OpenContacts(const std::filesystem::path& path);
+  // The current keypoint positions become the targets (pose the hand, capture, reset, solve).
+  void TargetsFromPose();
+  void SolveIk();
+  void ClearIk();
+  bool ik_penetration = false;
+  int ik_restarts = 4;
+  const std::optional<Eigen::Matrix<double, kNumKeypoints, 3>>& ik_targets() const { return ik_targets_; }
+  const std::optional<IkResult>& ik_result() const { return ik_result_; }
+  // Per-keypoint distance (metres) from the current pose's keypoints to the targets.
+  Eigen::VectorXd IkErrors() const;
+  int ik_version() const { return ik_version_; }
+
   // --- view
   render::OrbitCamera camera;
   bool show_cloud = true;
@@ -60,6 +78,7 @@ class InspectorState {
   const HandModel* hand() const { return hand_ ? &*hand_ : nullptr; }
   const std::filesystem::path& keypoint_file() const { return keypoint_file_; }
   const std::string& object_name() const { return object_name_; }
+  const Eigen::Isometry3d& base() const { return base_; }
   const std::string& message() const { return message_; }
   void SetMessage(std::string text) { message_ = std::move(text); }
 
@@ -70,7 +89,14 @@ class InspectorState {
   std::unique_ptr<HandDrawable> hand_drawable_;
   HandCloud cloud_;
   Eigen::VectorXd joints_;
+  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();
   std::shared_ptr<const render::MeshGeometry> object_;
+  std::shared_ptr<const TriMesh> object_mesh_;
+  mutable std::shared_ptr<const SurfaceDistance> object_distance_;  // built on first use
+  std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> ik_targets_;
+  std::vector<double> ik_weights_ = std::vector<double>(kNumKeypoints, 1.0);
+  std::optional<IkResult> ik_result_;
+  int ik_version_ = 0;
   std::string object_name_;
   KeypointEditor editor_;
   std::filesystem::path keypoint_file_;
