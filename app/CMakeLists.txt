@@ -12,8 +12,10 @@ add_executable(geomatch
   cmd_make_object.cpp
   cmd_render.cpp
   cmd_keypoints.cpp
-  cmd_ik.cpp)
-target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik CLI11::CLI11)
+  cmd_ik.cpp
+  cmd_eval.cpp)
+target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik geomatch_sim geomatch_eval
+  CLI11::CLI11)
 
 # The inspector: state and commands (testable without a window), then the ImGui front end.
 add_library(geomatch_inspector_state

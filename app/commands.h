@@ -14,5 +14,6 @@ void AddRenderCommand(CLI::App& app);
 void AddKeypointsCommand(CLI::App& app);
 void AddIkCommand(CLI::App& app);
 void AddContactsCommand(CLI::App& app);
+void AddEvalCommand(CLI::App& app);
 
 }  // namespace geomatch::app

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddKeypointsCommand(app);
   geomatch::app::AddIkCommand(app);
   geomatch::app::AddContactsCommand(app);
+  geomatch::app::AddEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

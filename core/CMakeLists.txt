@@ -45,3 +45,12 @@ add_library(geomatch_ik
   ik/ik_solver.cpp
   ik/contacts_io.cpp)
 target_link_libraries(geomatch_ik PUBLIC geomatch_hand PRIVATE Ceres::ceres)
+
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+add_library(geomatch_sim
+  sim/shake_test.cpp)
+target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
+
+add_library(geomatch_eval
+  eval/grasp_eval.cpp)
+target_link_libraries(geomatch_eval PUBLIC geomatch_common Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -206,5 +206,60 @@ TEST(Cli, IkRejectsBadInputWithoutWritingAnything) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// gripper2 around the bundled box: jaws squeezing (holds) and wide open (fails).
+std::string TwoBoxGraspsJson() {
+  auto grasp = [](double jaw) {
+    return nlohmann::json{{"hand", "gripper2"}, {"object", "box"}, {"q", {0, 0, -0.06, 1, 0, 0, 0, 1, 0, jaw, jaw}}};
+  };
+  return nlohmann::json{{"grasps", {grasp(0.0148), grasp(0.0), grasp(0.0148), grasp(0.0)}}}.dump();
+}
+
+TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
+  TempDir dir;
+  const auto grasps = dir.Write("grasps.json", TwoBoxGraspsJson());
+  const CliRun run = Geomatch("eval --grasps " + grasps.string() + " -j 2 -o " + (dir / "all.json").string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("4/4 grasps"), std::string::npos) << run.output;  // progress
+  std::ifstream in(dir / "all.json");
+  const auto all = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(all["hands"]["gripper2"]["success_rate"].get<double>(), 50.0);
+  ASSERT_EQ(all["grasps"].size(), 4u);
+  EXPECT_TRUE(all["grasps"][0]["success"].get<bool>());
+  EXPECT_FALSE(all["grasps"][1]["success"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "all.md"));
+  // Two shards, merged, give the same outcomes as the whole batch.
+  for (int i = 0; i < 2; ++i) {
+    const CliRun shard = Geomatch("eval --grasps " + grasps.string() + " --shard " + std::to_string(i) + "/2 -j 1 -o " +
+                                  (dir / ("s" + std::to_string(i) + ".json")).string());
+    ASSERT_EQ(shard.code, 0) << shard.output;
+  }
+  const CliRun merge = Geomatch("eval --merge " + (dir / "s0.json").string() + " " + (dir / "s1.json").string() +
+                                " -o " + (dir / "merged.json").string());
+  ASSERT_EQ(merge.code, 0) << merge.output;
+  std::ifstream min(dir / "merged.json");
+  const auto merged = nlohmann::json::parse(min);
+  ASSERT_EQ(merged["grasps"].size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(merged["grasps"][i]["success"], all["grasps"][i]["success"]);
+    EXPECT_EQ(merged["grasps"][i]["displacement_m"], all["grasps"][i]["displacement_m"]);  // deterministic
+  }
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + (dir / "s0.json").string() +
+                              " -o " + (dir / "dup.json").string()),
+                     "is also in");
+}
+
+TEST(Cli, EvalRejectsBadGraspsWithoutWritingAReport) {
+  TempDir dir;
+  const auto out = dir / "r.json";
+  const auto short_q = dir.Write("g.json", R"({"grasps": [{"hand": "gripper2", "object": "box", "q": [0,0,0,1,0,0,0,1,0]}]})");
+  ExpectOneLineError(Geomatch("eval --grasps " + short_q.string() + " -o " + out.string()), "hand 'gripper2' needs 11");
+  const auto no_object = dir.Write("n.json", R"({"grasps": [{"hand": "gripper2", "q": [0,0,0,1,0,0,0,1,0,0,0]}]})");
+  ExpectOneLineError(Geomatch("eval --grasps " + no_object.string() + " -o " + out.string()), "needs a \"object\" name");
+  ExpectOneLineError(Geomatch("eval --grasps " + dir.Write("x.json", TwoBoxGraspsJson()).string() +
+                              " --shard 2/2 -o " + out.string()),
+                     "bad --shard");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace geomatch

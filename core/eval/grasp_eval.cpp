@@ -1,0 +1,218 @@
+#include "core/eval/grasp_eval.h"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+
+namespace geomatch {
+namespace {
+
+constexpr int kJointsStart = 9;  // q = [t 3 | r6 6 | joints]
+
+GraspSpec SpecFromJson(const std::filesystem::path& path, const nlohmann::json& j, size_t i) {
+  const std::string where = "grasp " + std::to_string(i);
+  if (!j.is_object()) ThrowFileError(path, where + " is not an object");
+  for (const char* key : {"hand", "object"}) {
+    if (!j.contains(key) || !j[key].is_string()) ThrowFileError(path, where + " needs a \"" + key + "\" name");
+  }
+  if (!j.contains("q") || !j["q"].is_array() || j["q"].size() < kJointsStart) {
+    ThrowFileError(path, where + " needs a \"q\" array of at least 9 numbers");
+  }
+  GraspSpec g{j["hand"], j["object"], Eigen::VectorXd(j["q"].size())};
+  for (size_t k = 0; k < j["q"].size(); ++k) {
+    if (!j["q"][k].is_number()) ThrowFileError(path, where + ": q[" + std::to_string(k) + "] is not a number");
+    g.q[k] = j["q"][k].get<double>();
+  }
+  if (!g.q.allFinite()) ThrowFileError(path, where + " has non-finite values in q");
+  return g;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / v.size();
+}
+
+}  // namespace
+
+std::vector<GraspSpec> ReadGrasps(const std::filesystem::path& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  const nlohmann::json* list = &j;
+  nlohmann::json single;
+  if (j.is_object() && j.contains("grasps")) {
+    list = &j["grasps"];
+  } else if (j.is_object() && j.contains("q")) {
+    single = nlohmann::json::array({j});
+    list = &single;
+  }
+  if (!list->is_array()) ThrowFileError(path, "expected {\"grasps\": [...]}, a list of grasps, or one pose file");
+  if (list->empty()) ThrowFileError(path, "no grasps in the file");
+  std::vector<GraspSpec> out;
+  for (size_t i = 0; i < list->size(); ++i) out.push_back(SpecFromJson(path, (*list)[i], i));
+  return out;
+}
+
+void WriteGrasps(const std::filesystem::path& path, const std::vector<GraspSpec>& grasps) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const GraspSpec& g : grasps) {
+    list.push_back({{"hand", g.hand}, {"object", g.object}, {"q", std::vector<double>(g.q.data(), g.q.data() + g.q.size())}});
+  }
+  WriteJsonFileAtomically(path, {{"grasps", list}});
+}
+
+nlohmann::json ToJson(const GraspOutcome& o) {
+  nlohmann::json d = nlohmann::json::array();
+  for (double x : o.displacement) d.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+  return {{"index", o.index},
+          {"hand", o.hand},
+          {"object", o.object},
+          {"success", o.success},
+          {"blew_up", o.blew_up},
+          {"failure", o.failure},
+          {"displacement_m", d},
+          {"initial_penetration_m", o.initial_penetration},
+          {"contacts", o.contacts},
+          {"seconds", o.seconds},
+          {"q", std::vector<double>(o.q.data(), o.q.data() + o.q.size())}};
+}
+
+GraspOutcome OutcomeFromJson(const nlohmann::json& j) {
+  GraspOutcome o;
+  o.index = j.at("index");
+  o.hand = j.at("hand");
+  o.object = j.at("object");
+  o.success = j.at("success");
+  o.blew_up = j.at("blew_up");
+  o.failure = j.at("failure");
+  for (int k = 0; k < 6; ++k) {
+    const auto& v = j.at("displacement_m").at(k);
+    o.displacement[k] = v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>();
+  }
+  o.initial_penetration = j.at("initial_penetration_m");
+  o.contacts = j.at("contacts");
+  o.seconds = j.at("seconds");
+  const std::vector<double> q = j.at("q");
+  o.q = Eigen::Map<const Eigen::VectorXd>(q.data(), q.size());
+  return o;
+}
+
+std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& outcomes) {
+  std::map<std::string, HandSummary> out;
+  std::map<std::string, std::map<std::string, std::vector<Eigen::VectorXd>>> good;  // hand -> object -> joints
+  std::map<std::string, double> penetration;
+  for (const GraspOutcome& o : outcomes) {
+    HandSummary& h = out[o.hand];
+    ++h.grasps;
+    h.successes += o.success;
+    h.blow_ups += o.blew_up;
+    auto& po = h.per_object[o.object];
+    po.first += o.success;
+    ++po.second;
+    penetration[o.hand] += o.initial_penetration;
+    if (o.success && o.q.size() > kJointsStart) good[o.hand][o.object].push_back(o.q.tail(o.q.size() - kJointsStart));
+  }
+  for (auto& [name, h] : out) {
+    h.success_rate = 100.0 * h.successes / h.grasps;
+    h.mean_penetration = penetration[name] / h.grasps;
+    // (a) per object: population std of each joint, mean over joints, then over objects.
+    std::vector<double> per_object;
+    std::vector<double> pooled;
+    for (const auto& [object, qs] : good[name]) {
+      const int dof = static_cast<int>(qs[0].size());
+      Eigen::VectorXd mean = Eigen::VectorXd::Zero(dof), sq = Eigen::VectorXd::Zero(dof);
+      for (const auto& q : qs) mean += q;
+      mean /= qs.size();
+      for (const auto& q : qs) sq += (q - mean).cwiseAbs2();
+      per_object.push_back((sq / qs.size()).cwiseSqrt().mean());
+      for (const auto& q : qs) pooled.insert(pooled.end(), q.data(), q.data() + q.size());
+    }
+    h.diversity_object = Mean(per_object);
+    // (b) pooled: sample std of every joint value of every successful grasp of the hand.
+    if (pooled.size() > 1) {
+      const double m = Mean(pooled);
+      double ss = 0;
+      for (double x : pooled) ss += (x - m) * (x - m);
+      h.diversity_pooled = std::sqrt(ss / (pooled.size() - 1));
+    }
+  }
+  return out;
+}
+
+nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
+  nlohmann::json grasps = nlohmann::json::array();
+  for (const GraspOutcome& o : outcomes) grasps.push_back(ToJson(o));
+  nlohmann::json hands = nlohmann::json::object();
+  for (const auto& [name, h] : Summarise(outcomes)) {
+    nlohmann::json objects = nlohmann::json::object();
+    for (const auto& [object, c] : h.per_object) {
+      objects[object] = {{"successes", c.first}, {"grasps", c.second}, {"success_rate", 100.0 * c.first / c.second}};
+    }
+    hands[name] = {{"grasps", h.grasps},
+                   {"successes", h.successes},
+                   {"blow_ups", h.blow_ups},
+                   {"success_rate", h.success_rate},
+                   {"diversity_per_object_rad", h.diversity_object},
+                   {"diversity_pooled_rad", h.diversity_pooled},
+                   {"mean_initial_penetration_m", h.mean_penetration},
+                   {"objects", objects}};
+  }
+  return {{"protocol", "PROTOCOL.md evaluation (ODE shake test)"},
+          {"shard", shard},
+          {"diversity_note", "per_object: (a) population std per joint, mean over joints then objects; "
+                             "pooled: (b) sample std of all joint values of the hand's successful grasps"},
+          {"hands", hands},
+          {"grasps", grasps}};
+}
+
+std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
+  const auto summary = Summarise(outcomes);
+  std::ostringstream md;
+  md.setf(std::ios::fixed);
+  md << "| method |";
+  for (const auto& [name, h] : summary) md << " " << name << " |";
+  md << " mean | diversity (a) / (b), rad |\n|---|";
+  for (size_t i = 0; i < summary.size(); ++i) md << "---|";
+  md << "---|---|\n| this run |";
+  double mean = 0;
+  std::string div;
+  for (const auto& [name, h] : summary) {
+    md.precision(2);
+    md << " " << h.success_rate << " |";
+    mean += h.success_rate / summary.size();
+    std::ostringstream d;
+    d.setf(std::ios::fixed);
+    d.precision(3);
+    d << (div.empty() ? "" : " · ") << name << " " << h.diversity_object << " / " << h.diversity_pooled;
+    div += d.str();
+  }
+  md.precision(2);
+  md << " " << mean << " | " << div << " |\n\n";
+  md << "Success in %, " << outcomes.size() << " grasps. Diversity (a): per object, population std per joint, "
+     << "averaged over joints then objects; (b): pooled over a hand's objects, sample std of all joint values.\n\n";
+  md << "| hand | object | success | grasps |\n|---|---|---|---|\n";
+  for (const auto& [name, h] : summary) {
+    for (const auto& [object, c] : h.per_object) {
+      md << "| " << name << " | " << object << " | " << c.first << " | " << c.second << " |\n";
+    }
+  }
+  return md.str();
+}
+
+std::vector<GraspOutcome> ReadReportOutcomes(const std::filesystem::path& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  if (!j.is_object() || !j.contains("grasps") || !j["grasps"].is_array()) {
+    ThrowFileError(path, "not an evaluation report (no \"grasps\" list)");
+  }
+  std::vector<GraspOutcome> out;
+  try {
+    for (const auto& g : j["grasps"]) out.push_back(OutcomeFromJson(g));
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("malformed grasp outcome: ") + e.what());
+  }
+  return out;
+}
+
+}  // namespace geomatch

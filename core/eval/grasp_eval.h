@@ -1,0 +1,59 @@
+#pragma once
+// Batch evaluation of grasps (PROTOCOL.md "Evaluation protocol"): grasp files, per-grasp
+// results, success and diversity per hand and object, JSON and Markdown reports.
+//
+// Grasps file:  {"grasps": [{"hand": "<name>", "object": "<name>", "q": [...]}, ...]}; a bare
+// list of such entries, or one pose file from `geomatch ik` (it names hand, object and q), too.
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace geomatch {
+
+struct GraspSpec {
+  std::string hand, object;
+  Eigen::VectorXd q;
+};
+
+// Throws geomatch::Error naming the file and the entry (missing keys, non-finite q, ...). The
+// q size is checked against the hand later, when the hand is loaded.
+std::vector<GraspSpec> ReadGrasps(const std::filesystem::path& path);
+void WriteGrasps(const std::filesystem::path& path, const std::vector<GraspSpec>& grasps);
+
+struct GraspOutcome {
+  int index = 0;  // position in the grasps file (kept through shards and merges)
+  std::string hand, object;
+  bool success = false, blew_up = false;
+  std::string failure;
+  std::array<double, 6> displacement{};
+  double initial_penetration = 0;
+  int contacts = 0;
+  double seconds = 0;
+  Eigen::VectorXd q;  // the evaluated pose (for diversity)
+};
+nlohmann::json ToJson(const GraspOutcome& o);
+GraspOutcome OutcomeFromJson(const nlohmann::json& j);
+
+struct HandSummary {
+  int grasps = 0, successes = 0, blow_ups = 0;
+  double success_rate = 0;        // percent
+  double diversity_object = 0;    // (a) rad: per object, population std per joint, mean over joints then objects
+  double diversity_pooled = 0;    // (b) rad: all successful grasps of the hand, sample std of all joint values
+  double mean_penetration = 0;    // m, over all grasps
+  std::map<std::string, std::pair<int, int>> per_object;  // object -> (successes, grasps)
+};
+// Summaries per hand; `num_joints` gives each hand's DOF count (q = 9 + DOF values).
+std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& outcomes);
+
+nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::string& shard);
+// A Markdown table laid out like the paper's Table 1 (success %, diversity (a) / (b)), plus a
+// per-object table.
+std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes);
+// Reads the grasp outcomes of a report (for merging shards).
+std::vector<GraspOutcome> ReadReportOutcomes(const std::filesystem::path& path);
+
+}  // namespace geomatch

@@ -1,0 +1,105 @@
+#pragma once
+// The physics test of a grasp (PROTOCOL.md "Evaluation protocol"), in ODE:
+//   object  free rigid body (trimesh), density 10000, gravity off, linear damping 10/s,
+//           angular damping 100/s, friction 10, at the origin of its mesh;
+//   hand    links merged across fixed joints into rigid bodies; collision geometry: spheres
+//           sitting just inside each link's surface (ODE's sphere-trimesh collider is its most
+//           robust one; convex-trimesh needs libccd-free preprocessing and is less stable);
+//           the root held kinematically at its pose (infinitely stiff "virtual joints");
+//           every DOF a hinge/slider driven like a PD (stiffness 400, damping 400, speed cap
+//           0.8) through ODE's implicit joint motors, which stays stable with light links;
+//   refine  hand points within 5 mm of the object move each contacted DOF 0.5 rad (0.5 of
+//           its unit for sliders) in the direction that pushes them along their normals
+//           (one Adam step, lr 0.5, on that objective), PD targets set there;
+//   settle  200 steps of 1/60 s; shake: +x, -x, +y, -y, +z, -z, 50 steps each, force
+//           5000 V newton (0.5 m/s^2) on the object; success: every window moves the object
+//           less than 2 cm; a hand that starts more than 1 cm inside the object fails too.
+//           Each protocol step is split into `substeps` ODE steps.
+// Deterministic: a run depends only on its inputs.
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/geometry/surface_distance.h"
+#include "core/geometry/tri_mesh.h"
+#include "core/hand/hand_cloud.h"
+#include "core/hand/hand_model.h"
+
+namespace geomatch {
+
+struct SimOptions {
+  double step = 1.0 / 60;          // protocol step (s)
+  int substeps = 4;                // ODE steps per protocol step: dt = 1/240 s
+  int solver_iterations = 40;      // QuickStep iterations
+  int settle_steps = 200;
+  int push_steps = 50;
+  double push_acceleration = 0.5;  // m/s^2 (force 5000 V at density 10000)
+  double density = 10000;
+  double linear_damping = 10, angular_damping = 100;  // 1/s
+  double friction = 10;
+  double stiffness = 400, damping = 400, max_speed = 0.8;
+  double success_displacement = 0.02;  // m per window
+  // A grasp whose hand starts deeper than this inside the object fails (deep interpenetration
+  // gives meaningless contact forces).
+  double max_initial_penetration = 0.01;
+  bool refine = true;
+  double refine_distance = 0.005;  // hand points this close to the object count as contacts
+  double refine_step = 0.5;        // Adam lr: each contacted DOF moves this far
+};
+
+// The hand's collision spheres, in link frames; built once per hand.
+struct HandCollision {
+  struct Sphere {
+    int link;
+    Eigen::Vector3d centre;  // link frame
+    double radius;
+  };
+  std::vector<Sphere> spheres;
+};
+// About `spacing` metres between sphere centres on each link, at most `max_per_link` spheres.
+HandCollision MakeHandCollision(const HandModel& hand, double spacing = 0.006, int max_per_link = 64);
+
+// The object as the test needs it; built once per object, shared read-only between threads.
+struct SimObject {
+  std::string name;
+  TriMesh mesh;
+  double volume = 0;  // m^3
+  std::shared_ptr<const SurfaceDistance> distance;
+};
+// Throws geomatch::Error if the mesh is not closed enough to have a positive volume.
+SimObject MakeSimObject(const std::string& name, TriMesh mesh);
+
+struct ShakeFrame {  // one protocol step of the recording
+  double time;
+  Eigen::Isometry3d object;               // object body pose (mesh frame) in the world
+  std::vector<Eigen::Isometry3d> links;   // T_world_link for every link
+};
+
+struct ShakeResult {
+  bool success = false;
+  bool blew_up = false;
+  std::string failure;                      // empty on success: "moved 3.1 cm along -x", ...
+  std::array<double, 6> displacement{};     // m, per push window (+x, -x, +y, -y, +z, -z)
+  double settle_displacement = 0;           // m, during settling
+  double initial_penetration = 0;           // m, deepest hand cloud point inside the object
+  int contacts_after_settle = 0;
+  Eigen::VectorXd refined_q;                // the PD targets (MultiDex layout)
+  double seconds = 0;                       // wall time of the simulation
+  std::vector<ShakeFrame> frames;           // filled when recording
+};
+
+extern const char* const kPushNames[6];
+
+// Runs the whole test for hand pose q. Throws geomatch::Error on a q of the wrong size or with
+// non-finite values; everything the physics does is reported in the result, never thrown.
+ShakeResult RunShakeTest(const HandModel& hand, const HandCollision& collision, const HandCloud& cloud,
+                         const SimObject& object, const Eigen::VectorXd& q, const SimOptions& options = {},
+                         bool record = false);
+
+// The refinement step alone (PROTOCOL: contact-aware refinement), q in MultiDex layout.
+Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
+                            const Eigen::VectorXd& q, const SimOptions& options = {});
+
+}  // namespace geomatch

@@ -1,0 +1,124 @@
+// The physics test on canonical cases whose outcome is known without a simulator.
+#include <gtest/gtest.h>
+
+#include "core/common/error.h"
+#include "core/geometry/mesh_io.h"
+#include "core/hand/kinematics.h"
+#include "core/sim/shake_test.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+struct Gripper2AndBox {
+  HandModel hand = LoadHand("gripper2", std::nullopt);
+  HandCollision collision = MakeHandCollision(hand);
+  HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  // The bundled 5 x 5 x 8 cm box, centred at the origin.
+  SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
+
+  // Jaws along x around the box's 5 cm width; palm 1 cm below the box, approach +z.
+  // Opening q: each jaw's inner face is at |x| = 0.04 - q, the box's faces at |x| = 0.025.
+  Eigen::VectorXd Pose(double jaw, double z = -0.06) const {
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.translation() = Eigen::Vector3d(0, 0, z);
+    return MakePose(hand, base, Eigen::Vector2d(jaw, jaw));
+  }
+};
+
+TEST(ShakeTest, ParallelJawSqueezingABoxHolds) {
+  Gripper2AndBox s;
+  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0148));
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_FALSE(r.blew_up);
+  EXPECT_GT(r.contacts_after_settle, 0);
+  for (int k = 0; k < 6; ++k) EXPECT_LT(r.displacement[k], 0.02) << kPushNames[k];
+  // Refinement closed both jaws (prismatic: the step is clamped at the limit).
+  EXPECT_DOUBLE_EQ(r.refined_q[kPoseJoints], s.hand.UpperLimits()[0]);
+  EXPECT_DOUBLE_EQ(r.refined_q[kPoseJoints + 1], s.hand.UpperLimits()[1]);
+}
+
+TEST(ShakeTest, TheRefinementClosesAnAlmostTouchingGrasp) {
+  // Jaws 4 mm short of the box: within the refinement's 5 mm, so it drives both jaws closed
+  // (to their limit) and the grasp holds; switched off, the targets stay where the jaws are.
+  Gripper2AndBox s;
+  const Eigen::VectorXd q = s.Pose(0.011);
+  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q);
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_DOUBLE_EQ(r.refined_q[kPoseJoints], s.hand.UpperLimits()[0]);
+  SimOptions no_refine;
+  no_refine.refine = false;
+  EXPECT_TRUE(RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, no_refine).refined_q.isApprox(q));
+}
+
+TEST(ShakeTest, OpenGripperNotTouchingFails) {
+  Gripper2AndBox s;
+  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0));
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.blew_up);
+  EXPECT_EQ(r.contacts_after_settle, 0);
+  // Nothing within 5 mm: the refinement leaves the joints alone.
+  EXPECT_TRUE(r.refined_q.isApprox(s.Pose(0.0)));
+  EXPECT_GT(*std::max_element(r.displacement.begin(), r.displacement.end()), 0.02);
+  EXPECT_NE(r.failure.find("moved"), std::string::npos) << r.failure;
+}
+
+TEST(ShakeTest, HandDeepInsideTheObjectIsNeverASuccess) {
+  Gripper2AndBox s;
+  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.02, -0.01));
+  EXPECT_FALSE(r.success) << "a hand inside the box held it";
+  EXPECT_GT(r.initial_penetration, 0.01);
+}
+
+TEST(ShakeTest, SameGraspSameResult) {
+  Gripper2AndBox s;
+  const Eigen::VectorXd q = s.Pose(0.012);
+  const ShakeResult a = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, {}, true);
+  const ShakeResult b = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, {}, true);
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.displacement, b.displacement);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  EXPECT_EQ(a.frames.size(), 1u + 200u + 300u);
+  EXPECT_TRUE(a.frames.back().object.isApprox(b.frames.back().object, 0.0));
+}
+
+TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
+  // Each data-set hand far from a free object: nothing touches, nothing may blow up, and the
+  // drives keep every link where the pose puts it.
+  GEOMATCH_REQUIRE_DATA(root);
+  const SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
+  for (const auto& info : testing::kDataHands) {
+    const HandModel hand = LoadHand(info.name, root);
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.translation() = Eigen::Vector3d(0.5, 0, 0);
+    const Eigen::VectorXd q = MakePose(hand, base, hand.RestJoints());
+    const ShakeResult r = RunShakeTest(hand, MakeHandCollision(hand),
+                                       SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed), box, q,
+                                       {}, true);
+    EXPECT_FALSE(r.blew_up) << info.name;
+    EXPECT_EQ(r.contacts_after_settle, 0) << info.name;
+    const auto T = LinkTransforms(hand, q);
+    double drift = 0;
+    for (size_t l = 0; l < T.size(); ++l) {
+      drift = std::max(drift, (r.frames.back().links[l].translation() - T[l].translation()).norm());
+    }
+    EXPECT_LT(drift, 0.002) << info.name;
+  }
+}
+
+TEST(ShakeTest, BadInputIsRejected) {
+  Gripper2AndBox s;
+  Eigen::VectorXd q = s.Pose(0.01);
+  q[0] = std::nan("");
+  EXPECT_THROW(RunShakeTest(s.hand, s.collision, s.cloud, s.box, q), Error);
+  EXPECT_THROW(RunShakeTest(s.hand, s.collision, s.cloud, s.box, Eigen::VectorXd::Zero(4)), Error);
+  TriMesh open;  // one triangle encloses nothing
+  open.vertices = Vertices(3, 3);
+  open.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  open.faces = Faces(1, 3);
+  open.faces << 0, 1, 2;
+  EXPECT_THROW(MakeSimObject("sheet", open), Error);
+}
+
+}  // namespace
+}  // namespace geomatch
