@@ -4,10 +4,16 @@ include(GoogleTest)
 add_library(geomatch_test_util STATIC test_util.cpp)
 target_link_libraries(geomatch_test_util PUBLIC geomatch_data GTest::gtest)
 
+# `unit_tests` builds just the unit-labelled tests (the sanitizer run needs nothing else).
+add_custom_target(unit_tests)
+
 # geomatch_add_test(<name> LABEL <unit|e2e> SOURCES ... LIBS ...)
 function(geomatch_add_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if(T_LABEL STREQUAL "unit")
+    add_dependencies(unit_tests ${name})
+  endif()
   target_link_libraries(${name} PRIVATE geomatch_test_util GTest::gtest_main ${T_LIBS})
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
