@@ -9,3 +9,6 @@ add_dependencies(bench_render geomatch)
 
 add_executable(bench_ik bench_ik.cpp)
 target_link_libraries(bench_ik PRIVATE geomatch_data geomatch_ik benchmark::benchmark)
+
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE geomatch_data geomatch_ik geomatch_sim benchmark::benchmark)
