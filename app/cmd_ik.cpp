@@ -30,11 +30,12 @@ nlohmann::json Rows(const Eigen::Matrix<double, Eigen::Dynamic, 3>& m) {
   return out;
 }
 
-KeypointSet HandKeypoints(const HandModel& hand, const std::string& flag) {
-  if (!flag.empty()) return LoadKeypoints(flag, hand);
+// The --keypoints file, else the hand's bundled one.
+std::filesystem::path KeypointFile(const HandModel& hand, const std::string& flag) {
+  if (!flag.empty()) return flag;
   const auto def = DefaultKeypointFile(hand);
   if (!def) throw Error("hand '" + hand.name() + "' has no keypoint file; pass --keypoints");
-  return LoadKeypoints(*def, hand);
+  return *def;
 }
 
 void RunIk(const IkArgs& a, const DataRoot& root) {
@@ -43,9 +44,8 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
   if (!contacts.hand.empty() && contacts.hand != hand.name()) {
     ThrowFileError(a.contacts, "contacts are for hand '" + contacts.hand + "', not '" + hand.name() + "'");
   }
-  const KeypointSet keypoints = HandKeypoints(hand, a.keypoints);
-  const std::filesystem::path keypoint_file =
-      a.keypoints.empty() ? *DefaultKeypointFile(hand) : std::filesystem::path(a.keypoints);
+  const std::filesystem::path keypoint_file = KeypointFile(hand, a.keypoints);
+  const KeypointSet keypoints = LoadKeypoints(keypoint_file, hand);
   IkOptions options;
   options.restarts = a.restarts;
   options.max_iterations = a.max_iterations;
@@ -105,7 +105,7 @@ struct ContactsArgs {
 // facing the object from `direction`), each snapped to the nearest object surface point.
 void MakeContacts(const ContactsArgs& a, const DataRoot& root) {
   const HandModel hand = LoadHand(a.hand, root);
-  const KeypointSet keypoints = HandKeypoints(hand, a.keypoints);
+  const KeypointSet keypoints = LoadKeypoints(KeypointFile(hand, a.keypoints), hand);
   const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
   const SurfaceDistance surface(mesh);
   const Eigen::Vector3d centre = Bounds(mesh).center();
@@ -115,24 +115,14 @@ void MakeContacts(const ContactsArgs& a, const DataRoot& root) {
   } else {
     Eigen::Vector3d d(a.direction[0], a.direction[1], a.direction[2]);
     if (!d.allFinite() || d.norm() < 1e-9) throw Error("--direction must be a non-zero vector");
-    Eigen::Vector3d entry;
-    surface.Closest(centre + d.normalized() * Bounds(mesh).diagonal().norm(), &entry, nullptr);
-    IkProblem problem;
-    problem.targets.rowwise() = entry.transpose();
-    problem.object_centre = centre;
-    q = IkSolver(hand, keypoints).InitialPose(problem, a.roll_deg * M_PI / 180);
+    q = IkSolver(hand, keypoints)
+            .FacingPose(surface, centre, centre + d.normalized() * Bounds(mesh).diagonal().norm(), a.roll_deg * M_PI / 180);
   }
-  const auto p = KeypointPositions(hand, keypoints, LinkTransforms(hand, q));
   ContactSet c;
   c.hand = hand.name();
   c.object = a.object;
   c.has_normals = true;
-  for (int i = 0; i < kNumKeypoints; ++i) {
-    Eigen::Vector3d point, normal;
-    surface.Closest(p.row(i).transpose(), &point, &normal);
-    c.points.row(i) = point.transpose();
-    c.normals.row(i) = normal.transpose();
-  }
+  SnapToSurface(surface, KeypointPositions(hand, keypoints, LinkTransforms(hand, q)), &c.points, &c.normals);
   WriteContacts(a.out, c);
   std::cout << "contacts for " << hand.name() << " on " << a.object << " (keypoints snapped to the surface) -> "
             << a.out << "\n";

@@ -90,21 +90,13 @@ std::vector<IkProblem> SurfaceProblems(const IkSolver& solver, const KeypointSet
   for (int k = 0; k < count; ++k) {
     const SurfaceCase& o = objects[k % objects.size()];
     const Eigen::Vector3d d = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
-    Eigen::Vector3d entry, normal;
-    o.sdf->Closest(o.centre + 0.5 * d, &entry, &normal);
     IkProblem p;
     p.object_centre = o.centre;
     p.object_surface = o.sdf.get();
-    p.targets.rowwise() = entry.transpose();
-    const Eigen::VectorXd q0 = solver.InitialPose(p, 2 * M_PI * rng.Uniform());
-    const auto start = KeypointPositions(solver.hand(), keypoints, LinkTransforms(solver.hand(), q0));
+    const Eigen::VectorXd q0 = solver.FacingPose(*o.sdf, o.centre, o.centre + 0.5 * d, 2 * M_PI * rng.Uniform());
     Eigen::Matrix<double, kNumKeypoints, 3> points, normals;
-    for (int i = 0; i < kNumKeypoints; ++i) {
-      Eigen::Vector3d s, n;
-      o.sdf->Closest(start.row(i).transpose(), &s, &n);
-      points.row(i) = s.transpose();
-      normals.row(i) = n.transpose();
-    }
+    SnapToSurface(*o.sdf, KeypointPositions(solver.hand(), keypoints, LinkTransforms(solver.hand(), q0)), &points,
+                  &normals);
     p.targets = ContactTargets(points, normals);
     problems.push_back(p);
   }

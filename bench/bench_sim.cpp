@@ -60,17 +60,10 @@ void RegisterAll() {
     IkProblem problem;
     problem.object_centre = Bounds(c.object->mesh).center();
     problem.object_surface = &sdf;
-    Eigen::Vector3d entry, normal;
-    sdf.Closest(*problem.object_centre + Eigen::Vector3d(0.5, 0, 0), &entry, &normal);
-    problem.targets.rowwise() = entry.transpose();
-    const auto start = KeypointPositions(*c.hand, keypoints, LinkTransforms(*c.hand, solver.InitialPose(problem, 0)));
+    const Eigen::VectorXd q0 = solver.FacingPose(sdf, *problem.object_centre,
+                                                 *problem.object_centre + Eigen::Vector3d(0.5, 0, 0), 0);
     Eigen::Matrix<double, kNumKeypoints, 3> points, normals;
-    for (int i = 0; i < kNumKeypoints; ++i) {
-      Eigen::Vector3d p, n;
-      sdf.Closest(start.row(i).transpose(), &p, &n);
-      points.row(i) = p.transpose();
-      normals.row(i) = n.transpose();
-    }
+    SnapToSurface(sdf, KeypointPositions(*c.hand, keypoints, LinkTransforms(*c.hand, q0)), &points, &normals);
     problem.targets = ContactTargets(points, normals);
     c.q = solver.Solve(problem).q;
     benchmark::RegisterBenchmark((std::string("Shake/") + name + "+ycb+mustard_bottle").c_str(), BM_ShakeTest, c)

@@ -214,6 +214,26 @@ Eigen::VectorXd IkSolver::InitialPose(const IkProblem& problem, double roll) con
   return MakePose(hand_, base, hand_.RestJoints());
 }
 
+Eigen::VectorXd IkSolver::FacingPose(const SurfaceDistance& surface, const Eigen::Vector3d& centre,
+                                     const Eigen::Vector3d& viewpoint, double roll) const {
+  Eigen::Vector3d entry;
+  surface.Closest(viewpoint, &entry, nullptr);
+  IkProblem problem;
+  problem.targets.rowwise() = entry.transpose();
+  problem.object_centre = centre;
+  return InitialPose(problem, roll);
+}
+
+void SnapToSurface(const SurfaceDistance& surface, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
+                   Eigen::Matrix<double, kNumKeypoints, 3>* snapped, Eigen::Matrix<double, kNumKeypoints, 3>* normals) {
+  for (int i = 0; i < kNumKeypoints; ++i) {
+    Eigen::Vector3d p, n;
+    surface.Closest(points.row(i).transpose(), &p, &n);
+    snapped->row(i) = p.transpose();
+    normals->row(i) = n.transpose();
+  }
+}
+
 IkResult IkSolver::Solve(const IkProblem& problem) const {
   const auto start_time = std::chrono::steady_clock::now();
   if (!problem.targets.allFinite()) throw Error("IK targets have non-finite values");

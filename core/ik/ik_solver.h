@@ -63,6 +63,10 @@ class IkSolver {
   // The heuristic start with roll `roll` (radians) about the approach direction.
   Eigen::VectorXd InitialPose(const IkProblem& problem, double roll) const;
 
+  // The start pose facing `surface` (centred at `centre`) at the surface point nearest to
+  // `viewpoint`: where a hand coming from that side would begin.
+  Eigen::VectorXd FacingPose(const SurfaceDistance& surface, const Eigen::Vector3d& centre,
+                             const Eigen::Vector3d& viewpoint, double roll) const;
   const HandModel& hand() const { return hand_; }
 
  private:
@@ -80,5 +84,10 @@ class IkSolver {
 Eigen::Matrix<double, kNumKeypoints, 3> ContactTargets(const Eigen::Matrix<double, kNumKeypoints, 3>& points,
                                                        const Eigen::Matrix<double, kNumKeypoints, 3>& normals,
                                                        double offset = 0.005);
+
+// Each point moved to the nearest surface sample, with that sample's outward normal: test
+// contacts from a pose's keypoints.
+void SnapToSurface(const SurfaceDistance& surface, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
+                   Eigen::Matrix<double, kNumKeypoints, 3>* snapped, Eigen::Matrix<double, kNumKeypoints, 3>* normals);
 
 }  // namespace geomatch
