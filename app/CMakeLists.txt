@@ -22,7 +22,7 @@ add_library(geomatch_inspector_state
   inspector/keypoint_editor.cpp
   inspector/inspector_state.cpp
   inspector/recent_files.cpp)
-target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik)
+target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik geomatch_sim)
 
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)

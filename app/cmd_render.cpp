@@ -13,7 +13,9 @@
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
+#include "core/hand/hand_cloud.h"
 #include "core/hand/pose_io.h"
+#include "core/sim/shake_test.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 
@@ -25,6 +27,7 @@ struct RenderOptions {
   std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
   std::string scalar_title = "likelihood";
   bool rest = false, no_grid = false;
+  double shake_time = -1;  // >= 0: draw the shake test's recorded state at this time (s)
 };
 
 std::pair<int, int> ParseSize(const std::string& text) {
@@ -84,16 +87,40 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
   if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty()) throw Error("--q and --keypoints need --hand");
   const std::filesystem::path out(o.out);
   if (out.extension() != ".png") ThrowFileError(out, "output must be a .png file");
+  const bool shake = o.shake_time >= 0;
+  if (shake && (o.hand.empty() || o.object.empty())) throw Error("--shake-time needs --hand and --object");
   const DataRoot data = ResolveDataRoot(data_flag);
 
   render::Scene scene;
   scene.grid = !o.no_grid;
-  if (!o.object.empty()) AddObject(scene, ToGeometry(LoadMesh(ResolveObject(o.object, data))));
+  std::string shake_caption;
+  std::optional<TriMesh> object_mesh;
+  if (!o.object.empty()) {
+    object_mesh = LoadMesh(ResolveObject(o.object, data));
+    AddObject(scene, ToGeometry(*object_mesh));
+  }
   std::optional<HandModel> hand;
   if (!o.hand.empty()) {
     hand = LoadHand(o.hand, data);
     const Eigen::VectorXd q = o.pose.empty() ? RestPose(*hand) : ReadPose(o.pose, *hand);
-    const auto T = LinkTransforms(*hand, q);
+    std::vector<Eigen::Isometry3d> T = LinkTransforms(*hand, q);
+    if (shake) {
+      // The grasp's state at that time of its shake test: hand links and object as recorded.
+      const SimOptions sim;
+      const ShakeResult r = RunShakeTest(*hand, MakeHandCollision(*hand),
+                                         SampleHandCloud(*hand, RestPose(*hand), kHandCloudSize, kHandCloudSeed),
+                                         MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
+      const ShakeFrame& frame = FrameAt(r, o.shake_time);
+      T = frame.links;
+      scene.meshes.front().model = frame.object.matrix().cast<float>();
+      const double moved = (frame.object.translation() - r.frames.front().object.translation()).norm();
+      char text[200];
+      std::snprintf(text, sizeof text, "t = %.2f s (%s), object moved %.1f mm; test %s", frame.time,
+                    PhaseAt(sim, frame.time).c_str(), 1000 * moved, r.success ? "held" : ("failed: " + r.failure).c_str());
+      shake_caption = text;
+      std::cout << "shake test: " << (r.success ? "held" : "failed: " + r.failure) << "; showing t = " << frame.time
+                << " s of " << r.frames.back().time << " s\n";
+    }
     HandDrawable(*hand).Draw(scene, T, o.cloud.empty() ? 1.0f : 0.85f);
     if (!o.keypoints.empty()) {
       const KeypointSet set = LoadKeypoints(o.keypoints, *hand);
@@ -124,6 +151,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     scene.camera = camera.ToCamera();
     scene.texts.clear();
     if (views.size() > 1) scene.texts.push_back({views[i], {12, 10}});
+    if (!shake_caption.empty()) scene.texts.push_back({shake_caption, {12, views.size() > 1 ? 34.0f : 10.0f}});
     render::Blit(canvas, renderer.Render(scene, tile_w, tile_h), int(i % columns) * tile_w,
                  int(i / columns) * tile_h);
   }
@@ -150,6 +178,8 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--backend", o.backend, "osmesa | glfw | auto")->capture_default_str();
+  cmd->add_option("--shake-time", o.shake_time,
+                  "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)");
   cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");
   cmd->add_option("-o,--out", o.out, "output PNG")->required();
   std::string* data = AddDataOption(cmd);

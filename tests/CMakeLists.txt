@@ -50,7 +50,7 @@ if(NOT GEOMATCH_SANITIZE)
     set_tests_properties(Inspector.StartsRunsFramesAndScreenshots.xvfb PROPERTIES LABELS "e2e;render")
   endif()
 
-  geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp)
+  geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp LIBS geomatch_render)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
   add_dependencies(test_cli geomatch)
 endif()

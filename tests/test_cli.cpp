@@ -10,6 +10,7 @@
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
+#include "render/image.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -246,6 +247,27 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
   ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + (dir / "s0.json").string() +
                               " -o " + (dir / "dup.json").string()),
                      "is also in");
+}
+
+TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {
+  // The open gripper lets the box drift: its state at the end of the test looks different from
+  // its start; the same time renders the same picture twice (the test is deterministic).
+  TempDir dir;
+  const auto open = dir.Write("open.json", R"({"q": [0, 0, -0.06, 1, 0, 0, 0, 1, 0, 0, 0]})");
+  auto render = [&](const std::string& time, const std::string& name) {
+    const CliRun run = Geomatch("render --hand gripper2 --object box --q " + open.string() + " --shake-time " + time +
+                                " --no-grid --size 320x240 --view front -o " + (dir / name).string());
+    EXPECT_EQ(run.code, 0) << run.output;
+    EXPECT_NE(run.output.find("shake test: failed: object moved"), std::string::npos) << run.output;
+    return render::ReadPng(dir / name);
+  };
+  const render::Image start = render("0", "a.png"), again = render("0", "b.png"), end = render("8.3", "c.png");
+  EXPECT_DOUBLE_EQ(render::FractionWithin(start, again, 0), 1.0);
+  EXPECT_LT(render::FractionWithin(start, end, 8), 0.98);
+  ExpectOneLineError(Geomatch("render --hand gripper2 --q " + open.string() + " --shake-time 1 -o " +
+                              (dir / "x.png").string()),
+                     "--shake-time needs --hand and --object");
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
 TEST(Cli, EvalRejectsBadGraspsWithoutWritingAReport) {

@@ -179,6 +179,37 @@ TEST(InspectorState, IkReachesTargetsTakenFromAPose) {
   EXPECT_DOUBLE_EQ((*s.ik_targets())(3, 2), 0.1);  // a refused file leaves the targets alone
 }
 
+TEST(InspectorState, ShakeTestRecordsAPlaybackOfTheCurrentGrasp) {
+  InspectorState s(std::nullopt);
+  s.LoadHand("gripper2");
+  EXPECT_THROW(s.RunShake(), Error);  // no object
+  s.LoadObject("box");
+  // Jaws closed on the 5 cm box from below (as in test_sim): the grasp holds.
+  s.SetPoseJson(R"({"q": [0, 0, -0.06, 1, 0, 0, 0, 1, 0, 0.0148, 0.0148]})");
+  s.RunShake();
+  ASSERT_TRUE(s.shake());
+  EXPECT_TRUE(s.shake()->success) << s.shake()->failure;
+  ASSERT_EQ(s.shake()->frames.size(), 501u);  // start + 200 settle + 6 x 50 push steps
+  EXPECT_NE(s.message().find("held"), std::string::npos);
+  // Playback: the scene shows the recorded state; the caption says where in the protocol.
+  s.shake_time = 4.0;
+  const render::Scene at4 = s.BuildScene();
+  ASSERT_FALSE(at4.texts.empty());
+  EXPECT_NE(at4.texts[0].text.find("push +x"), std::string::npos) << at4.texts[0].text;
+  const Eigen::Matrix4f box_at4 = at4.meshes.at(0).model;
+  EXPECT_TRUE(box_at4.isApprox(FrameAt(*s.shake(), 4.0).object.matrix().cast<float>()));
+  EXPECT_GT(s.ShakeDisplacementNow(), 0.0);
+  EXPECT_LT(s.ShakeDisplacementNow(), 0.02);
+  s.shake_view = false;  // back to the pose itself
+  EXPECT_TRUE(s.BuildScene().meshes.at(0).model.isIdentity());
+  // Changing the pose drops the recording, which was of the old pose.
+  s.SetJoint(0, 0.0);
+  EXPECT_FALSE(s.shake());
+  s.SetJoint(1, 0.0);
+  s.RunShake();
+  EXPECT_FALSE(s.shake()->success);  // both jaws open: the box drifts away
+}
+
 TEST(RecentFiles, NewestFirstAndPersistent) {
   TempDir dir;
   {

@@ -106,6 +106,28 @@ TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
   }
 }
 
+TEST(ShakeTest, RecordingIsIndexedByProtocolTime) {
+  const SimOptions o;
+  EXPECT_NEAR(ProtocolDuration(o), 500.0 / 60, 1e-12);
+  EXPECT_EQ(PhaseAt(o, 0.0), "settle");
+  EXPECT_EQ(PhaseAt(o, 3.32), "settle");
+  EXPECT_EQ(PhaseAt(o, 200.0 / 60), "push +x");  // step 200 starts the first push
+  EXPECT_EQ(PhaseAt(o, 250.0 / 60 + 0.001), "push -x");
+  EXPECT_EQ(PhaseAt(o, 8.3), "push -z");
+  EXPECT_EQ(PhaseAt(o, 9.0), "done");
+  ShakeResult r;
+  EXPECT_THROW(FrameAt(r, 0), Error);
+  for (int i = 0; i < 3; ++i) {
+    ShakeFrame f;
+    f.time = i * 0.5;
+    r.frames.push_back(f);
+  }
+  EXPECT_DOUBLE_EQ(FrameAt(r, -1).time, 0.0);
+  EXPECT_DOUBLE_EQ(FrameAt(r, 0.2).time, 0.0);
+  EXPECT_DOUBLE_EQ(FrameAt(r, 0.3).time, 0.5);
+  EXPECT_DOUBLE_EQ(FrameAt(r, 7).time, 1.0);
+}
+
 TEST(ShakeTest, BadInputIsRejected) {
   Gripper2AndBox s;
   Eigen::VectorXd q = s.Pose(0.01);

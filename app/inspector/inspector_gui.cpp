@@ -16,6 +16,7 @@
 #include "app/inspector/inspector_state.h"
 #include "app/inspector/recent_files.h"
 #include "core/common/error.h"
+#include "core/common/json_io.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
 
@@ -43,6 +44,8 @@ struct Gui {
   // resolution and shown scaled up; the first still frame is drawn at full resolution again.
   bool moving = false;
   bool sharp = false;
+  bool shake_playing = false;
+  float shake_speed = 1.0f;  // playback speed, x real time
 };
 
 constexpr float kMovingScale = 0.6f;
@@ -70,6 +73,7 @@ std::string Signature(const Gui& gui) {
   const Eigen::Matrix4d base = s.base().matrix();
   for (int i = 0; i < 12; ++i) sig += std::to_string(base(i % 3, i / 3)) + ",";
   sig += "ik" + std::to_string(s.ik_version()) + ",";
+  if (s.shake()) sig += "shake" + std::to_string(s.shake()->seconds) + std::to_string(s.shake_time) + std::to_string(s.shake_view);
   sig += std::to_string(s.editor().version()) + "|" + std::to_string(s.selected_slot) + s.object_name() +
          std::to_string(s.pick_palm) + std::to_string(s.show_cloud) + std::to_string(s.show_keypoints) +
          std::to_string(s.show_object) + std::to_string(gui.view_w) + "x" + std::to_string(gui.view_h) +
@@ -217,6 +221,76 @@ void IkPanel(Gui& gui) {
   }
 }
 
+void ShakePanel(Gui& gui) {
+  InspectorState& s = gui.state;
+  if (s.shake()) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  if (!ImGui::CollapsingHeader("Shake test") || !s.hand()) return;
+  ImGui::TextWrapped("Refines the current grasp, settles it, then pushes the object along +-x, +-y, +-z "
+                     "(0.5 m/s^2, 0.83 s each); it holds if no push moves the object 2 cm.");
+  if (ImGui::Button("Run shake test")) {
+    Try(gui, [&] { s.RunShake(); });
+    gui.shake_playing = false;
+  }
+  const auto& r = s.shake();
+  if (!r) return;
+  ImGui::SameLine();
+  if (ImGui::Button("Clear##shake")) {
+    s.ClearShake();
+    gui.shake_playing = false;
+    return;
+  }
+  if (r->success) {
+    ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.45f, 1), "HELD");
+  } else {
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "FAILED: %s", r->failure.c_str());
+  }
+  ImGui::Text("start: %.1f mm inside, %d contacts after settling", 1000 * r->initial_penetration,
+              r->contacts_after_settle);
+  if (ImGui::BeginTable("shake_pushes", 7, ImGuiTableFlags_Borders)) {
+    ImGui::TableSetupColumn("cm");
+    for (const char* name : kPushNames) ImGui::TableSetupColumn(name);
+    ImGui::TableHeadersRow();
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::Text("moved");
+    for (int k = 0; k < 6; ++k) {
+      ImGui::TableSetColumnIndex(k + 1);
+      const double cm = 100 * r->displacement[k];
+      if (!std::isfinite(cm)) {
+        ImGui::TextDisabled("-");
+      } else {
+        ImGui::TextColored(cm < 100 * s.shake_options().success_displacement ? ImVec4(0.5f, 0.9f, 0.5f, 1)
+                                                                              : ImVec4(1, 0.5f, 0.3f, 1),
+                           "%.2f", cm);
+      }
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Checkbox("show the recording", &s.shake_view);
+  if (r->frames.empty()) return;
+  float t = static_cast<float>(s.shake_time);
+  const float end = static_cast<float>(r->frames.back().time);
+  if (ImGui::SliderFloat("time (s)", &t, 0, end, "%.2f")) {
+    s.shake_time = t;
+    s.shake_view = true;
+    gui.shake_playing = false;
+  }
+  if (ImGui::Button(gui.shake_playing ? "Pause" : "Play")) {
+    gui.shake_playing = !gui.shake_playing;
+    if (gui.shake_playing && s.shake_time >= end) s.shake_time = 0;
+    s.shake_view = true;
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(120);
+  ImGui::SliderFloat("speed", &gui.shake_speed, 0.1f, 4.0f, "%.1fx");
+  ImGui::Text("%s, object moved %.1f mm so far", PhaseAt(s.shake_options(), s.shake_time).c_str(),
+              1000 * s.ShakeDisplacementNow());
+  if (gui.shake_playing) {
+    s.shake_time = std::min<double>(end, s.shake_time + gui.shake_speed * ImGui::GetIO().DeltaTime);
+    if (s.shake_time >= end) gui.shake_playing = false;
+  }
+}
+
 void ViewPanel(Gui& gui) {
   InspectorState& s = gui.state;
   if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -330,6 +404,7 @@ void Frame(Gui& gui, int width, int height) {
   KeypointPanel(gui);
   JointPanel(gui);
   IkPanel(gui);
+  ShakePanel(gui);
   ViewPanel(gui);
   ImGui::End();
 
@@ -370,6 +445,17 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
   if (!options.keypoints.empty()) state.OpenKeypoints(options.keypoints);
   if (!options.contacts.empty()) state.OpenContacts(options.contacts);
   if (options.solve_ik) state.SolveIk();
+  if (!options.pose.empty()) {
+    try {
+      state.SetPoseJson(ReadJsonFile(options.pose).dump());
+    } catch (const Error& e) {
+      ThrowFileError(options.pose, e.what());
+    }
+  }
+  if (options.shake) {
+    state.RunShake();
+    if (options.shake_time >= 0) state.shake_time = options.shake_time;
+  }
 
   auto context = render::CreateContext("glfw", {options.width, options.height, true, "GeoMatch Studio inspector"});
   render::Renderer renderer(*context);

@@ -10,6 +10,9 @@ namespace geomatch::app {
 struct InspectorOptions {
   std::string hand, object, keypoints, contacts;
   bool solve_ik = false;    // solve IK for the contacts before the first frame
+  std::string pose;         // pose JSON to start from
+  bool shake = false;       // run the shake test on the start pose before the first frame
+  double shake_time = -1;   // with shake: show the recording at this time (s)
   int width = 1280, height = 800;
   int run_frames = 0;       // > 0: quit after this many frames (automation)
   std::string screenshot;   // with run_frames: PNG of the whole window at the end

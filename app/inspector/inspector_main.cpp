@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--keypoints", o.keypoints, "keypoint JSON to open (default: the hand's own)");
   app.add_option("--contacts", o.contacts, "contacts JSON: IK targets to show");
   app.add_flag("--solve-ik", o.solve_ik, "solve IK for --contacts at start");
+  app.add_option("--q", o.pose, "pose JSON {\"q\": [...]} to start from");
+  auto* shake = app.add_flag("--shake", o.shake, "run the shake test on the start pose");
+  app.add_option("--shake-time", o.shake_time, "with --shake: show the recording at this time (s)")->needs(shake);
   app.add_option("--data", data, "data-set folder; default $GEOMATCH_DATA");
   app.add_option("--size", size, "window size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--run-frames", o.run_frames, "quit after N frames (automation)");

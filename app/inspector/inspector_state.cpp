@@ -23,6 +23,8 @@ void InspectorState::LoadHand(const std::string& name_or_urdf) {
   joints_ = hand_->RestJoints();
   base_ = Eigen::Isometry3d::Identity();
   ClearIk();
+  ClearShake();
+  collision_.reset();
   keypoint_file_.clear();
   editor_.Reset();
   if (const auto file = DefaultKeypointFile(*hand_)) {
@@ -37,6 +39,8 @@ void InspectorState::LoadObject(const std::string& name_or_mesh) {
   object_ = ToGeometry(*mesh);
   object_mesh_ = std::move(mesh);
   object_distance_.reset();
+  sim_object_.reset();
+  ClearShake();
   object_name_ = name_or_mesh;
   message_ = "loaded object " + name_or_mesh;
 }
@@ -86,6 +90,7 @@ void InspectorState::SuggestKeypoints() {
 }
 
 std::vector<Eigen::Isometry3d> InspectorState::Transforms() const {
+  if (ShowingShake()) return FrameAt(*shake_, shake_time).links;
   return LinkTransforms(*hand_, MakePose(*hand_, base_, joints_));
 }
 
@@ -133,12 +138,39 @@ void InspectorState::SolveIk() {
   const IkResult r = solver.Solve(problem);
   base_ = BaseTransform(r.q);
   joints_ = r.q.tail(hand_->NumDof());
+  ClearShake();
   ik_result_ = r;
   ++ik_version_;
   char text[160];
   std::snprintf(text, sizeof text, "IK: max error %.2f mm, %d iterations, %d start(s), %.1f ms (%s)",
                 1000 * r.max_error, r.iterations, r.starts, 1000 * r.seconds, r.termination.c_str());
   message_ = text;
+}
+
+void InspectorState::RunShake() {
+  if (!hand_) throw Error("no hand loaded");
+  if (!object_mesh_) throw Error("the shake test needs an object: load one");
+  if (!collision_) collision_ = MakeHandCollision(*hand_);
+  if (!sim_object_) sim_object_ = MakeSimObject(object_name_, *object_mesh_);
+  shake_ = RunShakeTest(*hand_, *collision_, cloud_, *sim_object_, MakePose(*hand_, base_, joints_), shake_options_,
+                        /*record=*/true);
+  shake_time = 0;
+  shake_view = true;
+  const ShakeResult& r = *shake_;
+  char text[200];
+  std::snprintf(text, sizeof text, "shake test: %s%s (%.2f s wall, %zu frames)", r.success ? "held" : "FAILED: ",
+                r.success ? "" : r.failure.c_str(), r.seconds, r.frames.size());
+  message_ = text;
+}
+
+void InspectorState::ClearShake() {
+  shake_.reset();
+  shake_time = 0;
+}
+
+double InspectorState::ShakeDisplacementNow() const {
+  if (!shake_ || shake_->frames.empty()) return 0;
+  return (FrameAt(*shake_, shake_time).object.translation() - shake_->frames.front().object.translation()).norm();
 }
 
 void InspectorState::ClearIk() {
@@ -187,13 +219,16 @@ bool InspectorState::PickPixel(int width, int height, float px, float py) {
 
 void InspectorState::SetJoint(int dof, double value) {
   if (!hand_ || dof < 0 || dof >= hand_->NumDof()) return;
-  joints_[dof] = std::clamp(value, hand_->LowerLimits()[dof], hand_->UpperLimits()[dof]);
+  const double clamped = std::clamp(value, hand_->LowerLimits()[dof], hand_->UpperLimits()[dof]);
+  if (clamped != joints_[dof]) ClearShake();  // the recording was of another pose
+  joints_[dof] = clamped;
 }
 
 void InspectorState::ResetPose() {
   if (!hand_) return;
   joints_ = hand_->RestJoints();
   base_ = Eigen::Isometry3d::Identity();
+  ClearShake();
 }
 
 std::string InspectorState::PoseJson() const {
@@ -224,6 +259,7 @@ void InspectorState::SetPoseJson(const std::string& text) {
     throw Error("pasted pose has a zero rotation column");
   }
   base_ = BaseTransform(values);
+  ClearShake();
   for (int d = 0; d < hand_->NumDof(); ++d) SetJoint(d, values[kPoseJoints + d]);
   message_ = "pose pasted";
 }
@@ -233,7 +269,25 @@ void InspectorState::FitView(float aspect) { camera.Fit(render::SceneBounds(Buil
 render::Scene InspectorState::BuildScene() const {
   render::Scene scene;
   scene.camera = camera.ToCamera();
-  if (object_ && show_object) AddObject(scene, object_, hand_ ? 0.9f : 1.0f);
+  if (object_ && show_object) {
+    AddObject(scene, object_, hand_ ? 0.9f : 1.0f);
+    if (ShowingShake()) {
+      // The object where the recording has it, and the path its origin took up to now.
+      const ShakeFrame& now = FrameAt(*shake_, shake_time);
+      scene.meshes.back().model = now.object.matrix().cast<float>();
+      render::LineSetDraw path;
+      path.color = Eigen::Vector4f(0.85f, 0.1f, 0.55f, 1);
+      for (size_t i = 1; i < shake_->frames.size() && shake_->frames[i].time <= now.time; ++i) {
+        path.points.push_back(shake_->frames[i - 1].object.translation().cast<float>());
+        path.points.push_back(shake_->frames[i].object.translation().cast<float>());
+      }
+      if (!path.points.empty()) scene.lines.push_back(std::move(path));
+      char text[120];
+      std::snprintf(text, sizeof text, "t = %.2f s  %s  object moved %.1f mm", now.time,
+                    PhaseAt(shake_options_, now.time).c_str(), 1000 * ShakeDisplacementNow());
+      scene.texts.push_back({text, {12, 10}});
+    }
+  }
   if (!hand_) return scene;
   const auto T = Transforms();
   hand_drawable_->Draw(scene, T, show_cloud ? 0.55f : 1.0f);

@@ -15,6 +15,7 @@
 #include "core/hand/hand_cloud.h"
 #include "core/ik/contacts_io.h"
 #include "core/ik/ik_solver.h"
+#include "core/sim/shake_test.h"
 #include "render/camera.h"
 
 namespace geomatch::app {
@@ -67,6 +68,19 @@ class InspectorState {
   Eigen::VectorXd IkErrors() const;
   int ik_version() const { return ik_version_; }
 
+  // --- shake test (PROTOCOL "Evaluation protocol") of the current pose on the loaded object,
+  // recorded so it can be played back: while shake_view is on, the scene shows the recorded
+  // state at shake_time instead of the current pose.
+  void RunShake();
+  void ClearShake();
+  const std::optional<ShakeResult>& shake() const { return shake_; }
+  const SimOptions& shake_options() const { return shake_options_; }
+  double shake_time = 0;  // s
+  bool shake_view = true;
+  // Object displacement (m) from its start to the frame at shake_time.
+  double ShakeDisplacementNow() const;
+  bool ShowingShake() const { return shake_ && shake_view && !shake_->frames.empty(); }
+
   // --- view
   render::OrbitCamera camera;
   bool show_cloud = true;
@@ -97,6 +111,10 @@ class InspectorState {
   std::vector<double> ik_weights_ = std::vector<double>(kNumKeypoints, 1.0);
   std::optional<IkResult> ik_result_;
   int ik_version_ = 0;
+  std::optional<HandCollision> collision_;  // built on first shake test of a hand
+  std::optional<SimObject> sim_object_;     // built on first shake test with an object
+  SimOptions shake_options_;
+  std::optional<ShakeResult> shake_;
   std::string object_name_;
   KeypointEditor editor_;
   std::filesystem::path keypoint_file_;

@@ -147,6 +147,25 @@ SimObject MakeSimObject(const std::string& name, TriMesh mesh) {
   return o;
 }
 
+const ShakeFrame& FrameAt(const ShakeResult& result, double t) {
+  if (result.frames.empty()) throw Error("the shake test was not recorded");
+  const auto& f = result.frames;
+  auto it = std::lower_bound(f.begin(), f.end(), t, [](const ShakeFrame& a, double v) { return a.time < v; });
+  if (it == f.end()) return f.back();
+  if (it != f.begin() && t - std::prev(it)->time < it->time - t) --it;
+  return *it;
+}
+
+std::string PhaseAt(const SimOptions& o, double t) {
+  const int step = static_cast<int>(std::floor(t / o.step + 1e-9));
+  if (step < o.settle_steps) return "settle";
+  const int push = (step - o.settle_steps) / std::max(1, o.push_steps);
+  if (push >= 6) return "done";
+  return std::string("push ") + kPushNames[push];
+}
+
+double ProtocolDuration(const SimOptions& o) { return (o.settle_steps + 6 * o.push_steps) * o.step; }
+
 Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
                             const Eigen::VectorXd& q, const SimOptions& options) {
   const auto T = LinkTransforms(hand, q);

@@ -98,6 +98,13 @@ ShakeResult RunShakeTest(const HandModel& hand, const HandCollision& collision, 
                          const SimObject& object, const Eigen::VectorXd& q, const SimOptions& options = {},
                          bool record = false);
 
+// The recorded frame nearest to time t (clamped to the recording); the result must hold frames.
+const ShakeFrame& FrameAt(const ShakeResult& result, double t);
+// What the protocol does at time t: "settle", "push +x", ..., "done".
+std::string PhaseAt(const SimOptions& options, double t);
+// Total protocol time in seconds (settle plus six pushes).
+double ProtocolDuration(const SimOptions& options);
+
 // The refinement step alone (PROTOCOL: contact-aware refinement), q in MultiDex layout.
 Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
                             const Eigen::VectorXd& q, const SimOptions& options = {});
