@@ -115,8 +115,10 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
       scene.meshes.front().model = frame.object.matrix().cast<float>();
       const double moved = (frame.object.translation() - r.frames.front().object.translation()).norm();
       char text[200];
-      std::snprintf(text, sizeof text, "t = %.2f s (%s), object moved %.1f mm; test %s", frame.time,
-                    PhaseAt(sim, frame.time).c_str(), 1000 * moved, r.success ? "held" : ("failed: " + r.failure).c_str());
+      // One view has room for the verdict too; stdout always has it.
+      std::snprintf(text, sizeof text, "t = %.2f s (%s), object moved %.1f mm%s", frame.time,
+                    PhaseAt(sim, frame.time).c_str(), 1000 * moved,
+                    views.size() > 1 ? "" : (r.success ? "; test held" : "; test failed: " + r.failure).c_str());
       shake_caption = text;
       std::cout << "shake test: " << (r.success ? "held" : "failed: " + r.failure) << "; showing t = " << frame.time
                 << " s of " << r.frames.back().time << " s\n";

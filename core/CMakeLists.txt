@@ -20,7 +20,8 @@ add_library(geomatch_geometry
   geometry/knn_graph.cpp
   geometry/point_cloud_io.cpp
   geometry/ray_pick.cpp
-  geometry/surface_distance.cpp)
+  geometry/surface_distance.cpp
+  geometry/sdf_grid.cpp)
 target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)
 
@@ -54,3 +55,7 @@ target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
 add_library(geomatch_eval
   eval/grasp_eval.cpp)
 target_link_libraries(geomatch_eval PUBLIC geomatch_common Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+add_library(geomatch_synth
+  synth/grasp_synth.cpp)
+target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres)
