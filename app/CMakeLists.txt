@@ -5,6 +5,7 @@ target_link_libraries(geomatch_app_scene PUBLIC geomatch_hand geomatch_render)
 add_executable(geomatch
   main.cpp
   cli_util.cpp
+  progress.cpp
   cmd_hand_info.cpp
   cmd_sample.cpp
   cmd_catalog.cpp

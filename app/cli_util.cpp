@@ -1,6 +1,10 @@
 #include "app/cli_util.h"
 
+#include <cstdio>
 #include <deque>
+#include <thread>
+
+#include "core/common/error.h"
 
 #include "core/common/data_paths.h"
 
@@ -14,5 +18,16 @@ std::string* AddDataOption(CLI::App* command) {
 }
 
 DataRoot ResolveDataRoot(const std::string& flag) { return DataDir(flag); }
+
+std::pair<int, int> ParseShard(const std::string& text) {
+  int i = -1, n = -1;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 0 || i >= n) {
+    throw Error("bad --shard '" + text + "' (want i/N with 0 <= i < N)");
+  }
+  return {i, n};
+}
+
+int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 }  // namespace geomatch::app

@@ -11,5 +11,9 @@ namespace geomatch::app {
 std::string* AddDataOption(CLI::App* command);
 // The data-set root named by --data or GEOMATCH_DATA (throws if it does not exist).
 DataRoot ResolveDataRoot(const std::string& flag);
+// "i/N" of --shard: this is part i (0-based) of N.
+std::pair<int, int> ParseShard(const std::string& text);
+// Default worker count: all cores.
+int DefaultJobs();
 
 }  // namespace geomatch::app

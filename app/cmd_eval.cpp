@@ -1,13 +1,8 @@
 // geomatch eval: the physics test (PROTOCOL "Evaluation protocol") over a file of grasps, in
 // parallel worker processes, with progress, sharding and merging of shard reports.
 //
-// Workers are forked processes, not threads: ODE's constraint solver draws from one
-// process-wide random generator, so threads would make results depend on scheduling; a
-// process per worker keeps every grasp's result a function of the grasp alone.
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// Workers are forked processes (core/common/process_pool.h), which keeps every grasp's result
+// a function of the grasp alone.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,9 +12,11 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/progress.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
+#include "core/common/process_pool.h"
 #include "core/eval/grasp_eval.h"
 #include "core/geometry/mesh_io.h"
 #include "core/hand/kinematics.h"
@@ -59,144 +56,41 @@ GraspOutcome Evaluate(const Loaded& l, const GraspSpec& g, int index) {
   return o;
 }
 
-std::string Clock(double seconds) {
-  const int s = static_cast<int>(std::lround(seconds));
-  char text[32];
-  std::snprintf(text, sizeof text, "%d:%02d", s / 60, s % 60);
-  return text;
-}
-
-class Progress {
- public:
-  explicit Progress(int total) : total_(total), tty_(isatty(2)), start_(std::chrono::steady_clock::now()) {}
-  void Update(int done, int ok) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int percent = total_ ? 100 * done / total_ : 100;
-    if (!tty_ && percent < next_percent_ && done < total_) return;
-    next_percent_ = percent + 10;
-    const double eta = done ? elapsed / done * (total_ - done) : 0;
-    constexpr int kWidth = 30;
-    const int bar = total_ ? kWidth * done / total_ : kWidth;
-    std::fprintf(stderr, "%seval [%s%s] %d/%d grasps, %d held, %s elapsed, ETA %s%s", tty_ ? "\r" : "",
-                 std::string(bar, '#').c_str(), std::string(kWidth - bar, '.').c_str(), done, total_, ok,
-                 Clock(elapsed).c_str(), Clock(eta).c_str(), tty_ ? "" : "\n");
-    if (tty_ && done == total_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  int total_;
-  bool tty_;
-  int next_percent_ = 0;
-  std::chrono::steady_clock::time_point start_;
-};
-
-// Runs `indices` over `jobs` forked workers; results come back as JSON lines on pipes.
+// Runs `indices` over `jobs` forked workers (ProcessPool); results come back as JSON lines.
 std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<GraspSpec>& grasps,
                                      const std::vector<int>& indices, int jobs) {
-  jobs = std::max(1, std::min<int>(jobs, indices.size()));
-  struct Worker {
-    pid_t pid;
-    int fd;
-    std::string buffer;
-    std::vector<int> todo;
-    size_t received = 0;
+  auto failed = [&](int i, const std::string& why, bool blew_up) {
+    GraspOutcome o;
+    o.index = i;
+    o.hand = grasps[i].hand;
+    o.object = grasps[i].object;
+    o.blew_up = blew_up;
+    o.failure = why;
+    o.q = grasps[i].q;
+    return o;
   };
-  std::vector<Worker> workers(jobs);
-  for (size_t k = 0; k < indices.size(); ++k) workers[k % jobs].todo.push_back(indices[k]);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  for (Worker& w : workers) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw Error("cannot create a pipe for the workers");
-    w.pid = ::fork();
-    if (w.pid < 0) throw Error("cannot start a worker process");
-    if (w.pid == 0) {
-      ::close(fds[0]);
-      FILE* out = ::fdopen(fds[1], "w");
-      for (int i : w.todo) {
-        std::string line;
-        try {
-          line = ToJson(Evaluate(loaded, grasps[i], i)).dump();
-        } catch (const std::exception& e) {
-          GraspOutcome o;
-          o.index = i;
-          o.hand = grasps[i].hand;
-          o.object = grasps[i].object;
-          o.failure = std::string("evaluation error: ") + e.what();
-          o.q = grasps[i].q;
-          line = ToJson(o).dump();
-        }
-        std::fprintf(out, "%s\n", line.c_str());
-        std::fflush(out);
-      }
-      std::fclose(out);
-      ::_exit(0);
+  ProcessPool pool(std::max(1, std::min<int>(jobs, indices.size())), [&](const std::string& task) {
+    const int i = std::stoi(task);
+    try {
+      return ToJson(Evaluate(loaded, grasps[i], i)).dump();
+    } catch (const std::exception& e) {
+      return ToJson(failed(i, std::string("evaluation error: ") + e.what(), false)).dump();
     }
-    ::close(fds[1]);
-    w.fd = fds[0];
-  }
+  });
+  for (int i : indices) pool.Submit(std::to_string(i));
   std::vector<GraspOutcome> outcomes;
-  Progress progress(static_cast<int>(indices.size()));
+  Progress progress("eval", static_cast<int>(indices.size()), "grasps");
   int ok = 0;
-  progress.Update(0, 0);
-  int open = jobs;
-  while (open > 0) {
-    std::vector<pollfd> fds;
-    std::vector<Worker*> who;
-    for (Worker& w : workers) {
-      if (w.fd >= 0) {
-        fds.push_back({w.fd, POLLIN, 0});
-        who.push_back(&w);
-      }
-    }
-    ::poll(fds.data(), fds.size(), -1);
-    for (size_t k = 0; k < fds.size(); ++k) {
-      if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      Worker& w = *who[k];
-      char chunk[65536];
-      const ssize_t n = ::read(w.fd, chunk, sizeof chunk);
-      if (n <= 0) {
-        ::close(w.fd);
-        w.fd = -1;
-        --open;
-        continue;
-      }
-      w.buffer.append(chunk, n);
-      for (size_t nl; (nl = w.buffer.find('\n')) != std::string::npos;) {
-        outcomes.push_back(OutcomeFromJson(nlohmann::json::parse(w.buffer.substr(0, nl))));
-        w.buffer.erase(0, nl + 1);
-        ++w.received;
-        ok += outcomes.back().success;
-        progress.Update(static_cast<int>(outcomes.size()), ok);
-      }
-    }
-  }
-  for (Worker& w : workers) {
-    int status = 0;
-    ::waitpid(w.pid, &status, 0);
-    // A worker that died (a crash inside the physics engine) fails its remaining grasps, loudly.
-    for (size_t k = w.received; k < w.todo.size(); ++k) {
-      GraspOutcome o;
-      o.index = w.todo[k];
-      o.hand = grasps[o.index].hand;
-      o.object = grasps[o.index].object;
-      o.blew_up = true;
-      o.failure = "worker process died (status " + std::to_string(status) + ")";
-      o.q = grasps[o.index].q;
-      outcomes.push_back(o);
-    }
+  progress.Update(0, "0 held");
+  while (auto r = pool.Next()) {
+    // A worker that died (a crash inside the physics engine) fails its grasp, loudly.
+    outcomes.push_back(r->lost ? failed(std::stoi(r->task), "worker process died (" + r->result + ")", true)
+                               : OutcomeFromJson(nlohmann::json::parse(r->result)));
+    ok += outcomes.back().success;
+    progress.Update(static_cast<int>(outcomes.size()), std::to_string(ok) + " held");
   }
   std::sort(outcomes.begin(), outcomes.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
   return outcomes;
-}
-
-std::pair<int, int> ParseShard(const std::string& text) {
-  int i = -1, n = -1;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 0 || i >= n) {
-    throw Error("bad --shard '" + text + "' (want i/N with 0 <= i < N)");
-  }
-  return {i, n};
 }
 
 void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
@@ -246,7 +140,7 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
       loaded.objects.emplace(g.object, MakeSimObject(g.object, LoadMesh(ResolveObject(g.object, root))));
     }
   }
-  const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
   std::cerr << "eval: " << indices.size() << " of " << grasps.size() << " grasps (shard " << a.shard << ") on "
             << std::min<int>(jobs, indices.size()) << " worker(s)\n";
   const auto outcomes = RunWorkers(loaded, grasps, indices, jobs);

@@ -5,7 +5,8 @@ add_library(geomatch_common
   common/data_paths.cpp
   common/json_io.cpp
   common/rng.cpp
-  common/xml_check.cpp)
+  common/xml_check.cpp
+  common/process_pool.cpp)
 target_include_directories(geomatch_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(geomatch_common PUBLIC nlohmann_json::nlohmann_json)
 target_compile_definitions(geomatch_common PRIVATE

@@ -18,6 +18,7 @@ function(geomatch_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+geomatch_add_test(test_common LABEL unit SOURCES test_process_pool.cpp)
 geomatch_add_test(test_geometry LABEL unit SOURCES
   test_tri_mesh.cpp test_mesh_io.cpp test_surface_sampler.cpp test_knn_graph.cpp
   test_point_cloud_io.cpp test_surface_distance.cpp test_sdf_grid.cpp)
