@@ -39,7 +39,9 @@ add_library(geomatch_hand
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
 
 add_library(geomatch_data
-  data/catalog.cpp)
+  data/catalog.cpp
+  data/grasp_dataset.cpp
+  data/contact_labels.cpp)
 target_link_libraries(geomatch_data PUBLIC geomatch_hand)
 
 find_package(Ceres REQUIRED)

@@ -1,0 +1,293 @@
+#include "core/data/grasp_dataset.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/geometry/point_cloud_io.h"
+
+namespace geomatch {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFormat = "geomatch-grasps";
+constexpr int kVersion = 1;
+
+std::string Where(const fs::path& path, int line) { return path.string() + ":" + std::to_string(line); }
+
+// The records of one grasps file. A last line without its newline is a write cut short: with
+// `torn_ok` it is reported through `valid_bytes` (the length to keep), otherwise it is an error.
+std::vector<GraspRecord> ReadRecords(const fs::path& path, bool torn_ok, size_t* valid_bytes, bool* torn) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowFileError(path, "cannot open");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::vector<GraspRecord> records;
+  size_t start = 0;
+  int line = 0;
+  *torn = false;
+  while (start < text.size()) {
+    ++line;
+    const size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) {
+      if (!torn_ok) {
+        throw Error(Where(path, line) + ": truncated record (the run writing it stopped mid-line; "
+                    "rerun the same `geomatch synth` command to repair and resume)");
+      }
+      *torn = true;
+      break;
+    }
+    const std::string row = text.substr(start, nl - start);
+    start = nl + 1;
+    if (row.empty()) continue;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(row);
+    } catch (const nlohmann::json::exception&) {
+      throw Error(Where(path, line) + ": not a JSON record (corrupt grasps file)");
+    }
+    records.push_back(RecordFromJson(j, Where(path, line)));
+  }
+  if (valid_bytes) *valid_bytes = *torn ? start : text.size();
+  return records;
+}
+
+nlohmann::json ManifestToJson(const Manifest& m) {
+  nlohmann::json j = {{"format", kFormat}, {"version", kVersion}, {"id", m.id}, {"generator", m.generator}};
+  j["hands"] = nlohmann::json::object();
+  for (const auto& [name, h] : m.hands) {
+    j["hands"][name] = {{"dof", h.dof}, {"joints", h.joints}, {"keypoints", h.keypoints},
+                        {"keypoints_hash", h.keypoints_hash}};
+  }
+  j["objects"] = nlohmann::json::object();
+  for (const auto& [name, o] : m.objects) j["objects"][name] = {{"cloud", o.cloud}, {"points", o.points}};
+  return j;
+}
+
+Manifest ManifestFromJson(const nlohmann::json& j, const fs::path& path) {
+  auto fail = [&](const std::string& what) -> Manifest { ThrowFileError(path, what); };
+  if (!j.is_object() || j.value("format", "") != kFormat) return fail("is not a geomatch grasp data-set manifest");
+  if (j.value("version", 0) != kVersion) {
+    return fail("has format version " + j.value("version", nlohmann::json(0)).dump() + ", this build reads " +
+                std::to_string(kVersion));
+  }
+  Manifest m;
+  try {
+    m.id = j.at("id").get<std::string>();
+    m.generator = j.at("generator");
+    for (const auto& [name, h] : j.at("hands").items()) {
+      ManifestHand hand;
+      hand.dof = h.at("dof").get<int>();
+      hand.joints = h.at("joints").get<std::vector<std::string>>();
+      hand.keypoints = h.at("keypoints");
+      hand.keypoints_hash = h.at("keypoints_hash").get<std::string>();
+      if (hand.dof < 0 || static_cast<int>(hand.joints.size()) != hand.dof) {
+        return fail("hand '" + name + "' has " + std::to_string(hand.joints.size()) + " joint names for " +
+                    std::to_string(hand.dof) + " DOF");
+      }
+      if (HashText(hand.keypoints.dump()) != hand.keypoints_hash) {
+        return fail("hand '" + name + "': keypoints do not match their hash (edited by hand?)");
+      }
+      m.hands[name] = std::move(hand);
+    }
+    for (const auto& [name, o] : j.at("objects").items()) {
+      m.objects[name] = {o.at("cloud").get<std::string>(), o.at("points").get<int>()};
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return fail(std::string("malformed manifest: ") + e.what());
+  }
+  return m;
+}
+
+// An exclusive lock on <dir>/manifest.lock for the life of the object.
+class DirLock {
+ public:
+  explicit DirLock(const fs::path& dir) {
+    const fs::path path = dir / "manifest.lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0) ThrowFileError(path, std::string("cannot lock: ") + std::strerror(errno));
+  }
+  ~DirLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
+std::string HashText(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+nlohmann::json ToJson(const GraspRecord& r) {
+  return {{"hand", r.hand},
+          {"object", r.object},
+          {"attempt", r.attempt},
+          {"seed", r.seed},
+          {"kept", r.kept},
+          {"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
+          {"metrics", r.metrics},
+          {"rejection", r.rejection}};
+}
+
+GraspRecord RecordFromJson(const nlohmann::json& j, const std::string& where) {
+  GraspRecord r;
+  try {
+    r.hand = j.at("hand").get<std::string>();
+    r.object = j.at("object").get<std::string>();
+    r.attempt = j.at("attempt").get<int>();
+    r.seed = j.at("seed").get<uint64_t>();
+    r.kept = j.at("kept").get<bool>();
+    const auto q = j.at("q").get<std::vector<double>>();
+    r.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+    r.metrics = j.value("metrics", nlohmann::json::object());
+    r.rejection = j.value("rejection", "");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + ": bad grasp record (" + std::string(e.what()) + ")");
+  }
+  if (!r.q.allFinite()) throw Error(where + ": grasp record has non-finite q values");
+  if (r.attempt < 0) throw Error(where + ": grasp record has a negative attempt number");
+  return r;
+}
+
+Manifest ReadManifest(const fs::path& dir) {
+  const fs::path path = dir / "manifest.json";
+  if (!fs::exists(path)) ThrowFileError(path, "not found (is '" + dir.string() + "' a grasp data set?)");
+  return ManifestFromJson(ReadJsonFile(path), path);
+}
+
+Manifest UpdateManifest(const fs::path& dir, const Manifest& update) {
+  fs::create_directories(dir);
+  DirLock lock(dir);
+  const fs::path path = dir / "manifest.json";
+  Manifest m = update;
+  m.id = HashText(update.generator.dump());
+  if (fs::exists(path)) {
+    m = ReadManifest(dir);
+    if (m.generator != update.generator) {
+      ThrowFileError(path, "was made with other generator settings (" + m.generator.dump() + "); use another --out");
+    }
+    for (const auto& [name, hand] : update.hands) {
+      const auto it = m.hands.find(name);
+      if (it == m.hands.end()) {
+        m.hands[name] = hand;
+      } else if (it->second.keypoints_hash != hand.keypoints_hash || it->second.joints != hand.joints) {
+        ThrowFileError(path, "already has hand '" + name + "' with other keypoints or joints; use another --out");
+      }
+    }
+    for (const auto& [name, object] : update.objects) m.objects.emplace(name, object);
+  }
+  WriteJsonFileAtomically(path, ManifestToJson(m));
+  return m;
+}
+
+fs::path GraspsFile(const fs::path& dir, const std::string& hand, int shard, int shards) {
+  if (shards <= 1) return dir / "grasps" / (hand + ".jsonl");
+  return dir / "grasps" / (hand + ".shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".jsonl");
+}
+
+fs::path CloudFile(const fs::path& dir, const std::string& object) { return dir / "clouds" / (object + ".ply"); }
+
+RecordWriter::RecordWriter(const fs::path& path) : path_(path) {
+  fs::create_directories(path.parent_path());
+  if (fs::exists(path)) {
+    size_t valid = 0;
+    existing_ = ReadRecords(path, /*torn_ok=*/true, &valid, &repaired_);
+    if (repaired_ && ::truncate(path.c_str(), static_cast<off_t>(valid)) != 0) {
+      ThrowFileError(path, std::string("cannot cut off the torn last line: ") + std::strerror(errno));
+    }
+  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) ThrowFileError(path, std::string("cannot open for appending: ") + std::strerror(errno));
+}
+
+RecordWriter::~RecordWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void RecordWriter::Append(const GraspRecord& record) {
+  const std::string line = ToJson(record).dump() + "\n";
+  // One write per line: a crash leaves at most one line without its newline, which the next
+  // open cuts off.
+  size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) ThrowFileError(path_, std::string("cannot append a record: ") + std::strerror(errno));
+    done += static_cast<size_t>(n);
+  }
+  if (::fdatasync(fd_) != 0) ThrowFileError(path_, std::string("cannot sync: ") + std::strerror(errno));
+}
+
+GraspDataset GraspDataset::Open(const fs::path& dir) {
+  GraspDataset d;
+  d.dir_ = dir;
+  d.manifest_ = ReadManifest(dir);
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir / "grasps")) {
+    for (const auto& entry : fs::directory_iterator(dir / "grasps")) {
+      if (entry.path().extension() == ".jsonl") files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::map<std::tuple<std::string, std::string, int>, std::string> seen;
+  for (const fs::path& file : files) {
+    bool torn = false;
+    std::vector<GraspRecord> records = ReadRecords(file, /*torn_ok=*/false, nullptr, &torn);
+    int line = 0;
+    for (GraspRecord& r : records) {
+      const std::string where = Where(file, ++line);
+      const auto hand = d.manifest_.hands.find(r.hand);
+      if (hand == d.manifest_.hands.end()) throw Error(where + ": hand '" + r.hand + "' is not in the manifest");
+      if (!d.manifest_.objects.count(r.object)) throw Error(where + ": object '" + r.object + "' is not in the manifest");
+      if (r.q.size() != 9 + hand->second.dof) {
+        throw Error(where + ": q has " + std::to_string(r.q.size()) + " values, hand '" + r.hand + "' needs " +
+                    std::to_string(9 + hand->second.dof));
+      }
+      const auto key = std::make_tuple(r.hand, r.object, r.attempt);
+      const auto [it, fresh] = seen.emplace(key, where);
+      if (!fresh) throw Error(where + ": attempt " + std::to_string(r.attempt) + " on '" + r.object + "' is also at " + it->second);
+      d.records_.push_back(std::move(r));
+    }
+  }
+  return d;
+}
+
+std::vector<const GraspRecord*> GraspDataset::Kept(const std::string& hand, const std::string& object) const {
+  std::vector<const GraspRecord*> out;
+  for (const GraspRecord& r : records_) {
+    if (r.kept && r.hand == hand && (object.empty() || r.object == object)) out.push_back(&r);
+  }
+  return out;
+}
+
+PointCloud GraspDataset::Cloud(const std::string& object) const {
+  const auto it = manifest_.objects.find(object);
+  if (it == manifest_.objects.end()) throw Error("object '" + object + "' is not in the data set " + dir_.string());
+  PointCloud cloud = ReadPointCloud(dir_ / it->second.cloud);
+  if (cloud.Size() != it->second.points || cloud.normals.rows() != cloud.Size()) {
+    ThrowFileError(dir_ / it->second.cloud, "has " + std::to_string(cloud.Size()) + " points" +
+                                                (cloud.normals.rows() ? "" : " without normals") + ", the manifest says " +
+                                                std::to_string(it->second.points) + " with normals");
+  }
+  return cloud;
+}
+
+}  // namespace geomatch
