@@ -14,9 +14,10 @@ add_executable(geomatch
   cmd_render.cpp
   cmd_keypoints.cpp
   cmd_ik.cpp
-  cmd_eval.cpp)
+  cmd_eval.cpp
+  cmd_synth.cpp)
 target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik geomatch_sim geomatch_eval
-  CLI11::CLI11)
+  geomatch_synth CLI11::CLI11)
 
 # The inspector: state and commands (testable without a window), then the ImGui front end.
 add_library(geomatch_inspector_state

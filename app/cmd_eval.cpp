@@ -17,6 +17,7 @@
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/common/process_pool.h"
+#include "core/data/grasp_dataset.h"
 #include "core/eval/grasp_eval.h"
 #include "core/geometry/mesh_io.h"
 #include "core/hand/kinematics.h"
@@ -26,7 +27,7 @@ namespace geomatch::app {
 namespace {
 
 struct EvalArgs {
-  std::string grasps, out, markdown, shard = "0/1";
+  std::string grasps, dataset, hand, out, markdown, shard = "0/1";
   std::vector<std::string> merge;
   int jobs = 0;
 };
@@ -93,6 +94,18 @@ std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<Gra
   return outcomes;
 }
 
+// The kept grasps of a data set (of one hand, if given), objects by the name they were made from.
+std::vector<GraspSpec> DatasetGrasps(const std::string& dir, const std::string& hand) {
+  const GraspDataset dataset = GraspDataset::Open(dir);
+  std::vector<GraspSpec> grasps;
+  for (const GraspRecord& r : dataset.records()) {
+    if (!r.kept || (!hand.empty() && r.hand != hand)) continue;
+    grasps.push_back({r.hand, dataset.manifest().objects.at(r.object).source, r.q});
+  }
+  if (grasps.empty()) ThrowFileError(dir, "has no kept grasps" + (hand.empty() ? std::string() : " of hand '" + hand + "'"));
+  return grasps;
+}
+
 void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
   WriteJsonFileAtomically(a.out, ReportJson(outcomes, shard));
   std::filesystem::path md = a.markdown;
@@ -116,9 +129,9 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     WriteReports(a, all, "merged from " + std::to_string(a.merge.size()) + " reports");
     return;
   }
-  if (a.grasps.empty()) throw Error("eval needs --grasps (or --merge reports...)");
+  if (a.grasps.empty() && a.dataset.empty()) throw Error("eval needs --grasps or --dataset (or --merge reports...)");
   const auto [shard_i, shard_n] = ParseShard(a.shard);
-  const std::vector<GraspSpec> grasps = ReadGrasps(a.grasps);
+  const std::vector<GraspSpec> grasps = a.dataset.empty() ? ReadGrasps(a.grasps) : DatasetGrasps(a.dataset, a.hand);
   Loaded loaded;
   std::vector<int> indices;
   for (size_t i = 0; i < grasps.size(); ++i) {
@@ -154,6 +167,9 @@ void AddEvalCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "physics shake test of many grasps: success, diversity, penetration");
   std::string* data = AddDataOption(cmd);
   auto* grasps = cmd->add_option("--grasps", a.grasps, "grasps JSON {\"grasps\": [{hand, object, q}, ...]}");
+  auto* dataset = cmd->add_option("--dataset", a.dataset, "a data set from `geomatch synth`: re-test its kept grasps")
+                      ->excludes(grasps);
+  cmd->add_option("--hand", a.hand, "with --dataset: this hand's grasps only")->needs(dataset);
   cmd->add_option("-j,--jobs", a.jobs, "worker processes (default: all cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", a.shard, "evaluate grasps i, i+N, ... only (split a batch across machines)")
       ->capture_default_str();

@@ -15,5 +15,6 @@ void AddKeypointsCommand(CLI::App& app);
 void AddIkCommand(CLI::App& app);
 void AddContactsCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
+void AddSynthCommand(CLI::App& app);
 
 }  // namespace geomatch::app

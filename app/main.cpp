@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddIkCommand(app);
   geomatch::app::AddContactsCommand(app);
   geomatch::app::AddEvalCommand(app);
+  geomatch::app::AddSynthCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,7 +21,9 @@ Progress::Progress(std::string label, int total, std::string unit)
 void Progress::Update(int done, const std::string& detail) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const int percent = total_ ? 100 * done / total_ : 100;
-  if (!tty_ && percent < next_percent_ && done < total_) return;
+  if (!tty_ && (percent < next_percent_ || done == last_done_) && done < total_) return;
+  if (done >= total_ && last_done_ >= total_) return;  // the end is reported once
+  last_done_ = done;
   next_percent_ = percent + 10;
   const double eta = done ? elapsed / done * (total_ - done) : 0;
   constexpr int kWidth = 30;

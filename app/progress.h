@@ -19,6 +19,7 @@ class Progress {
   int total_;
   bool tty_;
   int next_percent_ = 0;
+  int last_done_ = -1;
   std::chrono::steady_clock::time_point start_;
 };
 

@@ -1,7 +1,10 @@
 // End-to-end tests of the geomatch executable: exit codes, one-line errors, no partial output.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -268,6 +271,68 @@ TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {
                               (dir / "x.png").string()),
                      "--shake-time needs --hand and --object");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+// The grasps file's records, sorted, without wall times: what must not depend on scheduling.
+std::vector<std::string> RecordsWithoutTimes(const std::filesystem::path& file) {
+  std::vector<std::string> rows;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line);
+    j["metrics"].erase("seconds");
+    rows.push_back(j.dump());
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+TEST(Cli, SynthResumesAfterAKillWithTheSameRecordsAndEvalConfirmsThem) {
+  TempDir dir;
+  const std::string args = "synth --hand gripper2 --objects box,torus --per-object 3 -j 2 -o ";
+  const auto whole = dir / "whole", killed = dir / "killed";
+  const CliRun run = Geomatch(args + whole.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("gripper2: 6 grasps kept"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("6/6 grasps"), std::string::npos) << run.output;  // progress
+
+  // Kill a second run as soon as it has committed something, tear its last line as a crash
+  // mid-write would, and run the same command again.
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string command = std::string(GEOMATCH_CLI) + " " + args + killed.string() + " > /dev/null 2>&1";
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto file = killed / "grasps" / "gripper2.jsonl";
+  for (int i = 0; i < 400 && !(std::filesystem::exists(file) && std::filesystem::file_size(file) > 0); ++i) ::usleep(10000);
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  std::ofstream(file, std::ios::app) << R"({"hand":"gripper2","obj)";
+  const CliRun resumed = Geomatch(args + killed.string());
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("torn last record"), std::string::npos) << resumed.output;
+  EXPECT_EQ(RecordsWithoutTimes(file), RecordsWithoutTimes(whole / "grasps" / "gripper2.jsonl"));
+
+  // Every kept grasp holds when the physics test runs again.
+  const CliRun eval = Geomatch("eval --dataset " + killed.string() + " -j 2 -o " + (dir / "r.json").string());
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  std::ifstream in(dir / "r.json");
+  const auto report = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(report["hands"]["gripper2"]["success_rate"].get<double>(), 100.0);
+  EXPECT_EQ(report["grasps"].size(), 6u);
+}
+
+TEST(Cli, SynthRejectsBadInputWithoutWritingAnything) {
+  TempDir dir;
+  const auto out = dir / "ds";
+  ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box,no_such_thing -o " + out.string()), "no_such_thing");
+  ExpectOneLineError(Geomatch("synth --hand nohand --objects box -o " + out.string()), "unknown hand 'nohand'");
+  ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box --per-object 0 -o " + out.string()), "--per-object");
+  ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box --shard 3/2 -o " + out.string()), "bad --shard");
+  const auto empty = dir.Write("list.txt", "# nothing here\n\n");
+  ExpectOneLineError(Geomatch("synth --hand gripper2 --objects " + empty.string() + " -o " + out.string()), "lists no objects");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  ExpectOneLineError(Geomatch("eval --dataset " + out.string() + " -o " + (dir / "r.json").string()), "manifest.json");
 }
 
 TEST(Cli, EvalRejectsBadGraspsWithoutWritingAReport) {

@@ -21,7 +21,7 @@ Manifest OneHand(const std::string& hand, int dof) {
   h.keypoints = {{"hand", hand}};
   h.keypoints_hash = HashText(h.keypoints.dump());
   m.hands[hand] = h;
-  m.objects["box"] = {"clouds/box.ply", 2048};
+  m.objects["box"] = {"clouds/box.ply", 2048, "box"};
   return m;
 }
 

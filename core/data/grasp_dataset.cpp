@@ -71,7 +71,9 @@ nlohmann::json ManifestToJson(const Manifest& m) {
                         {"keypoints_hash", h.keypoints_hash}};
   }
   j["objects"] = nlohmann::json::object();
-  for (const auto& [name, o] : m.objects) j["objects"][name] = {{"cloud", o.cloud}, {"points", o.points}};
+  for (const auto& [name, o] : m.objects) {
+    j["objects"][name] = {{"cloud", o.cloud}, {"points", o.points}, {"source", o.source}};
+  }
   return j;
 }
 
@@ -102,7 +104,7 @@ Manifest ManifestFromJson(const nlohmann::json& j, const fs::path& path) {
       m.hands[name] = std::move(hand);
     }
     for (const auto& [name, o] : j.at("objects").items()) {
-      m.objects[name] = {o.at("cloud").get<std::string>(), o.at("points").get<int>()};
+      m.objects[name] = {o.at("cloud").get<std::string>(), o.at("points").get<int>(), o.value("source", name)};
     }
   } catch (const nlohmann::json::exception& e) {
     return fail(std::string("malformed manifest: ") + e.what());

@@ -5,7 +5,8 @@
 //                          "hands":   {"<hand>": {"dof": n, "joints": [names, MultiDex order],
 //                                                 "keypoints": {keypoint JSON},
 //                                                 "keypoints_hash": "<16 hex>"}},
-//                          "objects": {"<object>": {"cloud": "clouds/<object>.ply", "points": 2048}},
+//                          "objects": {"<object>": {"cloud": "clouds/<object>.ply", "points": 2048,
+//                                                   "source": "<name or mesh file>"}},
 //                          "generator": {settings the records were made with}}
 //   <dir>/clouds/<object>.ply   object point cloud with normals (2048 points, seeded)
 //   <dir>/grasps/<hand>.jsonl  (or <hand>.shard-I-of-N.jsonl) one attempt per line:
@@ -48,8 +49,9 @@ struct ManifestHand {
   std::string keypoints_hash;
 };
 struct ManifestObject {
-  std::string cloud;  // relative to the data-set folder
+  std::string cloud;   // relative to the data-set folder
   int points = 0;
+  std::string source;  // the name or mesh file the object was loaded from
 };
 struct Manifest {
   std::string id;

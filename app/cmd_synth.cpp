@@ -1,0 +1,342 @@
+// geomatch synth: physically validated grasps for any hand on a list of objects, written as a
+// grasp data set (core/data/grasp_dataset.h).
+//
+// Attempts are numbered per object and seeded by (seed, hand, object, attempt), run in forked
+// workers, and committed to the grasps file strictly in attempt order until the object has its
+// grasps, so the data set does not depend on the number of workers or on interruptions: a run
+// that is killed and started again with the same command goes on from the last committed
+// attempt and ends with the same records as a run that was never interrupted.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/progress.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/common/process_pool.h"
+#include "core/data/grasp_dataset.h"
+#include "core/eval/grasp_eval.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/point_cloud_io.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/hand/kinematics.h"
+#include "core/synth/grasp_synth.h"
+
+namespace geomatch::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kCloudPoints = 2048;  // PROTOCOL.md: object clouds of the network
+
+struct SynthArgs {
+  std::string hand, objects, out, keypoints, shard = "0/1";
+  int per_object = 40, jobs = 0, max_attempts = 0;
+  uint64_t seed = 0;
+};
+
+// Object names from a list file (one per line, '#' comments) or a comma-separated list.
+std::vector<std::string> ReadObjectList(const std::string& text) {
+  std::vector<std::string> names;
+  auto add = [&](std::string name) {
+    const auto b = name.find_first_not_of(" \t\r"), e = name.find_last_not_of(" \t\r");
+    if (b == std::string::npos) return;
+    name = name.substr(b, e - b + 1);
+    if (name.empty() || name[0] == '#') return;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  };
+  if (fs::is_regular_file(text)) {
+    std::ifstream in(text);
+    for (std::string line; std::getline(in, line);) add(line.substr(0, line.find('#')));
+    if (names.empty()) ThrowFileError(text, "lists no objects");
+  } else {
+    std::stringstream in(text);
+    for (std::string name; std::getline(in, name, ',');) add(name);
+    if (names.empty()) throw Error("--objects: no object names in '" + text + "' (a list file or a,b,c)");
+  }
+  return names;
+}
+
+// The key an object has in the data set: its catalogue name, or a mesh file's stem.
+std::string ObjectKey(const std::string& name) {
+  return name.find('/') != std::string::npos || fs::path(name).has_extension() ? fs::path(name).stem().string() : name;
+}
+
+nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uint64_t seed) {
+  return {{"method", "geomatch-synth-1"},
+          {"seed", seed},
+          {"rounds", o.rounds},
+          {"iterations", o.iterations},
+          {"temperature", o.temperature},
+          {"cooling", o.cooling},
+          {"weights", {o.w_distance, o.w_force_closure, o.w_penetration, o.w_self}},
+          {"gates_m", {o.max_contact_distance, o.max_penetration, o.max_self_penetration}},
+          {"shake", {{"dt", s.step / s.substeps}, {"settle_steps", s.settle_steps}, {"push_steps", s.push_steps},
+                     {"success_m", s.success_displacement}}}};
+}
+
+nlohmann::json Metrics(const SynthCandidate& c) {
+  nlohmann::json m = {{"energy",
+                       {{"total", c.energy.total},
+                        {"contact_distance_m", c.energy.distance},
+                        {"force_closure", c.energy.force_closure},
+                        {"penetration_m", c.energy.penetration},
+                        {"self_penetration_m", c.energy.self_penetration}}},
+                      {"contacts", c.contacts.size()},
+                      {"solver_iterations", c.solver_iterations},
+                      {"seconds", c.seconds}};
+  if (c.gated) {
+    m["test"] = {{"success", c.test.success},
+                 {"blew_up", c.test.blew_up},
+                 {"displacement_m", c.test.displacement},
+                 {"initial_penetration_m", c.test.initial_penetration},
+                 {"contacts", c.test.contacts_after_settle}};
+  }
+  return m;
+}
+
+struct ObjectWork {
+  std::string name, key;
+  int kept = 0, committed = 0;  // committed attempts: 0 .. committed-1
+  int submitted = 0;            // attempts handed out: 0 .. submitted-1
+  std::map<int, GraspRecord> waiting;  // finished, not yet committed (an earlier one is running)
+  double cpu_seconds = 0;
+  bool Done(int per_object, int max_attempts) const { return kept >= per_object || committed >= max_attempts; }
+};
+
+void RunSynth(const SynthArgs& a, const DataRoot& root) {
+  if (a.per_object < 1) throw Error("--per-object must be at least 1");
+  const int max_attempts = a.max_attempts > 0 ? a.max_attempts : std::max(100, 20 * a.per_object);
+  const auto [shard_i, shard_n] = ParseShard(a.shard);
+  const std::vector<std::string> all_objects = ReadObjectList(a.objects);
+  const HandModel hand = LoadHand(a.hand, root);
+  const auto keypoint_file = a.keypoints.empty() ? DefaultKeypointFile(hand) : std::optional<fs::path>(a.keypoints);
+  if (!keypoint_file) {
+    throw Error("hand '" + hand.name() + "' has no keypoint file: annotate one in the inspector and pass --keypoints");
+  }
+  const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
+  const SynthHand synth_hand(hand, keypoints);
+  const SynthOptions options;
+  const SimOptions sim;
+
+  // This shard's objects, loaded (and checked) before anything is written.
+  std::vector<ObjectWork> work;
+  std::vector<SynthObject> objects;
+  for (size_t k = 0; k < all_objects.size(); ++k) {
+    if (static_cast<int>(k % shard_n) != shard_i) continue;
+    TriMesh mesh = LoadMesh(ResolveObject(all_objects[k], root));
+    ObjectWork w;
+    w.name = all_objects[k];
+    w.key = ObjectKey(w.name);
+    objects.push_back(MakeSynthObject(w.key, std::move(mesh)));
+    work.push_back(std::move(w));
+  }
+  if (work.empty()) throw Error("shard " + a.shard + " has no objects (" + std::to_string(all_objects.size()) + " listed)");
+
+  // The manifest and the object clouds (written once, atomically).
+  const fs::path out(a.out);
+  Manifest update;
+  update.generator = GeneratorSettings(options, sim, a.seed);
+  ManifestHand mh;
+  mh.dof = hand.NumDof();
+  for (int d = 0; d < hand.NumDof(); ++d) mh.joints.push_back(hand.joints()[hand.DofJoint(d)].name);
+  mh.keypoints = ReadJsonFile(*keypoint_file);
+  mh.keypoints_hash = HashText(mh.keypoints.dump());
+  update.hands[hand.name()] = mh;
+  for (size_t k = 0; k < work.size(); ++k) {
+    update.objects[work[k].key] = {fs::relative(CloudFile(out, work[k].key), out).string(), kCloudPoints,
+                                   work[k].name};
+  }
+  UpdateManifest(out, update);
+  for (size_t k = 0; k < work.size(); ++k) {
+    const fs::path cloud = CloudFile(out, work[k].key);
+    if (fs::exists(cloud)) continue;
+    fs::create_directories(cloud.parent_path());
+    WritePointCloud(cloud, SampleSurface(objects[k].sim.mesh, kCloudPoints, AttemptSeed(a.seed, "cloud", work[k].key, 0)).cloud);
+  }
+
+  // Resume: what the grasps file already holds.
+  RecordWriter writer(GraspsFile(out, hand.name(), shard_i, shard_n));
+  std::map<std::string, int> index_of;
+  for (size_t k = 0; k < work.size(); ++k) index_of[work[k].key] = static_cast<int>(k);
+  for (const GraspRecord& r : writer.existing()) {
+    const auto it = index_of.find(r.object);
+    if (it == index_of.end() || r.hand != hand.name()) continue;
+    ObjectWork& w = work[it->second];
+    if (r.attempt != w.committed) {
+      throw Error(GraspsFile(out, hand.name(), shard_i, shard_n).string() + ": attempt " + std::to_string(r.attempt) +
+                  " on '" + r.object + "' is out of order (expected " + std::to_string(w.committed) + ")");
+    }
+    ++w.committed;
+    w.kept += r.kept;
+    w.cpu_seconds += r.metrics.value("seconds", 0.0);
+  }
+  for (ObjectWork& w : work) w.submitted = w.committed;
+  int resumed = 0;
+  for (const ObjectWork& w : work) resumed += w.committed;
+  if (writer.repaired()) std::cerr << "synth: cut off a torn last record (an interrupted run)\n";
+  if (resumed) std::cerr << "synth: resuming after " << resumed << " committed attempt(s)\n";
+
+  const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
+  std::cerr << "synth: " << hand.name() << " on " << work.size() << " object(s) (shard " << a.shard << "), "
+            << a.per_object << " grasps each, " << jobs << " worker(s), at most " << max_attempts
+            << " attempts per object\n";
+  ProcessPool pool(jobs, [&](const std::string& task) {
+    std::istringstream in(task);
+    int k = 0, attempt = 0;
+    in >> k >> attempt;
+    GraspRecord r;
+    r.hand = hand.name();
+    r.object = work[k].key;
+    r.attempt = attempt;
+    r.seed = AttemptSeed(a.seed, hand.name(), work[k].key, attempt);
+    try {
+      const SynthCandidate c = SynthesizeGrasp(synth_hand, objects[k], r.seed, options, sim);
+      r.kept = c.kept;
+      r.q = c.q;
+      r.rejection = c.rejection;
+      r.metrics = Metrics(c);
+    } catch (const std::exception& e) {
+      r.q = RestPose(hand);
+      r.rejection = std::string("synthesis error: ") + e.what();
+    }
+    return ToJson(r).dump();
+  });
+
+  Progress progress("synth " + hand.name(), a.per_object * static_cast<int>(work.size()), "grasps");
+  int attempts_run = 0;
+  auto report = [&] {
+    int kept = 0, committed = 0;
+    for (const ObjectWork& w : work) {
+      kept += std::min(w.kept, a.per_object);
+      committed += w.committed;
+    }
+    progress.Update(kept, std::to_string(committed) + " attempts");
+  };
+  // Hands out attempts while objects still need grasps, about as many ahead per object as its
+  // acceptance so far says it needs (at least one per worker in all).
+  auto refill = [&] {
+    for (bool added = true; added && pool.Pending() < 2 * jobs;) {
+      added = false;
+      for (size_t k = 0; k < work.size() && pool.Pending() < 2 * jobs; ++k) {
+        ObjectWork& w = work[k];
+        if (w.Done(a.per_object, max_attempts) || w.submitted >= max_attempts) continue;
+        const double acceptance = std::max(0.1, (w.kept + 1.0) / (w.committed + 2.0));
+        const int ahead = w.submitted - w.committed;
+        if (ahead >= std::max(1.0, std::ceil((a.per_object - w.kept) / acceptance))) continue;
+        pool.Submit(std::to_string(k) + " " + std::to_string(w.submitted++));
+        added = true;
+      }
+    }
+  };
+  report();
+  refill();
+  while (auto result = pool.Next()) {
+    std::istringstream in(result->task);
+    int k = 0, attempt = 0;
+    in >> k >> attempt;
+    ObjectWork& w = work[k];
+    ++attempts_run;
+    GraspRecord r;
+    if (result->lost) {
+      r.hand = hand.name();
+      r.object = w.key;
+      r.attempt = attempt;
+      r.seed = AttemptSeed(a.seed, hand.name(), w.key, attempt);
+      r.q = RestPose(hand);
+      r.rejection = "worker process died (" + result->result + ")";
+    } else {
+      r = RecordFromJson(nlohmann::json::parse(result->result), "worker result");
+    }
+    if (!w.Done(a.per_object, max_attempts)) w.waiting.emplace(attempt, std::move(r));
+    // Commit in attempt order until the object has its grasps; later results are dropped.
+    for (auto it = w.waiting.find(w.committed); it != w.waiting.end() && !w.Done(a.per_object, max_attempts);
+         it = w.waiting.find(w.committed)) {
+      writer.Append(it->second);
+      w.kept += it->second.kept;
+      w.cpu_seconds += it->second.metrics.value("seconds", 0.0);
+      ++w.committed;
+      w.waiting.erase(it);
+    }
+    if (w.Done(a.per_object, max_attempts)) w.waiting.clear();
+    report();
+    refill();
+  }
+
+  // Summary: per object, and the batch's rate, acceptance and diversity (PROTOCOL.md's two).
+  const GraspDataset dataset = GraspDataset::Open(out);
+  std::vector<GraspOutcome> kept_outcomes;
+  int kept = 0, committed = 0;
+  double cpu = 0;
+  nlohmann::json per_object = nlohmann::json::object();
+  std::cout << "object                              kept  attempts  acceptance\n";
+  for (const ObjectWork& w : work) {
+    kept += w.kept;
+    committed += w.committed;
+    cpu += w.cpu_seconds;
+    char line[160];
+    std::snprintf(line, sizeof line, "%-34s %5d %9d %10.0f%%%s\n", w.key.c_str(), w.kept, w.committed,
+                  w.committed ? 100.0 * w.kept / w.committed : 0.0,
+                  w.kept < a.per_object ? "  (short: --max-attempts reached)" : "");
+    std::cout << line;
+    per_object[w.key] = {{"kept", w.kept}, {"attempts", w.committed}};
+    for (const GraspRecord* rec : dataset.Kept(hand.name(), w.key)) {
+      GraspOutcome o;
+      o.hand = rec->hand;
+      o.object = rec->object;
+      o.success = true;
+      o.q = rec->q;
+      kept_outcomes.push_back(o);
+    }
+  }
+  const auto summary = Summarise(kept_outcomes);
+  const double div_a = summary.count(hand.name()) ? summary.at(hand.name()).diversity_object : 0;
+  const double div_b = summary.count(hand.name()) ? summary.at(hand.name()).diversity_pooled : 0;
+  const double rate = cpu > 0 ? kept / (cpu / 60) : 0;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "%s: %d grasps kept of %d attempts (%.0f%%), %.1f kept per CPU-minute, diversity (a) %.3f rad, "
+                "(b) %.3f rad -> %s\n",
+                hand.name().c_str(), kept, committed, committed ? 100.0 * kept / committed : 0.0, rate, div_a, div_b,
+                out.string().c_str());
+  std::cout << text;
+  const fs::path summary_file =
+      out / (shard_n > 1 ? "summary-" + hand.name() + ".shard-" + std::to_string(shard_i) + ".json"
+                         : "summary-" + hand.name() + ".json");
+  WriteJsonFileAtomically(summary_file, {{"hand", hand.name()},
+                                         {"kept", kept},
+                                         {"attempts", committed},
+                                         {"acceptance", committed ? double(kept) / committed : 0.0},
+                                         {"cpu_seconds", cpu},
+                                         {"kept_per_cpu_minute", rate},
+                                         {"diversity_object_rad", div_a},
+                                         {"diversity_pooled_rad", div_b},
+                                         {"objects", per_object}});
+}
+
+}  // namespace
+
+void AddSynthCommand(CLI::App& app) {
+  static SynthArgs a;
+  auto* cmd = app.add_subcommand("synth", "synthesise physically validated grasps into a data set (resumable)");
+  std::string* data = AddDataOption(cmd);
+  cmd->add_option("--hand", a.hand, "hand name or URDF")->required();
+  cmd->add_option("--objects", a.objects, "object list file (one name per line) or a,b,c")->required();
+  cmd->add_option("--per-object", a.per_object, "validated grasps to keep per object")->capture_default_str();
+  cmd->add_option("--max-attempts", a.max_attempts, "attempts per object at most (default max(100, 20 x per-object))");
+  cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
+  cmd->add_option("--seed", a.seed, "base seed of all attempts")->capture_default_str();
+  cmd->add_option("-j,--jobs", a.jobs, "worker processes (default: all cores)")->check(CLI::Range(1, 256));
+  cmd->add_option("--shard", a.shard, "objects i, i+N, ... of the list only (split across machines)")
+      ->capture_default_str();
+  cmd->add_option("-o,--out", a.out, "data-set folder (created; an existing one is resumed)")->required();
+  cmd->callback([data] { RunSynth(a, ResolveDataRoot(*data)); });
+}
+
+}  // namespace geomatch::app
