@@ -6,6 +6,8 @@
 // grasps, so the data set does not depend on the number of workers or on interruptions: a run
 // that is killed and started again with the same command goes on from the last committed
 // attempt and ends with the same records as a run that was never interrupted.
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -101,6 +103,12 @@ nlohmann::json Metrics(const SynthCandidate& c) {
   return m;
 }
 
+double ProcessCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 struct ObjectWork {
   std::string name, key;
   int kept = 0, committed = 0;  // committed attempts: 0 .. committed-1
@@ -175,7 +183,7 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
     }
     ++w.committed;
     w.kept += r.kept;
-    w.cpu_seconds += r.metrics.value("seconds", 0.0);
+    w.cpu_seconds += r.metrics.value("cpu_seconds", 0.0);
   }
   for (ObjectWork& w : work) w.submitted = w.committed;
   int resumed = 0;
@@ -197,11 +205,14 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
     r.attempt = attempt;
     r.seed = AttemptSeed(a.seed, hand.name(), work[k].key, attempt);
     try {
+      // CPU time, not wall time: the rate must not depend on what else the machine runs.
+      const double cpu_start = ProcessCpuSeconds();
       const SynthCandidate c = SynthesizeGrasp(synth_hand, objects[k], r.seed, options, sim);
       r.kept = c.kept;
       r.q = c.q;
       r.rejection = c.rejection;
       r.metrics = Metrics(c);
+      r.metrics["cpu_seconds"] = ProcessCpuSeconds() - cpu_start;
     } catch (const std::exception& e) {
       r.q = RestPose(hand);
       r.rejection = std::string("synthesis error: ") + e.what();
@@ -260,7 +271,7 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
          it = w.waiting.find(w.committed)) {
       writer.Append(it->second);
       w.kept += it->second.kept;
-      w.cpu_seconds += it->second.metrics.value("seconds", 0.0);
+      w.cpu_seconds += it->second.metrics.value("cpu_seconds", 0.0);
       ++w.committed;
       w.waiting.erase(it);
     }

@@ -280,6 +280,7 @@ std::vector<std::string> RecordsWithoutTimes(const std::filesystem::path& file) 
   for (std::string line; std::getline(in, line);) {
     auto j = nlohmann::json::parse(line);
     j["metrics"].erase("seconds");
+    j["metrics"].erase("cpu_seconds");
     rows.push_back(j.dump());
   }
   std::sort(rows.begin(), rows.end());

@@ -2,9 +2,16 @@
 // save, reload — the annotation workflow a person follows in the GUI.
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include "app/inspector/inspector_state.h"
 #include "app/inspector/recent_files.h"
 #include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/data/grasp_dataset.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/point_cloud_io.h"
+#include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
 #include "tests/test_util.h"
 
@@ -208,6 +215,59 @@ TEST(InspectorState, ShakeTestRecordsAPlaybackOfTheCurrentGrasp) {
   s.SetJoint(1, 0.0);
   s.RunShake();
   EXPECT_FALSE(s.shake()->success);  // both jaws open: the box drifts away
+}
+
+TEST(InspectorState, BrowsesADataSetWithItsContactLabels) {
+  // A one-grasp data set: gripper2 squeezing the bundled box.
+  TempDir dir;
+  const HandModel hand = LoadHand("gripper2", std::nullopt);
+  Manifest m;
+  m.generator = {{"method", "test"}};
+  ManifestHand mh;
+  mh.dof = hand.NumDof();
+  for (int d = 0; d < hand.NumDof(); ++d) mh.joints.push_back(hand.joints()[hand.DofJoint(d)].name);
+  mh.keypoints = ReadJsonFile(*DefaultKeypointFile(hand));
+  mh.keypoints_hash = HashText(mh.keypoints.dump());
+  m.hands["gripper2"] = mh;
+  m.objects["box"] = {"clouds/box.ply", 2048, "box"};
+  UpdateManifest(dir.path(), m);
+  std::filesystem::create_directories(dir / "clouds");
+  WritePointCloud(dir / "clouds/box.ply", SampleSurface(LoadMesh(ResolveObject("box", std::nullopt)), 2048, 1).cloud);
+  GraspRecord r;
+  r.hand = "gripper2";
+  r.object = "box";
+  r.kept = true;
+  r.q = (Eigen::VectorXd(11) << 0, 0, -0.06, 1, 0, 0, 0, 1, 0, 0.0148, 0.0148).finished();
+  r.metrics = {{"test", {{"success", true}, {"displacement_m", {0.001, 0, 0, 0, 0, 0}}}}};
+  {
+    RecordWriter w(GraspsFile(dir.path(), "gripper2"));
+    w.Append(r);
+    r.attempt = 1;
+    r.kept = false;  // rejected attempts are not browsed
+    w.Append(r);
+  }
+  InspectorState s(std::nullopt);
+  EXPECT_THROW(s.ShowDatasetGrasp("gripper2", "box", 0), Error);  // nothing open
+  s.OpenDataset(dir.path());
+  EXPECT_NE(s.message().find("1 kept grasps"), std::string::npos) << s.message();
+  EXPECT_THROW(s.ShowDatasetGrasp("gripper3", "box", 0), Error);
+  s.ShowDatasetGrasp("gripper2", "box", 5);  // clamped to the one grasp
+  ASSERT_TRUE(s.dataset_grasp());
+  EXPECT_EQ(s.dataset_index(), 0);
+  EXPECT_EQ(s.hand()->name(), "gripper2");
+  EXPECT_NEAR(s.joints()[0], 0.0148, 1e-12);
+  EXPECT_NEAR(s.base().translation().z(), -0.06, 1e-12);
+  // Jaw keypoints touch the box: in contact; the heatmap marks 20 points per contact keypoint.
+  ASSERT_TRUE(s.labels());
+  EXPECT_TRUE(s.labels()->in_contact[0]);
+  EXPECT_TRUE(s.labels()->in_contact[1]);
+  ASSERT_TRUE(s.heatmap());
+  EXPECT_EQ(s.heatmap()->values.size(), 2048u);
+  s.SetLabelKeypoint(0);
+  EXPECT_FLOAT_EQ(std::accumulate(s.heatmap()->values.begin(), s.heatmap()->values.end(), 0.0f), 20.0f);
+  const render::Scene scene = s.BuildScene();
+  ASSERT_TRUE(scene.colorbar);
+  EXPECT_NE(scene.colorbar->title.find("keypoint 0"), std::string::npos);
 }
 
 TEST(RecentFiles, NewestFirstAndPersistent) {

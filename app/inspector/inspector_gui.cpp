@@ -32,7 +32,8 @@ struct Gui {
   InspectorState& state;
   render::Renderer& renderer;
   RecentFiles recent;
-  std::string hand_input, object_input, save_path, contacts_path;
+  std::string hand_input, object_input, save_path, contacts_path, dataset_path;
+  int dataset_hand = 0, dataset_object = 0;
   bool error = false;
   bool confirm_close = false;
   bool want_quit = false;
@@ -73,6 +74,8 @@ std::string Signature(const Gui& gui) {
   const Eigen::Matrix4d base = s.base().matrix();
   for (int i = 0; i < 12; ++i) sig += std::to_string(base(i % 3, i / 3)) + ",";
   sig += "ik" + std::to_string(s.ik_version()) + ",";
+  sig += "ds" + std::to_string(s.dataset_grasp() ? s.dataset_grasp()->attempt : -1) + "/" +
+         std::to_string(s.label_keypoint()) + (s.heatmap() ? "h" : "") + ",";
   if (s.shake()) sig += "shake" + std::to_string(s.shake()->seconds) + std::to_string(s.shake_time) + std::to_string(s.shake_view);
   sig += std::to_string(s.editor().version()) + "|" + std::to_string(s.selected_slot) + s.object_name() +
          std::to_string(s.pick_palm) + std::to_string(s.show_cloud) + std::to_string(s.show_keypoints) +
@@ -291,6 +294,98 @@ void ShakePanel(Gui& gui) {
   }
 }
 
+void DatasetPanel(Gui& gui) {
+  InspectorState& s = gui.state;
+  if (s.dataset()) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  if (!ImGui::CollapsingHeader("Data set")) return;
+  ImGui::InputTextWithHint("##dataset", "data-set folder (geomatch synth)", &gui.dataset_path);
+  ImGui::SameLine();
+  if (ImGui::Button("Open##dataset")) Try(gui, [&] { s.OpenDataset(gui.dataset_path); });
+  const GraspDataset* d = s.dataset();
+  if (!d) return;
+  std::vector<std::string> hands, objects;
+  for (const auto& [name, h] : d->manifest().hands) hands.push_back(name);
+  for (const auto& [name, o] : d->manifest().objects) objects.push_back(name);
+  if (hands.empty() || objects.empty()) return;
+  gui.dataset_hand = std::clamp(gui.dataset_hand, 0, static_cast<int>(hands.size()) - 1);
+  gui.dataset_object = std::clamp(gui.dataset_object, 0, static_cast<int>(objects.size()) - 1);
+  auto combo = [](const char* label, int* index, const std::vector<std::string>& items) {
+    bool changed = false;
+    if (ImGui::BeginCombo(label, items[*index].c_str())) {
+      for (int i = 0; i < static_cast<int>(items.size()); ++i) {
+        if (ImGui::Selectable(items[i].c_str(), i == *index)) {
+          changed = i != *index;
+          *index = i;
+        }
+      }
+      ImGui::EndCombo();
+    }
+    return changed;
+  };
+  const bool changed = combo("hand##ds", &gui.dataset_hand, hands) | combo("object##ds", &gui.dataset_object, objects);
+  const std::string& hand = hands[gui.dataset_hand];
+  const std::string& object = objects[gui.dataset_object];
+  const int count = static_cast<int>(d->Kept(hand, object).size());
+  ImGui::Text("%d kept grasps", count);
+  if (count == 0) return;
+  int index = s.dataset_grasp() ? s.dataset_index() : 0;
+  bool show = changed;
+  if (ImGui::Button("Show##ds")) show = true;
+  ImGui::SameLine();
+  if (ImGui::Button("<##ds")) {
+    index = std::max(0, index - 1);
+    show = true;
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(160);
+  int shown = index + 1;
+  if (ImGui::SliderInt("##dsindex", &shown, 1, count)) {
+    index = shown - 1;
+    show = true;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button(">##ds")) {
+    index = std::min(count - 1, index + 1);
+    show = true;
+  }
+  if (show) {
+    Try(gui, [&] {
+      s.ShowDatasetGrasp(hand, object, changed ? 0 : index);
+      gui.fit_pending = changed;
+    });
+  }
+  int keypoint = s.label_keypoint();
+  if (ImGui::SliderInt("labels of keypoint", &keypoint, -1, kNumKeypoints - 1, keypoint < 0 ? "all" : "%d")) {
+    s.SetLabelKeypoint(keypoint);
+  }
+  const GraspRecord* r = s.dataset_grasp();
+  if (!r) return;
+  ImGui::Text("attempt %d, seed %llu", r->attempt, static_cast<unsigned long long>(r->seed));
+  if (const auto& labels = s.labels()) {
+    std::string flags;
+    for (int i = 0; i < kNumKeypoints; ++i) flags += labels->in_contact[i] ? std::to_string(i) + " " : "";
+    ImGui::Text("keypoints in contact: %s", flags.empty() ? "none" : flags.c_str());
+  }
+  const nlohmann::json& m = r->metrics;
+  if (m.contains("energy")) {
+    const auto& e = m["energy"];
+    ImGui::Text("contacts %.1f mm off, hand %.1f mm inside, force closure %.2f",
+                1000 * e.value("contact_distance_m", 0.0), 1000 * e.value("penetration_m", 0.0),
+                e.value("force_closure", 0.0));
+  }
+  if (m.contains("test")) {
+    const auto& t = m["test"];
+    std::string moved;
+    for (const auto& v : t.value("displacement_m", nlohmann::json::array())) {
+      char cm[16];
+      std::snprintf(cm, sizeof cm, "%.2f ", 100 * v.get<double>());
+      moved += cm;
+    }
+    ImGui::TextWrapped("shake test %s; moved (cm, +x -x +y -y +z -z): %s", t.value("success", false) ? "held" : "failed",
+                       moved.c_str());
+  }
+}
+
 void ViewPanel(Gui& gui) {
   InspectorState& s = gui.state;
   if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -405,6 +500,7 @@ void Frame(Gui& gui, int width, int height) {
   JointPanel(gui);
   IkPanel(gui);
   ShakePanel(gui);
+  DatasetPanel(gui);
   ViewPanel(gui);
   ImGui::End();
 
@@ -452,6 +548,15 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
       ThrowFileError(options.pose, e.what());
     }
   }
+  if (!options.dataset.empty()) {
+    state.OpenDataset(options.dataset);
+    if (!options.dataset_hand.empty() || !options.dataset_object.empty()) {
+      const auto& m = state.dataset()->manifest();
+      const std::string hand = options.dataset_hand.empty() ? m.hands.begin()->first : options.dataset_hand;
+      const std::string object = options.dataset_object.empty() ? m.objects.begin()->first : options.dataset_object;
+      state.ShowDatasetGrasp(hand, object, options.dataset_index);
+    }
+  }
   if (options.shake) {
     state.RunShake();
     if (options.shake_time >= 0) state.shake_time = options.shake_time;
@@ -461,6 +566,14 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
   render::Renderer renderer(*context);
   auto* window = static_cast<GLFWwindow*>(context->NativeWindow());
   Gui gui(state, renderer, options);
+  if (const GraspRecord* r = state.dataset_grasp()) {
+    // The panel's choices follow the grasp shown at start.
+    auto index_of = [](const auto& map, const std::string& key) {
+      return static_cast<int>(std::distance(map.begin(), map.find(key)));
+    };
+    gui.dataset_hand = index_of(state.dataset()->manifest().hands, r->hand);
+    gui.dataset_object = index_of(state.dataset()->manifest().objects, r->object);
+  }
   glfwSetWindowUserPointer(window, &gui);
   glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
     Gui& g = *static_cast<Gui*>(glfwGetWindowUserPointer(w));

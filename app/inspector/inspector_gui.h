@@ -11,6 +11,9 @@ struct InspectorOptions {
   std::string hand, object, keypoints, contacts;
   bool solve_ik = false;    // solve IK for the contacts before the first frame
   std::string pose;         // pose JSON to start from
+  std::string dataset;      // data set to open; with dataset_hand/object, the first grasp is shown
+  std::string dataset_hand, dataset_object;
+  int dataset_index = 0;
   bool shake = false;       // run the shake test on the start pose before the first frame
   double shake_time = -1;   // with shake: show the recording at this time (s)
   int width = 1280, height = 800;

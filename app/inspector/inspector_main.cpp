@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
   app.add_option("--q", o.pose, "pose JSON {\"q\": [...]} to start from");
   auto* shake = app.add_flag("--shake", o.shake, "run the shake test on the start pose");
   app.add_option("--shake-time", o.shake_time, "with --shake: show the recording at this time (s)")->needs(shake);
+  auto* dataset = app.add_option("--dataset", o.dataset, "grasp data set (geomatch synth) to browse");
+  app.add_option("--dataset-hand", o.dataset_hand, "with --dataset: show this hand's grasps")->needs(dataset);
+  app.add_option("--dataset-object", o.dataset_object, "with --dataset: on this object")->needs(dataset);
+  app.add_option("--dataset-index", o.dataset_index, "with --dataset: grasp number (from 0)")->needs(dataset);
   app.add_option("--data", data, "data-set folder; default $GEOMATCH_DATA");
   app.add_option("--size", size, "window size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--run-frames", o.run_frames, "quit after N frames (automation)");

@@ -8,6 +8,7 @@
 #include "core/geometry/ray_pick.h"
 #include "core/hand/keypoint_suggest.h"
 #include "core/hand/kinematics.h"
+#include "core/geometry/kd_tree.h"
 
 namespace geomatch::app {
 namespace fs = std::filesystem;
@@ -25,6 +26,9 @@ void InspectorState::LoadHand(const std::string& name_or_urdf) {
   ClearIk();
   ClearShake();
   collision_.reset();
+  heatmap_.reset();
+  labels_.reset();
+  dataset_grasp_ = nullptr;
   keypoint_file_.clear();
   editor_.Reset();
   if (const auto file = DefaultKeypointFile(*hand_)) {
@@ -41,6 +45,9 @@ void InspectorState::LoadObject(const std::string& name_or_mesh) {
   object_distance_.reset();
   sim_object_.reset();
   ClearShake();
+  heatmap_.reset();
+  labels_.reset();
+  dataset_grasp_ = nullptr;
   object_name_ = name_or_mesh;
   message_ = "loaded object " + name_or_mesh;
 }
@@ -173,6 +180,55 @@ double InspectorState::ShakeDisplacementNow() const {
   return (FrameAt(*shake_, shake_time).object.translation() - shake_->frames.front().object.translation()).norm();
 }
 
+void InspectorState::OpenDataset(const fs::path& dir) {
+  GraspDataset d = GraspDataset::Open(dir);
+  int kept = 0;
+  for (const GraspRecord& r : d.records()) kept += r.kept;
+  dataset_ = std::move(d);
+  dataset_grasp_ = nullptr;
+  labels_.reset();
+  heatmap_.reset();
+  message_ = "opened data set " + dir.string() + ": " + std::to_string(dataset_->manifest().hands.size()) + " hand(s), " +
+             std::to_string(dataset_->manifest().objects.size()) + " object(s), " + std::to_string(kept) + " kept grasps";
+}
+
+void InspectorState::ShowDatasetGrasp(const std::string& hand, const std::string& object, int index) {
+  if (!dataset_) throw Error("open a data set first");
+  const auto kept = dataset_->Kept(hand, object);
+  if (kept.empty()) throw Error("the data set has no kept grasps of '" + hand + "' on '" + object + "'");
+  index = std::clamp(index, 0, static_cast<int>(kept.size()) - 1);
+  const GraspRecord& r = *kept[index];
+  if (!hand_ || hand_->name() != hand) LoadHand(hand);
+  const std::string& source = dataset_->manifest().objects.at(object).source;
+  if (object_name_ != source) LoadObject(source);
+  SetPoseJson(nlohmann::json({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())}}).dump());
+  // Labels from the keypoints the data set was made with, on its own object cloud.
+  const KeypointSet set =
+      KeypointsFromJson(dataset_->manifest().hands.at(hand).keypoints, *hand_, dataset_->dir().string() + " manifest");
+  const PointCloud cloud = dataset_->Cloud(object);
+  const KdTree tree(cloud.points);
+  labels_ = ComputeContactLabels(tree, KeypointPositions(*hand_, set, LinkTransforms(*hand_, r.q)));
+  heatmap_ = Heatmap{cloud.points, {}, ""};
+  dataset_grasp_ = &r;
+  dataset_index_ = index;
+  UpdateLabelHeatmap();
+  message_ = "grasp " + std::to_string(index + 1) + "/" + std::to_string(kept.size()) + " of " + hand + " on " + object +
+             " (attempt " + std::to_string(r.attempt) + ")";
+}
+
+void InspectorState::SetLabelKeypoint(int keypoint) {
+  label_keypoint_ = std::clamp(keypoint, -1, kNumKeypoints - 1);
+  UpdateLabelHeatmap();
+}
+
+void InspectorState::UpdateLabelHeatmap() {
+  if (!labels_ || !heatmap_) return;
+  const Eigen::MatrixXf map = labels_->Map(static_cast<int>(heatmap_->points.rows()));
+  const Eigen::VectorXf v = label_keypoint_ < 0 ? Eigen::VectorXf(map.rowwise().maxCoeff()) : Eigen::VectorXf(map.col(label_keypoint_));
+  heatmap_->values.assign(v.data(), v.data() + v.size());
+  heatmap_->title = label_keypoint_ < 0 ? "contact labels" : "contact labels, keypoint " + std::to_string(label_keypoint_);
+}
+
 void InspectorState::ClearIk() {
   ik_targets_.reset();
   ik_result_.reset();
@@ -287,6 +343,11 @@ render::Scene InspectorState::BuildScene() const {
                     PhaseAt(shake_options_, now.time).c_str(), 1000 * ShakeDisplacementNow());
       scene.texts.push_back({text, {12, 10}});
     }
+  }
+  if (heatmap_ && show_object) {
+    const Eigen::Vector3d extent = heatmap_->points.colwise().maxCoeff() - heatmap_->points.colwise().minCoeff();
+    AddHeatmap(scene, heatmap_->points, heatmap_->values, render::Colormap::kViridis, heatmap_->title,
+               static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));
   }
   if (!hand_) return scene;
   const auto T = Transforms();

@@ -11,6 +11,8 @@
 #include "app/inspector/keypoint_editor.h"
 #include "app/scene_builder.h"
 #include "core/data/catalog.h"
+#include "core/data/contact_labels.h"
+#include "core/data/grasp_dataset.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
 #include "core/ik/contacts_io.h"
@@ -81,6 +83,28 @@ class InspectorState {
   double ShakeDisplacementNow() const;
   bool ShowingShake() const { return shake_ && shake_view && !shake_->frames.empty(); }
 
+  // --- data set browser (a folder from `geomatch synth`): step through the kept grasps of a
+  // hand on an object; the hand is posed at the grasp, the object's cloud shows the grasp's
+  // contact-map labels (PROTOCOL "Labels") as a heatmap.
+  void OpenDataset(const std::filesystem::path& dir);
+  const GraspDataset* dataset() const { return dataset_ ? &*dataset_ : nullptr; }
+  // Kept grasp `index` (clamped) of `hand` on `object`; loads both when they change.
+  void ShowDatasetGrasp(const std::string& hand, const std::string& object, int index);
+  const GraspRecord* dataset_grasp() const { return dataset_grasp_; }
+  int dataset_index() const { return dataset_index_; }
+  // Which labels the heatmap shows: -1 all keypoints (any contact), 0..5 one keypoint.
+  void SetLabelKeypoint(int keypoint);
+  int label_keypoint() const { return label_keypoint_; }
+  const std::optional<ContactLabels>& labels() const { return labels_; }
+
+  // A scalar field over a point cloud, drawn as a heatmap with a colour bar.
+  struct Heatmap {
+    Points points;
+    std::vector<float> values;
+    std::string title;
+  };
+  const std::optional<Heatmap>& heatmap() const { return heatmap_; }
+
   // --- view
   render::OrbitCamera camera;
   bool show_cloud = true;
@@ -115,6 +139,13 @@ class InspectorState {
   std::optional<SimObject> sim_object_;     // built on first shake test with an object
   SimOptions shake_options_;
   std::optional<ShakeResult> shake_;
+  std::optional<GraspDataset> dataset_;
+  const GraspRecord* dataset_grasp_ = nullptr;
+  int dataset_index_ = 0;
+  int label_keypoint_ = -1;
+  std::optional<ContactLabels> labels_;
+  std::optional<Heatmap> heatmap_;
+  void UpdateLabelHeatmap();
   std::string object_name_;
   KeypointEditor editor_;
   std::filesystem::path keypoint_file_;

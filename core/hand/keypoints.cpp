@@ -49,9 +49,7 @@ void ValidateKeypoints(const KeypointSet& set, const HandModel& hand, const std:
   if (set.palm_center) ValidateLinkPoint(*set.palm_center, hand, where + ": palm_center");
 }
 
-KeypointSet LoadKeypoints(const std::filesystem::path& path, const HandModel& hand) {
-  const nlohmann::json j = ReadJsonFile(path);
-  const std::string where = path.string();
+KeypointSet KeypointsFromJson(const nlohmann::json& j, const HandModel& hand, const std::string& where) {
   if (!j.is_object() || !j.contains("keypoints") || !j["keypoints"].is_array()) {
     throw Error(where + ": needs a \"keypoints\" array");
   }
@@ -69,14 +67,23 @@ KeypointSet LoadKeypoints(const std::filesystem::path& path, const HandModel& ha
   return set;
 }
 
-void SaveKeypoints(const std::filesystem::path& path, const KeypointSet& set,
-                   const HandModel& hand) {
-  ValidateKeypoints(set, hand, path.string());
+KeypointSet LoadKeypoints(const std::filesystem::path& path, const HandModel& hand) {
+  return KeypointsFromJson(ReadJsonFile(path), hand, path.string());
+}
+
+nlohmann::json KeypointsToJson(const KeypointSet& set, const std::string& hand) {
   nlohmann::json j;
-  j["hand"] = hand.name();
+  j["hand"] = hand;
   j["keypoints"] = nlohmann::json::array();
   for (const auto& kp : set.keypoints) j["keypoints"].push_back(ToJson(kp));
   if (set.palm_center) j["palm_center"] = ToJson(*set.palm_center);
+  return j;
+}
+
+void SaveKeypoints(const std::filesystem::path& path, const KeypointSet& set,
+                   const HandModel& hand) {
+  ValidateKeypoints(set, hand, path.string());
+  const nlohmann::json j = KeypointsToJson(set, hand.name());
   WriteJsonFileAtomically(path, j);
 }
 

@@ -6,6 +6,7 @@
 //    "palm_center": {"link": "<link>", "point": [x, y, z]}}      (palm_center optional)
 #include <Eigen/Core>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct KeypointSet {
 // Parses and validates against `hand`: exactly kNumKeypoints entries, known links, finite
 // coordinates, hand name matching. Throws geomatch::Error naming the file and the entry.
 KeypointSet LoadKeypoints(const std::filesystem::path& path, const HandModel& hand);
+// The same from parsed JSON; `where` names the source in messages.
+KeypointSet KeypointsFromJson(const nlohmann::json& j, const HandModel& hand, const std::string& where);
+nlohmann::json KeypointsToJson(const KeypointSet& set, const std::string& hand);
 // Validates the same rules; `where` names the source in messages.
 void ValidateKeypoints(const KeypointSet& set, const HandModel& hand, const std::string& where);
 // Writes atomically after validating.
