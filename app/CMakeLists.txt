@@ -15,7 +15,8 @@ add_executable(geomatch
   cmd_keypoints.cpp
   cmd_ik.cpp
   cmd_eval.cpp
-  cmd_synth.cpp)
+  cmd_synth.cpp
+  cmd_dataset.cpp)
 target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik geomatch_sim geomatch_eval
   geomatch_synth CLI11::CLI11)
 

@@ -15,18 +15,6 @@
 namespace geomatch::app {
 namespace {
 
-nlohmann::json ToJson(const KeypointSet& set) {
-  nlohmann::json j;
-  j["hand"] = set.hand;
-  j["keypoints"] = nlohmann::json::array();
-  auto lp = [](const LinkPoint& p) {
-    return nlohmann::json{{"link", p.link}, {"point", {p.p_link.x(), p.p_link.y(), p.p_link.z()}}};
-  };
-  for (const auto& kp : set.keypoints) j["keypoints"].push_back(lp(kp));
-  if (set.palm_center) j["palm_center"] = lp(*set.palm_center);
-  return j;
-}
-
 void Check(const HandModel& hand, const std::filesystem::path& file) {
   const KeypointSet set = LoadKeypoints(file, hand);
   const auto T = LinkTransforms(hand, RestPose(hand));
@@ -74,7 +62,7 @@ void AddKeypointsCommand(CLI::App& app) {
     const KeypointSet set =
         SuggestKeypoints(hand, SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed));
     if (out.empty()) {
-      std::cout << ToJson(set).dump(2) << "\n";
+      std::cout << KeypointsToJson(set, hand.name()).dump(2) << "\n";
     } else {
       SaveKeypoints(out, set, hand);
       std::cout << "suggested keypoints for " << hand.name() << " -> " << out << "\n";

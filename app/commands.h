@@ -16,5 +16,6 @@ void AddIkCommand(CLI::App& app);
 void AddContactsCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
+void AddDatasetCommand(CLI::App& app);
 
 }  // namespace geomatch::app

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddContactsCommand(app);
   geomatch::app::AddEvalCommand(app);
   geomatch::app::AddSynthCommand(app);
+  geomatch::app::AddDatasetCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -321,6 +321,19 @@ TEST(Cli, SynthResumesAfterAKillWithTheSameRecordsAndEvalConfirmsThem) {
   const auto report = nlohmann::json::parse(in);
   EXPECT_DOUBLE_EQ(report["hands"]["gripper2"]["success_rate"].get<double>(), 100.0);
   EXPECT_EQ(report["grasps"].size(), 6u);
+
+  // What it holds, in numbers and in a picture.
+  const CliRun info = Geomatch("dataset info " + killed.string());
+  ASSERT_EQ(info.code, 0) << info.output;
+  EXPECT_NE(info.output.find("gripper2           box                                   3"), std::string::npos)
+      << info.output;
+  const CliRun sheet = Geomatch("dataset sheet " + killed.string() + " --hand gripper2 --count 4 -o " +
+                                (dir / "sheet.png").string());
+  ASSERT_EQ(sheet.code, 0) << sheet.output;
+  EXPECT_NE(sheet.output.find("4 gripper2 grasps on 2 object(s)"), std::string::npos) << sheet.output;
+  EXPECT_GT(render::DistinctColors(render::ReadPng(dir / "sheet.png")), 50);
+  ExpectOneLineError(Geomatch("dataset sheet " + killed.string() + " --hand barrett -o " + (dir / "x.png").string()),
+                     "has no hand 'barrett'");
 }
 
 TEST(Cli, SynthRejectsBadInputWithoutWritingAnything) {

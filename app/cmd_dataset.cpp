@@ -1,0 +1,129 @@
+// geomatch dataset info | sheet: what a grasp data set (geomatch synth) holds, in numbers and
+// in pictures.
+#include <iostream>
+#include <map>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/scene_builder.h"
+#include "core/common/error.h"
+#include "core/data/grasp_dataset.h"
+#include "core/geometry/mesh_io.h"
+#include "core/hand/keypoints.h"
+#include "core/hand/kinematics.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+
+namespace geomatch::app {
+namespace {
+
+void Info(const std::string& dir) {
+  const GraspDataset d = GraspDataset::Open(dir);
+  const Manifest& m = d.manifest();
+  std::cout << dir << ": data set " << m.id << ", " << m.hands.size() << " hand(s), " << m.objects.size()
+            << " object(s), " << d.records().size() << " attempts\n";
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> counts;  // (hand, object) -> kept, attempts
+  for (const GraspRecord& r : d.records()) {
+    auto& c = counts[{r.hand, r.object}];
+    c.first += r.kept;
+    ++c.second;
+  }
+  std::printf("%-18s %-32s %6s %9s\n", "hand", "object", "kept", "attempts");
+  for (const auto& [key, c] : counts) {
+    std::printf("%-18s %-32s %6d %9d\n", key.first.c_str(), key.second.c_str(), c.first, c.second);
+  }
+}
+
+// One tile: the object and the hand at the grasp, framed on the object and the keypoints (a
+// whole forearm would make the grasp itself tiny).
+render::Image Tile(render::Renderer& renderer, const HandModel& hand, const KeypointSet& keypoints,
+                   const std::shared_ptr<const render::MeshGeometry>& object, const render::Bounds3f& object_bounds,
+                   const GraspRecord& r, const std::string& view, int w, int h) {
+  render::Scene scene;
+  AddObject(scene, object);
+  const auto T = LinkTransforms(hand, r.q);
+  HandDrawable(hand).Draw(scene, T, 0.9f);
+  render::Bounds3f frame = object_bounds;
+  const auto points = KeypointPositions(hand, keypoints, T);
+  for (int i = 0; i < points.rows(); ++i) frame.Extend(Eigen::Vector3d(points.row(i).transpose()).cast<float>());
+  const Eigen::Vector3f pad = 0.15f * (frame.max - frame.min);
+  frame.min -= pad;
+  frame.max += pad;
+  render::OrbitCamera camera;
+  camera.SetView(view);
+  camera.Fit(frame, float(w) / float(h));
+  scene.camera = camera.ToCamera();
+  scene.grid = false;
+  scene.texts.push_back({r.object + " #" + std::to_string(r.attempt), {8, 6}});
+  return renderer.Render(scene, w, h);
+}
+
+void Sheet(const std::string& dir, const std::string& hand_name, int count, const std::string& view,
+           const std::string& out, const DataRoot& root) {
+  if (count < 1 || count > 200) throw Error("--count must be within 1..200");
+  const GraspDataset d = GraspDataset::Open(dir);
+  if (!d.manifest().hands.count(hand_name)) ThrowFileError(dir, "has no hand '" + hand_name + "'");
+  const HandModel hand = LoadHand(hand_name, root);
+  const KeypointSet keypoints =
+      KeypointsFromJson(d.manifest().hands.at(hand_name).keypoints, hand, dir + " manifest");
+  // Grasps spread over the objects: the first of every object, then the second, ...
+  std::map<std::string, std::vector<const GraspRecord*>> by_object;
+  for (const GraspRecord* r : d.Kept(hand_name)) by_object[r->object].push_back(r);
+  if (by_object.empty()) ThrowFileError(dir, "has no kept grasps of '" + hand_name + "'");
+  std::vector<const GraspRecord*> chosen;
+  for (size_t k = 0; static_cast<int>(chosen.size()) < count; ++k) {
+    bool any = false;
+    for (const auto& [object, records] : by_object) {
+      if (k < records.size() && static_cast<int>(chosen.size()) < count) {
+        chosen.push_back(records[k]);
+        any = true;
+      }
+    }
+    if (!any) break;
+  }
+  const int w = 320, h = 280, cols = std::min<int>(4, chosen.size());
+  const int rows = (static_cast<int>(chosen.size()) + cols - 1) / cols;
+  auto context = render::CreateContext("osmesa", {w, h});
+  render::Renderer renderer(*context);
+  render::Image canvas{w * cols, h * rows, {}};
+  canvas.rgba.assign(static_cast<size_t>(canvas.width) * canvas.height * 4, 255);
+  std::map<std::string, std::pair<std::shared_ptr<const render::MeshGeometry>, render::Bounds3f>> meshes;
+  for (size_t i = 0; i < chosen.size(); ++i) {
+    const GraspRecord& r = *chosen[i];
+    if (!meshes.count(r.object)) {
+      const TriMesh mesh = LoadMesh(ResolveObject(d.manifest().objects.at(r.object).source, root));
+      render::Bounds3f b;
+      b.min = mesh.vertices.colwise().minCoeff().transpose().cast<float>();
+      b.max = mesh.vertices.colwise().maxCoeff().transpose().cast<float>();
+      meshes[r.object] = {ToGeometry(mesh), b};
+    }
+    const auto& [geometry, bounds] = meshes[r.object];
+    render::Blit(canvas, Tile(renderer, hand, keypoints, geometry, bounds, r, view, w, h), int(i % cols) * w,
+                 int(i / cols) * h);
+  }
+  render::WritePng(out, canvas);
+  std::cout << "contact sheet of " << chosen.size() << " " << hand_name << " grasps on " << by_object.size()
+            << " object(s) -> " << out << "\n";
+}
+
+}  // namespace
+
+void AddDatasetCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("dataset", "Summarise or picture a grasp data set (geomatch synth)");
+  cmd->require_subcommand(1);
+  static std::string dir, hand, view = "iso", out;
+  static int count = 16;
+  auto* info = cmd->add_subcommand("info", "kept grasps and attempts per hand and object");
+  info->add_option("dir", dir, "data-set folder")->required();
+  info->callback([] { Info(dir); });
+  auto* sheet = cmd->add_subcommand("sheet", "contact sheet of kept grasps of one hand");
+  sheet->add_option("dir", dir, "data-set folder")->required();
+  sheet->add_option("--hand", hand, "hand")->required();
+  sheet->add_option("--count", count, "grasps on the sheet")->capture_default_str();
+  sheet->add_option("--view", view, "front, back, side, left, top, iso")->capture_default_str();
+  sheet->add_option("-o,--out", out, "output PNG")->required();
+  std::string* data = AddDataOption(sheet);
+  sheet->callback([data] { Sheet(dir, hand, count, view, out, ResolveDataRoot(*data)); });
+}
+
+}  // namespace geomatch::app
