@@ -71,7 +71,7 @@ std::string ObjectKey(const std::string& name) {
 }
 
 nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uint64_t seed) {
-  return {{"method", "geomatch-synth-1"},
+  return {{"method", "geomatch-synth-2"},
           {"seed", seed},
           {"rounds", o.rounds},
           {"iterations", o.iterations},

@@ -393,11 +393,12 @@ SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object,
 
   State state;
   annealer.maps().ToParameters(model, q0, &state.v, state.quat, &state.u);
-  // Contacts on a random subset of the fingers (all of them for hands of up to three; three or
-  // more for the others, so a five-finger hand may also pinch), each a random one of the
-  // finger's five candidates nearest the object.
+  // Contacts on a random subset of two or more of the contact groups (fingers and palm), so
+  // pinches, wraps and power grasps all get tried, each a random one of the group's five
+  // candidates nearest the object. (All groups at once: robotiq_3finger kept 1-3% of its
+  // attempts on a lemon or a small cylinder; subsets: 13-17%.)
   const int num_fingers = static_cast<int>(hand.fingers().size());
-  const int active = num_fingers <= 3 ? num_fingers : 3 + rng.UniformInt(num_fingers - 2);
+  const int active = 2 + rng.UniformInt(num_fingers - 1);
   std::vector<int> order(num_fingers);
   for (int f = 0; f < num_fingers; ++f) order[f] = f;
   for (int f = num_fingers - 1; f > 0; --f) std::swap(order[f], order[rng.UniformInt(f + 1)]);

@@ -8,8 +8,9 @@
 //     + w_pen  sum_j max(0, -sdf(p_j))^2                 hand surface points inside the object
 //     + w_self sum_(a,b) max(0, r_a + r_b - |x_a - x_b|)^2   self-penetration of collision spheres
 // with joints held within their limits by construction (core/ik/pose_variables.h). One contact
-// c_i per finger is drawn from that finger's inward-facing surface points; n_i is the object's
-// inward normal at c_i, o the object centre, s a length scale.
+// c_i on each of a random subset (two or more) of the contact groups (the fingers and the
+// palm) is drawn from that group's inward-facing surface points; n_i is the object's inward
+// normal at c_i, o the object centre, s a length scale.
 //
 // Search: a random start around the object (the palm facing the surface from a random side,
 // random roll and stand-off, joints near rest), then annealing rounds of basin hopping: each round
