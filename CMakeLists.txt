@@ -24,6 +24,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
+# LibTorch: imported targets must be visible to core/model, app/ and tests/.
+find_package(Torch REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 

@@ -62,3 +62,14 @@ target_link_libraries(geomatch_eval PUBLIC geomatch_common Eigen3::Eigen nlohman
 add_library(geomatch_synth
   synth/grasp_synth.cpp)
 target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres)
+
+# The network: the only library with LibTorch; linked by geomatch-learn and its tests only.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE GEOMATCH_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+add_library(geomatch_model_config model/model_config.cpp)
+target_link_libraries(geomatch_model_config PUBLIC geomatch_common)
+add_library(geomatch_model
+  model/geomatch_net.cpp
+  model/training.cpp)
+target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES})
+target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")

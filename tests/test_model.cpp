@@ -1,0 +1,245 @@
+// The GeoMatch network, its loss, checkpoints and a short real training run, on a small data set
+// of the bundled hands and objects.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/common/rng.h"
+#include "core/data/catalog.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/surface_distance.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/geometry/point_cloud_io.h"
+#include "core/hand/kinematics.h"
+#include "core/ik/ik_solver.h"
+#include "core/model/training.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+using testing::TempDir;
+
+ModelConfig Tiny() {
+  ModelConfig c = PresetConfig("cpu");
+  c.preset = "test";
+  c.object_points = 128;
+  c.hand_points = 64;
+  c.hidden = 16;
+  c.embedding = 32;
+  c.projection = 8;
+  c.ar_hidden = 16;
+  c.batch = 8;
+  c.epochs = 2;
+  c.lr = 1e-2;
+  // Balanced positives at this cloud size, (N - M) / M, as the cpu preset (model_config.cpp).
+  c.pos_weight_contact = c.pos_weight_ar = (128.0 - 20) / 20;
+  return c;
+}
+
+// A data set whose grasps come at each object from one side (+x, jittered): where the contacts
+// are is learnable from the geometry, so a trained model must beat random guesses on held-out
+// grasps of the same objects.
+void MakeDataset(const std::filesystem::path& dir, int per_object) {
+  Manifest m;
+  m.generator = {{"method", "test"}};
+  const std::vector<std::string> hands = {"gripper2", "gripper3"}, objects = {"box", "sphere", "cylinder", "torus"};
+  std::vector<HandModel> models;
+  for (const std::string& h : hands) {
+    models.push_back(LoadHand(h, std::nullopt));
+    ManifestHand mh;
+    mh.dof = models.back().NumDof();
+    for (int d = 0; d < mh.dof; ++d) mh.joints.push_back(models.back().joints()[models.back().DofJoint(d)].name);
+    mh.keypoints = ReadJsonFile(*DefaultKeypointFile(models.back()));
+    mh.keypoints_hash = HashText(mh.keypoints.dump());
+    m.hands[h] = mh;
+  }
+  for (const std::string& o : objects) m.objects[o] = {"clouds/" + o + ".ply", 2048, o};
+  UpdateManifest(dir, m);
+  std::filesystem::create_directories(dir / "clouds");
+  Rng rng(3);
+  for (size_t h = 0; h < hands.size(); ++h) {
+    const IkSolver solver(models[h], LoadKeypoints(*DefaultKeypointFile(models[h]), models[h]));
+    RecordWriter writer(GraspsFile(dir, hands[h]));
+    for (const std::string& o : objects) {
+      const TriMesh mesh = LoadMesh(ResolveObject(o, std::nullopt));
+      if (h == 0) WritePointCloud(dir / ("clouds/" + o + ".ply"), SampleSurface(mesh, 2048, 7).cloud);
+      const SurfaceDistance surface(mesh);
+      for (int k = 0; k < per_object; ++k) {
+        const Eigen::Vector3d side = Eigen::Vector3d(1, 0.3 * rng.Normal(), 0.3 * rng.Normal()).normalized();
+        GraspRecord r;
+        r.hand = hands[h];
+        r.object = o;
+        r.attempt = k;
+        r.kept = true;
+        r.q = solver.FacingPose(surface, Eigen::Vector3d::Zero(), 0.5 * side, 0.3 * rng.Normal());
+        writer.Append(r);
+      }
+    }
+  }
+}
+
+struct Fixture {
+  Fixture() {
+    MakeDataset(dir.path(), 12);
+  }
+  TempDir dir;
+};
+
+TEST(GeoMatchNet, ShapesOfEveryOutput) {
+  Fixture f;
+  const ModelConfig c = Tiny();
+  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  EXPECT_EQ(set.samples().size(), 96u);
+  EXPECT_EQ(set.hands().size(), 2u);
+  EXPECT_EQ(set.objects().size(), 4u);
+  torch::manual_seed(1);
+  GeoMatchNet net(c);
+  const GraphBatch batch = set.Batch({0, 1, 50}, false, nullptr);
+  EXPECT_EQ(batch.object_adj.sizes(), (std::vector<int64_t>{3 * 128, 3 * 128}));
+  EXPECT_TRUE(batch.object_adj.is_sparse());
+  const auto e = net->Encode(batch);
+  EXPECT_EQ(e.object.sizes(), (std::vector<int64_t>{3, 128, 32}));
+  EXPECT_EQ(e.hand.sizes(), (std::vector<int64_t>{3, 64, 32}));
+  EXPECT_EQ(e.likelihood.sizes(), (std::vector<int64_t>{3, 128, 6}));
+  EXPECT_EQ(e.hand_proj.sizes(), (std::vector<int64_t>{3, 6, 8}));
+  // Unit embeddings: the likelihood logits are cosines.
+  EXPECT_NEAR(e.object.norm(2, 2).mean().item<double>(), 1.0, 1e-5);
+  EXPECT_LE(e.likelihood.abs().max().item<double>(), 1.0 + 1e-5);
+  const auto out = net->Forward(batch);
+  ASSERT_EQ(out.ar.size(), 5u);
+  for (const auto& a : out.ar) EXPECT_EQ(a.sizes(), (std::vector<int64_t>{3, 128}));
+  EXPECT_THROW(net->ArLogits(e, batch.object_x, 0, torch::zeros({3, 0, 3})), Error);
+}
+
+TEST(GeoMatchNet, LossMatchesAHandComputedCase) {
+  ModelConfig c = Tiny();
+  c.pos_weight_contact = 500;
+  c.pos_weight_ar = 200;
+  // One sample, two vertices; logits and labels chosen by hand.
+  GraphBatch batch;
+  batch.labels = torch::zeros({1, 2, 6});
+  batch.labels[0][0][0] = 1;  // vertex 0 is keypoint 0's contact
+  batch.labels[0][1][3] = 1;  // vertex 1 is keypoint 3's
+  GeoMatchNetImpl::Output out;
+  out.likelihood = torch::zeros({1, 2, 6});
+  out.likelihood[0][0][0] = 2.0;
+  for (int k = 1; k < 6; ++k) out.ar.push_back(torch::full({1, 2}, -1.0));
+  const LossTerms loss = GeoMatchLoss(out, batch, c);
+  auto bce = [](double x, double y, double pw) {
+    const double s = 1 / (1 + std::exp(-x));
+    return -(pw * y * std::log(s) + (1 - y) * std::log(1 - s));
+  };
+  // P_F: 12 entries, one positive at logit 2, one positive at 0, ten negatives at 0.
+  const double contact = (bce(2, 1, 500) + bce(0, 1, 500) + 10 * bce(0, 0, 500)) / 12;
+  // AR: modules 1..5, two vertices each at logit -1; only module 3 has a positive.
+  const double ar = (4 * 2 * bce(-1, 0, 200) / 2 + (bce(-1, 1, 200) + bce(-1, 0, 200)) / 2) / 5;
+  EXPECT_NEAR(loss.contact.item<double>(), contact, 1e-4);
+  EXPECT_NEAR(loss.ar.item<double>(), ar, 1e-4);
+  EXPECT_NEAR(loss.total.item<double>(), 0.5 * contact + 0.5 * ar, 1e-4);
+}
+
+TEST(GeoMatchNet, GradientsReachEveryParameter) {
+  Fixture f;
+  const ModelConfig c = Tiny();
+  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  torch::manual_seed(2);
+  GeoMatchNet net(c);
+  Rng rng(1);
+  const GraphBatch batch = set.Batch({0, 13, 40, 77}, true, &rng);
+  GeoMatchLoss(net->Forward(batch), batch, c).total.backward();
+  int checked = 0;
+  for (const auto& p : net->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key() << " gets no gradient";
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+}
+
+TEST(GeoMatchNet, CheckpointsRoundTripAndBadFilesAreRefused) {
+  Fixture f;
+  const ModelConfig c = Tiny();
+  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  torch::manual_seed(3);
+  GeoMatchNet net(c);
+  CheckpointHeader header;
+  header.config = c;
+  header.hands = {"gripper2", "gripper3"};
+  header.keypoint_hashes = {{"gripper2", set.hands()[0].keypoints_hash}, {"gripper3", set.hands()[1].keypoints_hash}};
+  header.dataset_id = set.dataset_id();
+  header.epoch = 7;
+  const auto path = f.dir / "model.pt";
+  SaveCheckpoint(path, net, nullptr, header);
+  const CheckpointHeader read = ReadCheckpointHeader(path);
+  EXPECT_EQ(read.epoch, 7);
+  EXPECT_EQ(read.hands, header.hands);
+  EXPECT_EQ(ToJson(read.config), ToJson(c));
+  torch::manual_seed(99);
+  GeoMatchNet other(read.config);
+  LoadCheckpoint(path, other);
+  const GraphBatch batch = set.Batch({5, 60}, false, nullptr);
+  net->eval();
+  other->eval();
+  EXPECT_TRUE(torch::equal(net->Forward(batch).likelihood, other->Forward(batch).likelihood));
+  // Corrupt, foreign and missing files.
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(f.dir / "cut.pt", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THROW(ReadCheckpointHeader(f.dir / "cut.pt"), Error);
+  std::ofstream(f.dir / "text.pt") << "not a checkpoint";
+  EXPECT_THROW(ReadCheckpointHeader(f.dir / "text.pt"), Error);
+  EXPECT_THROW(ReadCheckpointHeader(f.dir / "none.pt"), Error);
+  ModelConfig wider = c;
+  wider.hidden = 24;
+  GeoMatchNet mismatched(wider);
+  EXPECT_THROW(LoadCheckpoint(path, mismatched), Error);
+}
+
+TEST(GeoMatchNet, TrainingLearnsContactsBetterThanRandomAndResumesExactly) {
+  Fixture f;
+  ModelConfig c = Tiny();
+  c.epochs = 8;
+  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  // Held-out grasps: every fourth of each object and hand.
+  std::vector<int> train, val;
+  for (int i = 0; i < static_cast<int>(set.samples().size()); ++i) (i % 4 == 3 ? val : train).push_back(i);
+  TrainOptions o;
+  o.out = f.dir / "run";
+  o.train = train;
+  o.val = val;
+  const auto history = Train(c, set, o);
+  ASSERT_EQ(history.size(), 8u);
+  EXPECT_LT(history.back().train_loss, 0.8 * history.front().train_loss);
+  EXPECT_LT(history.back().val_loss, history.front().val_loss);
+  EXPECT_LT(history.back().top1_error, 0.8 * history.back().random_top1_error)
+      << "top-1 " << history.back().top1_error << " m vs random " << history.back().random_top1_error << " m";
+  EXPECT_TRUE(std::filesystem::exists(o.out / "best.pt"));
+  EXPECT_TRUE(std::filesystem::exists(o.out / "log.csv"));
+  EXPECT_EQ(ReadCheckpointHeader(o.out / "last.pt").epoch, 8);
+
+  // Same seed, stopped after 5 epochs and resumed to 8: the same losses as in one go.
+  TrainOptions part = o;
+  part.out = f.dir / "parts";
+  ModelConfig five = c;
+  five.epochs = 5;
+  Train(five, set, part);
+  const auto resumed = Train(c, set, part);
+  ASSERT_EQ(resumed.size(), 8u);
+  for (size_t e = 0; e < 8; ++e) {
+    EXPECT_NEAR(resumed[e].train_loss, history[e].train_loss, 1e-4 * history[e].train_loss) << "epoch " << e + 1;
+  }
+  // Other settings cannot continue that run.
+  ModelConfig other = c;
+  other.lr = 5e-3;
+  EXPECT_THROW(Train(other, set, part), Error);
+}
+
+}  // namespace
+}  // namespace geomatch
