@@ -34,3 +34,8 @@ add_executable(geomatch-inspector inspector/inspector_main.cpp inspector/inspect
 target_include_directories(geomatch-inspector PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 target_link_libraries(geomatch-inspector PRIVATE geomatch_inspector_state CLI11::CLI11 ${IMGUI_LIBRARY}
   PkgConfig::GLFW_APP ${STB_LIBRARY} ${CMAKE_DL_LIBS})
+
+# The network's commands: the only executable with LibTorch (train, predict, bench).
+add_executable(geomatch-learn learn_main.cpp cli_util.cpp progress.cpp)
+target_link_libraries(geomatch-learn PRIVATE geomatch_model geomatch_ik geomatch_sim geomatch_eval geomatch_render
+  CLI11::CLI11)

@@ -1,10 +1,43 @@
 // geomatch: headless command-line tools of GeoMatch Studio.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "app/commands.h"
 #include "core/common/error.h"
 
+namespace {
+
+// train and predict live in geomatch-learn (the only program linked with LibTorch); the
+// commands here hand over to it, so users need to know one name.
+int RunLearn(int argc, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path learn = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "geomatch-learn";
+  if (!std::filesystem::exists(learn)) {
+    std::cerr << "geomatch: error: " << learn.string() << " not found (build the geomatch-learn target)\n";
+    return 1;
+  }
+  std::vector<char*> args = {const_cast<char*>(learn.c_str())};
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  ::execv(learn.c_str(), args.data());
+  std::cerr << "geomatch: error: cannot run " << learn.string() << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::strcmp(argv[1], "train") == 0 || std::strcmp(argv[1], "predict") == 0 ||
+                   std::strcmp(argv[1], "learn-bench") == 0)) {
+    if (std::strcmp(argv[1], "learn-bench") == 0) argv[1] = const_cast<char*>("bench");
+    return RunLearn(argc, argv);
+  }
   CLI::App app{"GeoMatch Studio: multi-embodiment grasping tools (headless commands)", "geomatch"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "geomatch 0.1.0");
@@ -20,6 +53,10 @@ int main(int argc, char** argv) {
   geomatch::app::AddEvalCommand(app);
   geomatch::app::AddSynthCommand(app);
   geomatch::app::AddDatasetCommand(app);
+  // Listed for --help; run by geomatch-learn (see RunLearn).
+  app.add_subcommand("train", "train the GeoMatch network on a data set (runs geomatch-learn train)");
+  app.add_subcommand("predict", "predict grasps with a trained model (runs geomatch-learn predict)");
+  app.add_subcommand("learn-bench", "time a training step and inference (runs geomatch-learn bench)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

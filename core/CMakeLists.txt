@@ -70,6 +70,7 @@ add_library(geomatch_model_config model/model_config.cpp)
 target_link_libraries(geomatch_model_config PUBLIC geomatch_common)
 add_library(geomatch_model
   model/geomatch_net.cpp
-  model/training.cpp)
+  model/training.cpp
+  model/predict.cpp)
 target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES})
 target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")

@@ -27,6 +27,7 @@ add_library(geomatch_render
   colormap.cpp
   image.cpp
   text.cpp
+  plot.cpp
   renderer.cpp
   ${embedded})
 target_include_directories(geomatch_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})

@@ -55,5 +55,5 @@ if(NOT GEOMATCH_SANITIZE)
 
   geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp LIBS geomatch_render)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
-  add_dependencies(test_cli geomatch)
+  add_dependencies(test_cli geomatch geomatch-learn)
 endif()

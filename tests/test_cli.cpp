@@ -349,6 +349,47 @@ TEST(Cli, SynthRejectsBadInputWithoutWritingAnything) {
   ExpectOneLineError(Geomatch("eval --dataset " + out.string() + " -o " + (dir / "r.json").string()), "manifest.json");
 }
 
+TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
+  TempDir dir;
+  const auto ds = dir / "ds", run = dir / "run";
+  ASSERT_EQ(Geomatch("synth --hand gripper2 --objects box,sphere,cylinder,torus --per-object 3 -o " + ds.string()).code, 0);
+  const CliRun train = Geomatch("train --dataset " + ds.string() + " --preset cpu --epochs 2 -o " + run.string());
+  ASSERT_EQ(train.code, 0) << train.output;
+  EXPECT_NE(train.output.find("epoch   2"), std::string::npos) << train.output;
+  for (const char* f : {"best.pt", "last.pt", "log.csv", "loss.png"}) EXPECT_TRUE(std::filesystem::exists(run / f)) << f;
+  EXPECT_TRUE(IsPng(run / "loss.png"));
+  const auto grasps = dir / "grasps.json", maps = dir / "maps.json";
+  const CliRun predict = Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box " +
+                                  "--topk 0,20 --eval --maps " + maps.string() + " -o " + grasps.string());
+  ASSERT_EQ(predict.code, 0) << predict.output;
+  EXPECT_NE(predict.output.find("predicted 2 grasps"), std::string::npos) << predict.output;
+  EXPECT_NE(predict.output.find("shake test: "), std::string::npos) << predict.output;
+  std::ifstream in(grasps);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["grasps"].size(), 2u);
+  EXPECT_EQ(j["grasps"][0]["q"].size(), 11u);
+  EXPECT_EQ(j["grasps"][1]["rank"], 20);
+  std::ifstream min(maps);
+  const auto m = nlohmann::json::parse(min);
+  EXPECT_EQ(m["likelihood"].size(), 6u);
+  EXPECT_EQ(m["points"].size(), m["likelihood"][0].size());
+  EXPECT_EQ(m["grasps"][0]["marginals"].size(), 5u);
+  // The predictions are a grasps file geomatch eval takes.
+  EXPECT_EQ(Geomatch("eval --grasps " + grasps.string() + " -j 1 -o " + (dir / "r.json").string()).code, 0);
+  // Bad models and mismatched hands are one-line errors.
+  std::ofstream(dir / "bad.pt") << "garbage";
+  ExpectOneLineError(Geomatch("predict --model " + (dir / "bad.pt").string() + " --hand gripper2 --object box -o " +
+                              (dir / "x.json").string()),
+                     "bad.pt: corrupt or not a checkpoint");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper3 --object box -o " +
+                              (dir / "x.json").string()),
+                     "was not trained on hand 'gripper3'");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box --topk 5000 -o " +
+                              (dir / "x.json").string()),
+                     "--topk rank 5000");
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
 TEST(Cli, EvalRejectsBadGraspsWithoutWritingAReport) {
   TempDir dir;
   const auto out = dir / "r.json";

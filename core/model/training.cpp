@@ -60,25 +60,6 @@ torch::Tensor SmallRotation(Rng& rng, double sigma, double clip) {
   return t;
 }
 
-// Block-diagonal sparse adjacency of the graphs, one block per sample.
-template <typename Graph>
-torch::Tensor BlockDiagonal(const std::vector<const Graph*>& graphs, int64_t n) {
-  std::vector<int64_t> row_ptr = {0}, cols;
-  std::vector<float> values;
-  int64_t offset = 0;
-  for (const Graph* g : graphs) {
-    for (int64_t r = 0; r < n; ++r) {
-      for (int64_t k = g->row_ptr[r]; k < g->row_ptr[r + 1]; ++k) {
-        cols.push_back(g->cols[k] + offset);
-        values.push_back(g->values[k]);
-      }
-      row_ptr.push_back(static_cast<int64_t>(cols.size()));
-    }
-    offset += n;
-  }
-  return SparseFromCsr(row_ptr, cols, values, offset);
-}
-
 nlohmann::json HeaderToJson(const CheckpointHeader& h) {
   return {{"format", kCheckpointFormat},   {"config", ToJson(h.config)},   {"hands", h.hands},
           {"keypoint_hashes", h.keypoint_hashes}, {"dataset_id", h.dataset_id}, {"git_revision", h.git_revision},

@@ -40,6 +40,25 @@ struct NetSample {
   ContactLabels labels;
 };
 
+// Block-diagonal sparse adjacency of graphs (NetHand or NetObject) of n vertices each.
+template <typename Graph>
+torch::Tensor BlockDiagonal(const std::vector<const Graph*>& graphs, int64_t n) {
+  std::vector<int64_t> row_ptr = {0}, cols;
+  std::vector<float> values;
+  int64_t offset = 0;
+  for (const Graph* g : graphs) {
+    for (int64_t r = 0; r < n; ++r) {
+      for (int64_t k = g->row_ptr[r]; k < g->row_ptr[r + 1]; ++k) {
+        cols.push_back(g->cols[k] + offset);
+        values.push_back(g->values[k]);
+      }
+      row_ptr.push_back(static_cast<int64_t>(cols.size()));
+    }
+    offset += n;
+  }
+  return SparseFromCsr(row_ptr, cols, values, offset);
+}
+
 // Builds a hand's network input: the first config.hand_points of its cloud at rest (the
 // project's hand-cloud seed), its graph and the vertex nearest to each keypoint.
 NetHand MakeNetHand(const HandModel& hand, const KeypointSet& keypoints, const std::string& keypoints_hash,

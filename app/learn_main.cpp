@@ -1,0 +1,393 @@
+// geomatch-learn: the commands that need the network (LibTorch), in their own executable so the
+// other commands start without LibTorch's ~0.5 s and 160 MB. `geomatch train|predict ...` run
+// this program.
+//   train    --dataset ds/ --preset cpu|paper --out run/   (resumes run/last.pt)
+//   predict  --model run/best.pt --hand H --object O [--topk 0,20,50,100] -o grasps.json
+//   bench    training-step and inference timings at a preset
+#include <time.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/progress.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/common/rng.h"
+#include "core/eval/grasp_eval.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/surface_distance.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/hand/kinematics.h"
+#include "core/ik/contacts_io.h"
+#include "core/ik/ik_solver.h"
+#include "core/model/predict.h"
+#include "core/sim/shake_test.h"
+#include "render/plot.h"
+
+namespace geomatch::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void WriteLossCurve(const fs::path& path, const std::vector<EpochMetrics>& history) {
+  render::PlotSeries train{"train loss", {}, {}, Eigen::Vector4f(0.15f, 0.4f, 0.85f, 1)};
+  render::PlotSeries val{"validation loss", {}, {}, Eigen::Vector4f(0.9f, 0.4f, 0.1f, 1)};
+  for (const EpochMetrics& m : history) {
+    train.x.push_back(m.epoch);
+    train.y.push_back(m.train_loss);
+    val.x.push_back(m.epoch);
+    val.y.push_back(m.val_loss > 0 ? m.val_loss : NAN);
+  }
+  render::WritePng(path, render::LinePlot({train, val}, "GeoMatch training loss", "epoch"));
+}
+
+struct TrainArgs {
+  std::string dataset, preset = "cpu", out, hands, val_objects;
+  int epochs = 0, batch = 0;
+};
+
+void RunTrain(const TrainArgs& a, const DataRoot& root) {
+  ModelConfig config = PresetConfig(a.preset);
+  if (a.epochs > 0) config.epochs = a.epochs;
+  if (a.batch > 0) config.batch = a.batch;
+  const GraspDataset dataset = GraspDataset::Open(a.dataset);
+  std::cerr << "train: loading " << a.dataset << " (labels, graphs)\n";
+  const TrainingSet set(dataset, root, config, SplitList(a.hands));
+  TrainOptions o;
+  o.out = a.out;
+  SplitByObject(set, SplitList(a.val_objects), &o.train, &o.val);
+  std::string hands;
+  for (const NetHand& h : set.hands()) hands += (hands.empty() ? "" : ", ") + h.name;
+  std::cerr << "train: " << o.train.size() << " training and " << o.val.size() << " validation grasps, hands " << hands
+            << ", " << set.objects().size() << " objects; preset " << config.preset << ", " << config.epochs
+            << " epochs of batch " << config.batch << "\n";
+  const int batches = static_cast<int>((o.train.size() + config.batch - 1) / config.batch);
+  Progress progress("train", config.epochs * batches, "batches");
+  std::vector<EpochMetrics> history;
+  o.on_batch = [&](int epoch, int b, int, double loss) {
+    char detail[64];
+    std::snprintf(detail, sizeof detail, "epoch %d, loss %.4f", epoch + 1, loss);
+    progress.Update(epoch * batches + b, detail);
+  };
+  o.on_epoch = [&](const EpochMetrics& m) {
+    history.push_back(m);
+    std::fprintf(stderr,
+                 "epoch %3d  train %.4f  val %.4f  precision %.3f  recall %.3f  top-1 %.1f mm (random %.1f mm)  %.1f s\n",
+                 m.epoch, m.train_loss, m.val_loss, m.precision, m.recall, 1000 * m.top1_error,
+                 1000 * m.random_top1_error, m.seconds);
+  };
+  const auto all = Train(config, set, o);
+  WriteLossCurve(fs::path(a.out) / "loss.png", all);
+  std::cout << "trained " << all.size() << " epochs -> " << (fs::path(a.out) / "best.pt").string() << " (log.csv, loss.png)\n";
+}
+
+struct PredictArgs {
+  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
+  double noise = 0;
+  bool partial = false, eval = false;
+  uint64_t seed = 0;
+};
+
+// The object's cloud as the network sees it at inference: 2048 seeded surface samples, then
+// the paper's robustness edits (noise, table-top cut), then the first N points.
+PointCloud InferenceCloud(const TriMesh& mesh, const PredictArgs& a, int points) {
+  PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
+  if (a.noise > 0) {
+    Rng rng(a.seed + 1);
+    for (int i = 0; i < cloud.Size(); ++i) {
+      for (int k = 0; k < 3; ++k) cloud.points(i, k) += a.noise * std::clamp(rng.Normal(), -1.0, 1.0);
+    }
+  }
+  if (a.partial) {
+    const double zmin = cloud.points.col(2).minCoeff(), zmax = cloud.points.col(2).maxCoeff();
+    const double cut = zmin + (zmax - zmin) / 6;
+    std::vector<int> keep;
+    for (int i = 0; i < cloud.Size(); ++i) {
+      if (cloud.points(i, 2) >= cut) keep.push_back(i);
+    }
+    PointCloud kept;
+    kept.points.resize(static_cast<Eigen::Index>(keep.size()), 3);
+    kept.normals.resize(static_cast<Eigen::Index>(keep.size()), 3);
+    for (size_t j = 0; j < keep.size(); ++j) {
+      kept.points.row(j) = cloud.points.row(keep[j]);
+      kept.normals.row(j) = cloud.normals.row(keep[j]);
+    }
+    // Refill to the size the model needs by repeating the kept points in order.
+    while (kept.Size() < points) {
+      const int extra = std::min(points - kept.Size(), static_cast<int>(keep.size()));
+      PointCloud grown;
+      grown.points.resize(kept.Size() + extra, 3);
+      grown.normals.resize(kept.Size() + extra, 3);
+      grown.points << kept.points, kept.points.topRows(extra);
+      grown.normals << kept.normals, kept.normals.topRows(extra);
+      kept = grown;
+    }
+    cloud = kept;
+  }
+  return cloud;
+}
+
+void RunPredict(const PredictArgs& a, const DataRoot& root) {
+  std::vector<int> ranks;
+  for (const std::string& r : SplitList(a.topk)) {
+    try {
+      ranks.push_back(std::stoi(r));
+    } catch (const std::exception&) {
+      throw Error("bad --topk '" + a.topk + "' (want ranks like 0,20,50,100)");
+    }
+  }
+  if (ranks.empty()) throw Error("--topk needs at least one rank");
+  const CheckpointHeader header = ReadCheckpointHeader(a.model);
+  const HandModel hand = LoadHand(a.hand, root);
+  if (std::find(header.hands.begin(), header.hands.end(), hand.name()) == header.hands.end()) {
+    std::string known;
+    for (const auto& h : header.hands) known += (known.empty() ? "" : ", ") + h;
+    ThrowFileError(a.model, "was not trained on hand '" + hand.name() + "' (it knows: " + known + ")");
+  }
+  const auto keypoint_file = a.keypoints.empty() ? DefaultKeypointFile(hand) : std::optional<fs::path>(a.keypoints);
+  if (!keypoint_file) throw Error("hand '" + hand.name() + "' has no keypoint file");
+  const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
+  const std::string hash = HashText(ReadJsonFile(*keypoint_file).dump());
+  if (header.keypoint_hashes.at(hand.name()) != hash) {
+    ThrowFileError(a.model, "was trained with other keypoints of '" + hand.name() + "' than " + keypoint_file->string() +
+                                " (hash " + header.keypoint_hashes.at(hand.name()) + " vs " + hash + ")");
+  }
+  const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
+  const auto t0 = std::chrono::steady_clock::now();
+  GeoMatchNet net(header.config);
+  LoadCheckpoint(a.model, net);
+  const NetHand net_hand = MakeNetHand(hand, keypoints, hash, header.config);
+  const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
+  const Prediction p = PredictContacts(net, net_hand, net_object, ranks);
+
+  // IK for every grasp (PROTOCOL: targets 5 mm out along the normals; unflagged contacts weigh less).
+  const SurfaceDistance surface(mesh);
+  IkOptions ik_options;
+  ik_options.penetration = true;
+  const IkSolver solver(hand, keypoints, ik_options);
+  nlohmann::json grasps = nlohmann::json::array();
+  std::vector<GraspSpec> specs;
+  double ik_seconds = 0;
+  for (const PredictedGrasp& g : p.grasps) {
+    IkProblem problem;
+    problem.targets = ContactTargets(g.contacts, g.normals);
+    for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : kNoContactWeight;
+    problem.object_centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
+    problem.object_surface = &surface;
+    const IkResult r = solver.Solve(problem);
+    ik_seconds += r.seconds;
+    nlohmann::json contacts = nlohmann::json::array(), normals = nlohmann::json::array();
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      contacts.push_back({g.contacts(i, 0), g.contacts(i, 1), g.contacts(i, 2)});
+      normals.push_back({g.normals(i, 0), g.normals(i, 1), g.normals(i, 2)});
+    }
+    grasps.push_back({{"hand", hand.name()},
+                      {"object", a.object},
+                      {"rank", g.rank},
+                      {"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
+                      {"contacts", contacts},
+                      {"normals", normals},
+                      {"flags", g.flag},
+                      {"likelihoods", g.probability},
+                      {"vertices", g.vertex},
+                      {"ik_max_error_m", r.max_error}});
+    specs.push_back({hand.name(), a.object, r.q});
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WriteJsonFileAtomically(a.out, {{"model", a.model}, {"grasps", grasps}});
+  std::cout << "predicted " << grasps.size() << " grasps for " << hand.name() << " on " << a.object << ": network "
+            << std::lround(1000 * p.seconds) << " ms, IK " << std::lround(1000 * ik_seconds) << " ms, total "
+            << std::lround(1000 * total) << " ms -> " << a.out << "\n";
+  if (!a.maps.empty()) {
+    // The inspector's view of the prediction: the cloud, P_F per keypoint, each grasp's AR marginals.
+    nlohmann::json maps = {{"hand", hand.name()}, {"object", a.object}};
+    maps["points"] = nlohmann::json::array();
+    for (int v = 0; v < net_object.points.rows(); ++v) {
+      maps["points"].push_back({net_object.points(v, 0), net_object.points(v, 1), net_object.points(v, 2)});
+    }
+    maps["likelihood"] = nlohmann::json::array();
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      const Eigen::VectorXf col = p.likelihood.col(i);
+      maps["likelihood"].push_back(std::vector<float>(col.data(), col.data() + col.size()));
+    }
+    maps["grasps"] = nlohmann::json::array();
+    for (size_t g = 0; g < p.grasps.size(); ++g) {
+      nlohmann::json marginals = nlohmann::json::array();
+      for (const auto& m : p.grasps[g].marginals) marginals.push_back(std::vector<float>(m.data(), m.data() + m.size()));
+      maps["grasps"].push_back({{"rank", p.grasps[g].rank}, {"vertices", p.grasps[g].vertex}, {"marginals", marginals},
+                                {"q", grasps[g]["q"]}});
+    }
+    WriteJsonFileAtomically(a.maps, maps, -1);
+    std::cout << "likelihood maps -> " << a.maps << "\n";
+  }
+  if (a.eval) {
+    const HandCollision collision = MakeHandCollision(hand);
+    const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+    const SimObject object = MakeSimObject(a.object, mesh);
+    int held = 0;
+    for (size_t g = 0; g < specs.size(); ++g) {
+      const ShakeResult r = RunShakeTest(hand, collision, cloud, object, specs[g].q);
+      held += r.success;
+      std::cout << "  rank " << p.grasps[g].rank << ": " << (r.success ? "held" : "failed: " + r.failure) << "\n";
+    }
+    std::cout << "shake test: " << held << "/" << specs.size() << " held\n";
+  }
+}
+
+struct BenchArgs {
+  std::string preset = "paper";
+  int batch = 8, steps = 5;
+};
+
+// Timings at a preset on synthetic clouds (sphere and box samples): a training step
+// (forward + backward + Adam) per sample, and inference for 4 grasps (network only).
+void RunBench(const BenchArgs& a) {
+  ModelConfig c = PresetConfig(a.preset);
+  c.batch = a.batch;
+  torch::manual_seed(0);
+  GeoMatchNet net(c);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(c.lr).betas({c.beta1, c.beta2}));
+  Rng rng(1);
+  auto cloud = [&](int n) {
+    PointCloud pc;
+    pc.points.resize(n, 3);
+    pc.normals = Points::Zero(n, 3);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d p(rng.Normal(), rng.Normal(), rng.Normal());
+      pc.points.row(i) = 0.05 * p.normalized().transpose();
+    }
+    return pc;
+  };
+  const NetObject object = MakeNetObject("sphere", cloud(c.object_points), c);
+  ModelConfig hand_config = c;
+  hand_config.object_points = c.hand_points;
+  const NetObject hand_graph = MakeNetObject("hand", cloud(c.hand_points), hand_config);
+  NetHand hand;
+  hand.x = hand_graph.x;
+  hand.row_ptr = hand_graph.row_ptr;
+  hand.cols = hand_graph.cols;
+  hand.values = hand_graph.values;
+  for (int i = 0; i < kNumKeypoints; ++i) hand.keypoint_vertex[i] = i * 10;
+  // A batch of identical samples with a plausible label pattern.
+  GraphBatch batch;
+  const int64_t b = a.batch, n = c.object_points, m = c.hand_points;
+  batch.object_x = object.x.unsqueeze(0).expand({b, n, 3}).contiguous();
+  batch.hand_x = hand.x.unsqueeze(0).expand({b, m, 3}).contiguous();
+  batch.object_adj = BlockDiagonal(std::vector<const NetObject*>(b, &object), n);
+  batch.hand_adj = BlockDiagonal(std::vector<const NetHand*>(b, &hand), m);
+  batch.keypoints = torch::tensor(std::vector<int64_t>(hand.keypoint_vertex.begin(), hand.keypoint_vertex.end()))
+                        .unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
+  batch.contacts = torch::arange(kNumKeypoints, torch::kLong).mul(7).unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
+  batch.labels = torch::zeros({b, n, kNumKeypoints});
+  batch.labels.narrow(1, 0, 20).fill_(1);
+  const std::vector<torch::Tensor> params = net->parameters();
+  std::vector<double> times;
+  for (int s = 0; s < a.steps + 1; ++s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
+    optimizer.zero_grad();
+    loss.total.backward();
+    torch::nn::utils::clip_grad_value_(params, c.clip);
+    optimizer.step();
+    if (s > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(times.begin(), times.end());
+  const double step = times[times.size() / 2];
+  // Dense multiply-adds of one sample's forward pass; backward is about twice that.
+  const double h = c.hidden, e = c.embedding, p = c.projection, r = c.ar_hidden;
+  double macs = (n + m) * (3 * h + 3 * h * h + h * e) + n * e * p + kNumKeypoints * e * p + n * kNumKeypoints * e;
+  for (int k = 1; k < kNumKeypoints; ++k) macs += n * ((2 * p + 3 * k) * r + 2 * r * r + r);
+  const double flops = 3 * 2 * macs * b;
+  // The machine's matrix-multiply peak, measured here on the encoder's widest shape.
+  const torch::Tensor x = torch::randn({8192, static_cast<int64_t>(h)}), w = torch::randn({static_cast<int64_t>(h), static_cast<int64_t>(h)});
+  std::vector<double> mm;
+  for (int s = 0; s < 6; ++s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    torch::Tensor y = torch::mm(x, w.t());
+    (void)y;
+    if (s > 0) mm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(mm.begin(), mm.end());
+  const double peak = 2.0 * 8192 * h * h / mm[mm.size() / 2];
+  std::printf("training step, preset %s, batch %d, %d threads: median %.3f s per step, %.3f s per sample; "
+              "%.1f GFLOP/s = %.0f%% of the measured matmul peak (%.1f GFLOP/s)\n",
+              c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
+              100 * flops / step / peak, peak / 1e9);
+  // Inference: encode once, 4 grasps (network only; IK is timed by predict).
+  NetObject single = object;
+  std::vector<double> infer;
+  for (int s = 0; s < a.steps + 1; ++s) {
+    const Prediction pr = PredictContacts(net, hand, single, {0, 20, 50, 100});
+    if (s > 0) infer.push_back(pr.seconds);
+  }
+  std::sort(infer.begin(), infer.end());
+  std::printf("inference, preset %s: median %.1f ms for 4 grasps (encoder + 5 AR steps each)\n", c.preset.c_str(),
+              1000 * infer[infer.size() / 2]);
+}
+
+}  // namespace
+}  // namespace geomatch::app
+
+int main(int argc, char** argv) {
+  using namespace geomatch::app;
+  CLI::App app{"GeoMatch Studio: train the GeoMatch network and predict grasps (LibTorch)", "geomatch-learn"};
+  app.require_subcommand(1);
+  static TrainArgs t;
+  auto* train = app.add_subcommand("train", "train on a grasp data set (resumes --out/last.pt)");
+  std::string* train_data = AddDataOption(train);
+  train->add_option("--dataset", t.dataset, "data set from geomatch synth")->required();
+  train->add_option("--preset", t.preset, "paper | cpu")->capture_default_str();
+  train->add_option("--hands", t.hands, "train on these hands only (a,b,c)");
+  train->add_option("--val-objects", t.val_objects, "validation objects (a,b); default every fifth object");
+  train->add_option("--epochs", t.epochs, "epochs (default: the preset's)");
+  train->add_option("--batch", t.batch, "batch size (default: the preset's)");
+  train->add_option("-o,--out", t.out, "run folder: last.pt, best.pt, log.csv, loss.png")->required();
+  train->callback([train_data] { RunTrain(t, ResolveDataRoot(*train_data)); });
+
+  static PredictArgs p;
+  auto* predict = app.add_subcommand("predict", "contacts, IK poses (and shake tests) for a hand on an object");
+  std::string* predict_data = AddDataOption(predict);
+  predict->add_option("--model", p.model, "checkpoint (best.pt)")->required();
+  predict->add_option("--hand", p.hand, "hand")->required();
+  predict->add_option("--object", p.object, "object name or mesh")->required();
+  predict->add_option("--topk", p.topk, "ranks of keypoint 0's vertex, one grasp each")->capture_default_str();
+  predict->add_option("--keypoints", p.keypoints, "keypoint JSON (default: the hand's own)");
+  predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)");
+  predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
+  predict->add_option("--seed", p.seed, "cloud sampling seed")->capture_default_str();
+  predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
+  predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
+  predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();
+  predict->callback([predict_data] { RunPredict(p, ResolveDataRoot(*predict_data)); });
+
+  static BenchArgs b;
+  auto* bench = app.add_subcommand("bench", "time a training step and inference at a preset");
+  bench->add_option("--preset", b.preset, "paper | cpu")->capture_default_str();
+  bench->add_option("--batch", b.batch, "batch size")->capture_default_str();
+  bench->add_option("--steps", b.steps, "timed steps (median reported)")->capture_default_str();
+  bench->callback([] { RunBench(b); });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const geomatch::Error& e) {
+    std::cerr << "geomatch-learn: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "geomatch-learn: internal error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,112 @@
+#include "render/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "render/text.h"
+
+namespace geomatch::render {
+namespace {
+
+void Blend(Image& im, int x, int y, const Eigen::Vector4f& c) {
+  if (x < 0 || y < 0 || x >= im.width || y >= im.height) return;
+  uint8_t* p = im.Pixel(x, y);
+  for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(p[k] * (1 - c[3]) + 255 * c[k] * c[3]);
+}
+
+// Filled triangles of the text overlay (stb_easy_font quads), rasterised by edge functions.
+void FillTriangles(Image& im, const std::vector<OverlayVertex>& v) {
+  for (size_t t = 0; t + 2 < v.size(); t += 3) {
+    const OverlayVertex &a = v[t], &b = v[t + 1], &c = v[t + 2];
+    const int x0 = static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))), x1 = static_cast<int>(std::ceil(std::max({a.x, b.x, c.x})));
+    const int y0 = static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))), y1 = static_cast<int>(std::ceil(std::max({a.y, b.y, c.y})));
+    const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (std::abs(area) < 1e-6f) continue;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const float px = x + 0.5f, py = y + 0.5f;
+        const float w0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) / area;
+        const float w1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) / area;
+        const float w2 = 1 - w0 - w1;
+        if (w0 >= 0 && w1 >= 0 && w2 >= 0) Blend(im, x, y, Eigen::Vector4f(a.r, a.g, a.b, a.a));
+      }
+    }
+  }
+}
+
+void Text(Image& im, const std::string& text, float x, float y, float scale, const Eigen::Vector4f& color) {
+  std::vector<OverlayVertex> v;
+  AppendText(v, text, x, y, scale, color);
+  FillTriangles(im, v);
+}
+
+// A line two pixels wide (Bresenham-like stepping).
+void Line(Image& im, double x0, double y0, double x1, double y1, const Eigen::Vector4f& c, int width = 2) {
+  const int steps = static_cast<int>(std::max(std::abs(x1 - x0), std::abs(y1 - y0))) + 1;
+  for (int s = 0; s <= steps; ++s) {
+    const double t = static_cast<double>(s) / steps;
+    const int x = static_cast<int>(std::lround(x0 + t * (x1 - x0))), y = static_cast<int>(std::lround(y0 + t * (y1 - y0)));
+    for (int dy = 0; dy < width; ++dy) {
+      for (int dx = 0; dx < width; ++dx) Blend(im, x + dx, y + dy, c);
+    }
+  }
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, std::abs(v) >= 100 || (std::abs(v) < 0.01 && v != 0) ? "%.3g" : "%.2f", v);
+  return text;
+}
+
+}  // namespace
+
+Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, const std::string& x_label,
+               int width, int height) {
+  Image im{width, height, std::vector<uint8_t>(static_cast<size_t>(width) * height * 4, 255)};
+  const int left = 70, right = width - 20, top = 40, bottom = height - 50;
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const PlotSeries& s : series) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      xmin = std::min(xmin, s.x[i]);
+      xmax = std::max(xmax, s.x[i]);
+      ymin = std::min(ymin, s.y[i]);
+      ymax = std::max(ymax, s.y[i]);
+    }
+  }
+  if (xmin > xmax) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+  if (xmax - xmin < 1e-12) xmax = xmin + 1;
+  if (ymax - ymin < 1e-12) ymax = ymin + 1;
+  const double pad = 0.05 * (ymax - ymin);
+  ymin -= pad;
+  ymax += pad;
+  auto px = [&](double x) { return left + (x - xmin) / (xmax - xmin) * (right - left); };
+  auto py = [&](double y) { return bottom - (y - ymin) / (ymax - ymin) * (bottom - top); };
+  const Eigen::Vector4f axis(0.2f, 0.2f, 0.2f, 1), grid(0.85f, 0.85f, 0.85f, 1);
+  for (int k = 0; k <= 5; ++k) {
+    const double y = ymin + k * (ymax - ymin) / 5, x = xmin + k * (xmax - xmin) / 5;
+    Line(im, left, py(y), right, py(y), grid, 1);
+    Line(im, px(x), top, px(x), bottom, grid, 1);
+    Text(im, Number(y), 6, static_cast<float>(py(y) - 6), 1.5f, axis);
+    Text(im, Number(x), static_cast<float>(px(x) - 10), static_cast<float>(bottom + 8), 1.5f, axis);
+  }
+  Line(im, left, bottom, right, bottom, axis);
+  Line(im, left, top, left, bottom, axis);
+  Text(im, title, left, 10, 2.0f, axis);
+  Text(im, x_label, (left + right) / 2.0f - TextWidth(x_label, 1.5f) / 2, static_cast<float>(height - 22), 1.5f, axis);
+  float legend_y = top + 8;
+  for (const PlotSeries& s : series) {
+    for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
+      Line(im, px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), s.color);
+    }
+    if (s.x.size() == 1 && !s.y.empty()) Line(im, px(s.x[0]) - 3, py(s.y[0]), px(s.x[0]) + 3, py(s.y[0]), s.color, 3);
+    Line(im, right - 150, legend_y + 6, right - 125, legend_y + 6, s.color, 3);
+    Text(im, s.name, right - 118, legend_y, 1.5f, axis);
+    legend_y += 20;
+  }
+  return im;
+}
+
+}  // namespace geomatch::render

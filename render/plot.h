@@ -1,0 +1,21 @@
+#pragma once
+// Line charts drawn on the CPU into an Image (no GL context needed): loss curves of training runs.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+
+namespace geomatch::render {
+
+struct PlotSeries {
+  std::string name;
+  std::vector<double> x, y;
+  Eigen::Vector4f color{0.2f, 0.4f, 0.8f, 1.0f};
+};
+
+// Axes with ticks, a legend, a title; series with non-finite values skip those points.
+Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, const std::string& x_label,
+               int width = 800, int height = 500);
+
+}  // namespace geomatch::render
