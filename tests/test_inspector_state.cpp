@@ -270,6 +270,49 @@ TEST(InspectorState, BrowsesADataSetWithItsContactLabels) {
   EXPECT_NE(scene.colorbar->title.find("keypoint 0"), std::string::npos);
 }
 
+TEST(InspectorState, StepsThroughAPredictionKeypointByKeypoint) {
+  // A predictions file as geomatch predict --maps writes it, made by hand: 8 points, one grasp.
+  TempDir dir;
+  nlohmann::json maps = {{"hand", "gripper2"}, {"object", "box"}};
+  for (int v = 0; v < 8; ++v) maps["points"].push_back({0.01 * v, 0.0, 0.0});
+  for (int i = 0; i < 6; ++i) maps["likelihood"].push_back(std::vector<float>(8, 0.1f * i));
+  nlohmann::json marginals = nlohmann::json::array();
+  for (int k = 1; k < 6; ++k) marginals.push_back(std::vector<float>(8, 0.5f));
+  maps["grasps"].push_back({{"rank", 20}, {"vertices", {1, 2, 3, 4, 5, 6}}, {"marginals", marginals},
+                            {"q", {0, 0, -0.06, 1, 0, 0, 0, 1, 0, 0.0148, 0.0148}}});
+  const auto file = dir.Write("maps.json", maps.dump());
+  InspectorState s(std::nullopt);
+  EXPECT_THROW(s.ShowLikelihood(0), Error);
+  s.OpenPrediction(file);
+  EXPECT_EQ(s.hand()->name(), "gripper2");
+  EXPECT_EQ(s.object_name(), "box");
+  ASSERT_TRUE(s.heatmap());
+  EXPECT_FLOAT_EQ(s.heatmap()->values[0], 0.0f);  // P_F of keypoint 0
+  s.ShowLikelihood(4);
+  EXPECT_FLOAT_EQ(s.heatmap()->values[3], 0.4f);
+  s.ShowPredictionStep(0, 0);
+  auto contact_markers = [&] {
+    int n = 0;
+    for (const auto& m : s.BuildScene().markers) n += m.label.rfind("C", 0) == 0;
+    return n;
+  };
+  EXPECT_EQ(contact_markers(), 1);
+  EXPECT_EQ(s.prediction_rank(0), 20);
+  s.ShowPredictionStep(0, 3);  // M_3, after contacts 0..2
+  EXPECT_EQ(contact_markers(), 4);
+  EXPECT_NE(s.heatmap()->title.find("M_3"), std::string::npos);
+  EXPECT_GT(s.base().translation().x(), 0.07);  // the hand stands beside the cloud
+  EXPECT_EQ(s.selected_slot, 3);
+  s.ShowPredictionStep(0, 9);  // clamped to the IK step: the hand at the grasp
+  EXPECT_EQ(s.prediction_step(), 6);
+  EXPECT_NEAR(s.base().translation().z(), -0.06, 1e-12);
+  EXPECT_EQ(contact_markers(), 6);
+  // Files that are not predictions, or do not fit together, are refused.
+  EXPECT_THROW(s.OpenPrediction(dir.Write("x.json", R"({"points": []})")), Error);
+  maps["likelihood"][2] = std::vector<float>(7, 0.f);
+  EXPECT_THROW(s.OpenPrediction(dir.Write("y.json", maps.dump())), Error);
+}
+
 TEST(RecentFiles, NewestFirstAndPersistent) {
   TempDir dir;
   {

@@ -32,7 +32,8 @@ struct Gui {
   InspectorState& state;
   render::Renderer& renderer;
   RecentFiles recent;
-  std::string hand_input, object_input, save_path, contacts_path, dataset_path;
+  std::string hand_input, object_input, save_path, contacts_path, dataset_path, prediction_path;
+  int likelihood_keypoint = 0;
   int dataset_hand = 0, dataset_object = 0;
   bool error = false;
   bool confirm_close = false;
@@ -74,6 +75,8 @@ std::string Signature(const Gui& gui) {
   const Eigen::Matrix4d base = s.base().matrix();
   for (int i = 0; i < 12; ++i) sig += std::to_string(base(i % 3, i / 3)) + ",";
   sig += "ik" + std::to_string(s.ik_version()) + ",";
+  sig += "pred" + std::to_string(s.prediction_grasp()) + "/" + std::to_string(s.prediction_step()) +
+         (s.heatmap() ? s.heatmap()->title : "") + ",";
   sig += "ds" + std::to_string(s.dataset_grasp() ? s.dataset_grasp()->attempt : -1) + "/" +
          std::to_string(s.label_keypoint()) + (s.heatmap() ? "h" : "") + ",";
   if (s.shake()) sig += "shake" + std::to_string(s.shake()->seconds) + std::to_string(s.shake_time) + std::to_string(s.shake_view);
@@ -386,6 +389,33 @@ void DatasetPanel(Gui& gui) {
   }
 }
 
+void PredictionPanel(Gui& gui) {
+  InspectorState& s = gui.state;
+  if (s.has_prediction()) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  if (!ImGui::CollapsingHeader("Predictions")) return;
+  ImGui::InputTextWithHint("##maps", "maps.json (geomatch predict --maps)", &gui.prediction_path);
+  ImGui::SameLine();
+  if (ImGui::Button("Open##maps")) Try(gui, [&] { s.OpenPrediction(gui.prediction_path); });
+  if (!s.has_prediction()) return;
+  if (ImGui::SliderInt("P_F of keypoint", &gui.likelihood_keypoint, 0, kNumKeypoints - 1)) {
+    Try(gui, [&] { s.ShowLikelihood(gui.likelihood_keypoint); });
+  }
+  if (s.prediction_grasps() == 0) return;
+  ImGui::TextWrapped("Step through a grasp: keypoint 0 from P_F, then each AR module's choice, then the IK pose.");
+  for (int g = 0; g < s.prediction_grasps(); ++g) {
+    if (g) ImGui::SameLine();
+    const std::string label = "rank " + std::to_string(s.prediction_rank(g));
+    if (ImGui::RadioButton(label.c_str(), s.prediction_grasp() == g)) Try(gui, [&] { s.ShowPredictionStep(g, 0); });
+  }
+  if (s.prediction_grasp() < 0) return;
+  if (ImGui::Button("< back")) Try(gui, [&] { s.ShowPredictionStep(s.prediction_grasp(), s.prediction_step() - 1); });
+  ImGui::SameLine();
+  if (ImGui::Button("step >")) Try(gui, [&] { s.ShowPredictionStep(s.prediction_grasp(), s.prediction_step() + 1); });
+  ImGui::SameLine();
+  const int step = s.prediction_step();
+  ImGui::Text(step == 0 ? "keypoint 0 (P_F)" : step < kNumKeypoints ? "keypoint %d (M_%d)" : "IK pose", step, step);
+}
+
 void ViewPanel(Gui& gui) {
   InspectorState& s = gui.state;
   if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -501,6 +531,7 @@ void Frame(Gui& gui, int width, int height) {
   IkPanel(gui);
   ShakePanel(gui);
   DatasetPanel(gui);
+  PredictionPanel(gui);
   ViewPanel(gui);
   ImGui::End();
 
@@ -556,6 +587,10 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
       const std::string object = options.dataset_object.empty() ? m.objects.begin()->first : options.dataset_object;
       state.ShowDatasetGrasp(hand, object, options.dataset_index);
     }
+  }
+  if (!options.prediction.empty()) {
+    state.OpenPrediction(options.prediction);
+    if (options.prediction_step >= 0) state.ShowPredictionStep(0, options.prediction_step);
   }
   if (options.shake) {
     state.RunShake();

@@ -14,6 +14,8 @@ struct InspectorOptions {
   std::string dataset;      // data set to open; with dataset_hand/object, the first grasp is shown
   std::string dataset_hand, dataset_object;
   int dataset_index = 0;
+  std::string prediction;   // likelihood maps (geomatch predict --maps) to open
+  int prediction_step = -1; // >= 0: show the first grasp at this step (0..6)
   bool shake = false;       // run the shake test on the start pose before the first frame
   double shake_time = -1;   // with shake: show the recording at this time (s)
   int width = 1280, height = 800;

@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--dataset-hand", o.dataset_hand, "with --dataset: show this hand's grasps")->needs(dataset);
   app.add_option("--dataset-object", o.dataset_object, "with --dataset: on this object")->needs(dataset);
   app.add_option("--dataset-index", o.dataset_index, "with --dataset: grasp number (from 0)")->needs(dataset);
+  auto* maps = app.add_option("--predictions", o.prediction, "likelihood maps from geomatch predict --maps");
+  app.add_option("--prediction-step", o.prediction_step, "with --predictions: show grasp 0 at this step (0..6)")
+      ->needs(maps);
   app.add_option("--data", data, "data-set folder; default $GEOMATCH_DATA");
   app.add_option("--size", size, "window size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--run-frames", o.run_frames, "quit after N frames (automation)");

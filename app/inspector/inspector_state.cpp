@@ -29,6 +29,7 @@ void InspectorState::LoadHand(const std::string& name_or_urdf) {
   heatmap_.reset();
   labels_.reset();
   dataset_grasp_ = nullptr;
+  prediction_markers_.clear();
   keypoint_file_.clear();
   editor_.Reset();
   if (const auto file = DefaultKeypointFile(*hand_)) {
@@ -48,6 +49,7 @@ void InspectorState::LoadObject(const std::string& name_or_mesh) {
   heatmap_.reset();
   labels_.reset();
   dataset_grasp_ = nullptr;
+  prediction_markers_.clear();
   object_name_ = name_or_mesh;
   message_ = "loaded object " + name_or_mesh;
 }
@@ -216,6 +218,94 @@ void InspectorState::ShowDatasetGrasp(const std::string& hand, const std::string
              " (attempt " + std::to_string(r.attempt) + ")";
 }
 
+void InspectorState::OpenPrediction(const fs::path& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  std::vector<std::vector<float>> likelihood;
+  std::vector<PredictedSteps> grasps;
+  Points points;
+  try {
+    const auto& p = j.at("points");
+    points.resize(static_cast<Eigen::Index>(p.size()), 3);
+    for (size_t v = 0; v < p.size(); ++v) {
+      for (int k = 0; k < 3; ++k) points(v, k) = p[v].at(k).get<double>();
+    }
+    likelihood = j.at("likelihood").get<std::vector<std::vector<float>>>();
+    for (const auto& g : j.at("grasps")) {
+      PredictedSteps s;
+      s.rank = g.at("rank").get<int>();
+      const auto v = g.at("vertices").get<std::vector<int>>();
+      if (v.size() != kNumKeypoints) throw std::runtime_error("a grasp needs 6 vertices");
+      std::copy(v.begin(), v.end(), s.vertex.begin());
+      s.marginals = g.at("marginals").get<std::vector<std::vector<float>>>();
+      s.q = g.at("q").get<std::vector<double>>();
+      if (s.marginals.size() != kNumKeypoints - 1) throw std::runtime_error("a grasp needs 5 AR marginals");
+      grasps.push_back(std::move(s));
+    }
+  } catch (const std::exception& e) {
+    ThrowFileError(path, std::string("not a likelihood-maps file from geomatch predict --maps (") + e.what() + ")");
+  }
+  const int n = static_cast<int>(points.rows());
+  if (likelihood.size() != kNumKeypoints) ThrowFileError(path, "needs 6 likelihood maps");
+  for (const auto& l : likelihood) {
+    if (static_cast<int>(l.size()) != n) ThrowFileError(path, "a likelihood map does not have one value per point");
+  }
+  for (const auto& g : grasps) {
+    for (const auto& m : g.marginals) {
+      if (static_cast<int>(m.size()) != n) ThrowFileError(path, "an AR marginal does not have one value per point");
+    }
+    for (int v : g.vertex) {
+      if (v < 0 || v >= n) ThrowFileError(path, "a chosen vertex is outside the cloud");
+    }
+  }
+  const std::string hand = j.value("hand", ""), object = j.value("object", "");
+  if (!hand_ || hand_->name() != hand) LoadHand(hand);
+  if (object_name_ != object) LoadObject(object);
+  prediction_points_ = points;
+  prediction_likelihood_ = std::move(likelihood);
+  prediction_ = std::move(grasps);
+  prediction_grasp_ = -1;
+  ShowLikelihood(0);
+  message_ = "opened predictions " + path.string() + ": " + std::to_string(prediction_.size()) + " grasps";
+}
+
+void InspectorState::ShowLikelihood(int keypoint) {
+  if (prediction_likelihood_.empty()) throw Error("open a predictions file first");
+  keypoint = std::clamp(keypoint, 0, kNumKeypoints - 1);
+  heatmap_ = Heatmap{prediction_points_, prediction_likelihood_[keypoint], "P_F, keypoint " + std::to_string(keypoint)};
+  prediction_markers_.clear();
+  prediction_grasp_ = -1;
+}
+
+void InspectorState::ShowPredictionStep(int grasp, int step) {
+  if (prediction_.empty()) throw Error("open a predictions file with grasps first");
+  grasp = std::clamp(grasp, 0, static_cast<int>(prediction_.size()) - 1);
+  step = std::clamp(step, 0, kNumKeypoints);
+  const PredictedSteps& g = prediction_[grasp];
+  prediction_grasp_ = grasp;
+  prediction_step_ = step;
+  prediction_markers_.clear();
+  for (int i = 0; i <= std::min(step, kNumKeypoints - 1); ++i) prediction_markers_.emplace_back(g.vertex[i], "C" + std::to_string(i));
+  if (step == 0) {
+    heatmap_ = Heatmap{prediction_points_, prediction_likelihood_[0], "P_F, keypoint 0 (rank " + std::to_string(g.rank) + ")"};
+  } else if (step < kNumKeypoints) {
+    heatmap_ = Heatmap{prediction_points_, g.marginals[step - 1], "M_" + std::to_string(step) + " given C0..C" + std::to_string(step - 1)};
+  } else {
+    heatmap_ = Heatmap{prediction_points_, prediction_likelihood_[0], "IK pose, all contacts"};
+    SetPoseJson(nlohmann::json({{"q", g.q}}).dump());
+    return;
+  }
+  // Until the IK step the hand stands beside the object at rest, its step's keypoint selected,
+  // so keypoint k and contact Ck can be compared side by side.
+  ResetPose();
+  if (hand_) {
+    const PointCloud rest = HandCloudInWorld(cloud_, Transforms());
+    const double gap = prediction_points_.col(0).maxCoeff() - rest.points.col(0).minCoeff();
+    base_.translation() = Eigen::Vector3d(gap + 0.05, 0, 0);
+    selected_slot = step;
+    pick_palm = false;
+  }
+}
+
 void InspectorState::SetLabelKeypoint(int keypoint) {
   label_keypoint_ = std::clamp(keypoint, -1, kNumKeypoints - 1);
   UpdateLabelHeatmap();
@@ -348,6 +438,15 @@ render::Scene InspectorState::BuildScene() const {
     const Eigen::Vector3d extent = heatmap_->points.colwise().maxCoeff() - heatmap_->points.colwise().minCoeff();
     AddHeatmap(scene, heatmap_->points, heatmap_->values, render::Colormap::kViridis, heatmap_->title,
                static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));
+  }
+  for (const auto& [vertex, label] : prediction_markers_) {
+    render::MarkerDraw m;
+    m.position = prediction_points_.row(vertex).transpose().cast<float>();
+    m.label = label;
+    m.color = Eigen::Vector4f(0.95f, 0.45f, 0.1f, 1);
+    const render::Bounds3f b = render::SceneBounds(scene);
+    m.radius = 0.012f * (b.max - b.min).norm();
+    scene.markers.push_back(m);
   }
   if (!hand_) return scene;
   const auto T = Transforms();

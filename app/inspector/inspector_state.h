@@ -97,6 +97,20 @@ class InspectorState {
   int label_keypoint() const { return label_keypoint_; }
   const std::optional<ContactLabels>& labels() const { return labels_; }
 
+  // --- predictions (`geomatch predict --maps maps.json`): heatmaps of P_F(., i) for any keypoint
+  // and a stepper through the autoregressive choice of one grasp: step 0 shows P_F(., 0) and
+  // keypoint 0's chosen vertex, step k (1..5) module M_k's marginal given contacts 0..k-1 and
+  // its choice, step 6 the IK pose with all six contacts.
+  void OpenPrediction(const std::filesystem::path& maps);
+  bool has_prediction() const { return prediction_points_.rows() > 0; }
+  int prediction_grasps() const { return static_cast<int>(prediction_.size()); }
+  // Shows grasp g (by its position in the file) at step (0..6); -1 keypoint: step's own map.
+  void ShowPredictionStep(int grasp, int step);
+  void ShowLikelihood(int keypoint);  // P_F(., keypoint) alone, hand at rest
+  int prediction_grasp() const { return prediction_grasp_; }
+  int prediction_step() const { return prediction_step_; }
+  int prediction_rank(int grasp) const { return prediction_.at(grasp).rank; }
+
   // A scalar field over a point cloud, drawn as a heatmap with a colour bar.
   struct Heatmap {
     Points points;
@@ -146,6 +160,17 @@ class InspectorState {
   std::optional<ContactLabels> labels_;
   std::optional<Heatmap> heatmap_;
   void UpdateLabelHeatmap();
+  struct PredictedSteps {
+    int rank = 0;
+    std::array<int, kNumKeypoints> vertex{};
+    std::vector<std::vector<float>> marginals;  // 5 x N
+    std::vector<double> q;
+  };
+  Points prediction_points_;
+  std::vector<std::vector<float>> prediction_likelihood_;  // 6 x N
+  std::vector<PredictedSteps> prediction_;
+  int prediction_grasp_ = -1, prediction_step_ = 0;
+  std::vector<std::pair<int, std::string>> prediction_markers_;  // object vertex, label
   std::string object_name_;
   KeypointEditor editor_;
   std::filesystem::path keypoint_file_;
