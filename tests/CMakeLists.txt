@@ -26,7 +26,8 @@ geomatch_add_test(test_hand LABEL unit SOURCES
   test_rotation6d.cpp test_kinematics.cpp test_hand_model.cpp test_keypoints.cpp
   test_hand_cloud.cpp test_catalog.cpp test_hand_connectivity.cpp test_grasp_dataset.cpp)
 geomatch_add_test(test_sim LABEL unit SOURCES test_sim.cpp LIBS geomatch_sim)
-geomatch_add_test(test_model LABEL unit SOURCES test_model.cpp LIBS geomatch_model geomatch_ik)
+# LibTorch tests: label "model" (the sanitizer run skips them: LibTorch is not built with ASan).
+geomatch_add_test(test_model LABEL model SOURCES test_model.cpp LIBS geomatch_model geomatch_ik)
 geomatch_add_test(test_synth LABEL unit SOURCES test_synth.cpp LIBS geomatch_synth)
 geomatch_add_test(test_ik LABEL unit SOURCES test_ik.cpp test_contacts_io.cpp LIBS geomatch_ik)
 
