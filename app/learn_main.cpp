@@ -168,6 +168,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   const auto t0 = std::chrono::steady_clock::now();
   GeoMatchNet net(header.config);
   LoadCheckpoint(a.model, net);
+  net->to(TrainingDevice());
   const NetHand net_hand = MakeNetHand(hand, keypoints, hash, header.config);
   const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks);
@@ -258,6 +259,8 @@ void RunBench(const BenchArgs& a) {
   c.batch = a.batch;
   torch::manual_seed(0);
   GeoMatchNet net(c);
+  const torch::Device device = TrainingDevice();
+  net->to(device);
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(c.lr).betas({c.beta1, c.beta2}));
   Rng rng(1);
   auto cloud = [&](int n) {
@@ -292,6 +295,7 @@ void RunBench(const BenchArgs& a) {
   batch.contacts = torch::arange(kNumKeypoints, torch::kLong).mul(7).unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
   batch.labels = torch::zeros({b, n, kNumKeypoints});
   batch.labels.narrow(1, 0, 20).fill_(1);
+  batch = batch.To(device);
   const std::vector<torch::Tensor> params = net->parameters();
   std::vector<double> times;
   for (int s = 0; s < a.steps + 1; ++s) {
@@ -321,9 +325,9 @@ void RunBench(const BenchArgs& a) {
   }
   std::sort(mm.begin(), mm.end());
   const double peak = 2.0 * 8192 * h * h / mm[mm.size() / 2];
-  std::printf("training step, preset %s, batch %d, %d threads: median %.3f s per step, %.3f s per sample; "
+  std::printf("training step on %s, preset %s, batch %d, %d threads: median %.3f s per step, %.3f s per sample; "
               "%.1f GFLOP/s = %.0f%% of the measured matmul peak (%.1f GFLOP/s)\n",
-              c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
+              device.str().c_str(), c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
               100 * flops / step / peak, peak / 1e9);
   // Inference: encode once, 4 grasps (network only; IK is timed by predict).
   NetObject single = object;

@@ -95,6 +95,14 @@ LossTerms GeoMatchLoss(const GeoMatchNetImpl::Output& out, const GraphBatch& bat
   return loss;
 }
 
+GraphBatch GraphBatch::To(const torch::Device& device) const {
+  if (object_x.device() == device) return *this;
+  auto move = [&](const torch::Tensor& t) { return t.defined() ? t.to(device) : t; };
+  return {move(object_x), move(object_adj), move(hand_x), move(hand_adj), move(keypoints), move(labels), move(contacts)};
+}
+
+torch::Device TrainingDevice() { return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU); }
+
 torch::Tensor SparseFromCsr(const std::vector<int64_t>& row_ptr, const std::vector<int64_t>& cols,
                             const std::vector<float>& values, int64_t n) {
   std::vector<int64_t> rows(cols.size());

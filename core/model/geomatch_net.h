@@ -26,7 +26,12 @@ struct GraphBatch {
   torch::Tensor labels;      // [B, N, 6] float 0/1: contact map C_O
   torch::Tensor contacts;    // [B, 6] long: ground-truth contact vertex of each keypoint
   int64_t size() const { return object_x.size(0); }
+  // The batch on `device` (the CPU, or CUDA with a CUDA build of LibTorch).
+  GraphBatch To(const torch::Device& device) const;
 };
+
+// CUDA when this LibTorch build has it and a GPU is there, else the CPU.
+torch::Device TrainingDevice();
 
 class GcnEncoderImpl : public torch::nn::Module {
  public:

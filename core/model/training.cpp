@@ -174,6 +174,7 @@ GraphBatch TrainingSet::Batch(const std::vector<int>& indices, bool augment, Rng
 EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vector<int>& indices, int batch_size) {
   torch::NoGradGuard no_grad;
   net->eval();
+  const torch::Device device = net->parameters().front().device();
   EpochMetrics m;
   double loss = 0, tp = 0, fp = 0, fn = 0, top1 = 0, random_top1 = 0;
   int contacts = 0, batches = 0;
@@ -181,7 +182,7 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
   for (size_t start = 0; start < indices.size(); start += batch_size) {
     const std::vector<int> chunk(indices.begin() + start,
                                  indices.begin() + std::min(indices.size(), start + static_cast<size_t>(batch_size)));
-    const GraphBatch batch = set.Batch(chunk, false, nullptr);
+    const GraphBatch batch = set.Batch(chunk, false, nullptr).To(device);
     const auto out = net->Forward(batch);
     loss += GeoMatchLoss(out, batch, net->config()).total.item<double>();
     ++batches;
@@ -190,7 +191,7 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
     tp += (predicted & truth).sum().item<double>();
     fp += (predicted & ~truth).sum().item<double>();
     fn += (~predicted & truth).sum().item<double>();
-    const torch::Tensor best = out.likelihood.argmax(1);  // [B, 6]
+    const torch::Tensor best = out.likelihood.argmax(1).cpu();  // [B, 6]
     auto best_a = best.accessor<int64_t, 2>();
     for (size_t s = 0; s < chunk.size(); ++s) {
       const NetSample& sample = set.samples()[chunk[s]];
@@ -273,7 +274,7 @@ void LoadCheckpoint(const fs::path& path, GeoMatchNet& net, torch::optim::Adam* 
   if (saved != wanted) ThrowFileError(path, "is a model with other settings: " + saved.dump());
   try {
     torch::serialize::InputArchive archive, model;
-    archive.load_from(path.string());
+    archive.load_from(path.string(), net->parameters().front().device());
     archive.read("model", model);
     net->load(model);
     if (optimizer) {
@@ -290,6 +291,8 @@ std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& se
   fs::create_directories(options.out);
   torch::manual_seed(config.seed);
   GeoMatchNet net(config);
+  const torch::Device device = TrainingDevice();
+  net->to(device);
   torch::optim::Adam optimizer(net->parameters(),
                                torch::optim::AdamOptions(config.lr).betas({config.beta1, config.beta2}));
   CheckpointHeader header;
@@ -345,7 +348,7 @@ std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& se
     for (int b = 0; b < batches; ++b) {
       const std::vector<int> chunk(order.begin() + b * config.batch,
                                    order.begin() + std::min<size_t>(order.size(), static_cast<size_t>((b + 1) * config.batch)));
-      const GraphBatch batch = set.Batch(chunk, true, &rng);
+      const GraphBatch batch = set.Batch(chunk, true, &rng).To(device);
       const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, config);
       optimizer.zero_grad();
       loss.total.backward();
