@@ -9,7 +9,9 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #include "app/cli_util.h"
 #include "app/progress.h"
@@ -382,6 +384,9 @@ int main(int argc, char** argv) {
   bench->add_option("--batch", b.batch, "batch size")->capture_default_str();
   bench->add_option("--steps", b.steps, "timed steps (median reported)")->capture_default_str();
   bench->callback([] { RunBench(b); });
+  // Debian's LibTorch starts with one intra-op thread on this machine; use every core unless
+  // told otherwise (measured: the paper-preset training step runs on 1 thread by default).
+  if (!std::getenv("OMP_NUM_THREADS")) torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
