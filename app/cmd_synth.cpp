@@ -114,7 +114,17 @@ struct ObjectWork {
   int kept = 0, committed = 0;  // committed attempts: 0 .. committed-1
   int submitted = 0;            // attempts handed out: 0 .. submitted-1
   std::map<int, GraspRecord> waiting;  // finished, not yet committed (an earlier one is running)
+  std::vector<Eigen::VectorXd> kept_q;  // of the committed kept grasps (the summary's diversity)
   double cpu_seconds = 0;
+  // Counts a committed record.
+  void Commit(const GraspRecord& r) {
+    ++committed;
+    if (r.kept) {
+      ++kept;
+      kept_q.push_back(r.q);
+    }
+    cpu_seconds += r.metrics.value("cpu_seconds", 0.0);
+  }
   bool Done(int per_object, int max_attempts) const { return kept >= per_object || committed >= max_attempts; }
 };
 
@@ -181,9 +191,7 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
       throw Error(GraspsFile(out, hand.name(), shard_i, shard_n).string() + ": attempt " + std::to_string(r.attempt) +
                   " on '" + r.object + "' is out of order (expected " + std::to_string(w.committed) + ")");
     }
-    ++w.committed;
-    w.kept += r.kept;
-    w.cpu_seconds += r.metrics.value("cpu_seconds", 0.0);
+    w.Commit(r);
   }
   for (ObjectWork& w : work) w.submitted = w.committed;
   int resumed = 0;
@@ -270,9 +278,7 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
     for (auto it = w.waiting.find(w.committed); it != w.waiting.end() && !w.Done(a.per_object, max_attempts);
          it = w.waiting.find(w.committed)) {
       writer.Append(it->second);
-      w.kept += it->second.kept;
-      w.cpu_seconds += it->second.metrics.value("cpu_seconds", 0.0);
-      ++w.committed;
+      w.Commit(it->second);
       w.waiting.erase(it);
     }
     if (w.Done(a.per_object, max_attempts)) w.waiting.clear();
@@ -281,7 +287,6 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
   }
 
   // Summary: per object, and the batch's rate, acceptance and diversity (PROTOCOL.md's two).
-  const GraspDataset dataset = GraspDataset::Open(out);
   std::vector<GraspOutcome> kept_outcomes;
   int kept = 0, committed = 0;
   double cpu = 0;
@@ -297,12 +302,12 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
                   w.kept < a.per_object ? "  (short: --max-attempts reached)" : "");
     std::cout << line;
     per_object[w.key] = {{"kept", w.kept}, {"attempts", w.committed}};
-    for (const GraspRecord* rec : dataset.Kept(hand.name(), w.key)) {
+    for (const Eigen::VectorXd& q : w.kept_q) {
       GraspOutcome o;
-      o.hand = rec->hand;
-      o.object = rec->object;
+      o.hand = hand.name();
+      o.object = w.key;
       o.success = true;
-      o.q = rec->q;
+      o.q = q;
       kept_outcomes.push_back(o);
     }
   }

@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(bench_kinematics bench_kinematics.cpp)
+add_executable(bench_kinematics bench_kinematics.cpp bench_main.cpp)
 target_link_libraries(bench_kinematics PRIVATE geomatch_data benchmark::benchmark)
 
 add_executable(bench_render bench_render.cpp)
@@ -7,8 +7,8 @@ target_link_libraries(bench_render PRIVATE geomatch_data geomatch_app_scene benc
 target_compile_definitions(bench_render PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
 add_dependencies(bench_render geomatch)
 
-add_executable(bench_ik bench_ik.cpp)
+add_executable(bench_ik bench_ik.cpp bench_main.cpp)
 target_link_libraries(bench_ik PRIVATE geomatch_data geomatch_ik benchmark::benchmark)
 
-add_executable(bench_sim bench_sim.cpp)
+add_executable(bench_sim bench_sim.cpp bench_main.cpp)
 target_link_libraries(bench_sim PRIVATE geomatch_data geomatch_ik geomatch_sim benchmark::benchmark)

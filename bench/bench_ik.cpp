@@ -122,7 +122,9 @@ void BM_Surface(benchmark::State& state, HandCase c, std::vector<SurfaceCase> ob
   state.counters["pen_mm"] = Quantile(pen, 0.5);
 }
 
-void RegisterAll() {
+}  // namespace
+
+void RegisterBenchmarks() {
   const DataRoot data = DataDir("");
   std::vector<SurfaceCase> objects;
   const std::vector<std::string> names =
@@ -144,13 +146,4 @@ void RegisterAll() {
   }
 }
 
-}  // namespace
 }  // namespace geomatch
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  geomatch::RegisterAll();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

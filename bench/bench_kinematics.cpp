@@ -48,7 +48,9 @@ void BM_FkAndSixPointJacobians(benchmark::State& state, std::shared_ptr<HandMode
   }
 }
 
-void RegisterAll() {
+}  // namespace
+
+void RegisterBenchmarks() {
   const DataRoot data = DataDir("");
   for (const std::string& name : KnownHands(data)) {
     auto hand = std::make_shared<HandModel>(LoadHand(name, data));
@@ -57,13 +59,4 @@ void RegisterAll() {
   }
 }
 
-}  // namespace
 }  // namespace geomatch
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  geomatch::RegisterAll();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

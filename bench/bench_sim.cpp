@@ -40,7 +40,9 @@ Case MakeCase(const std::string& hand_name, const std::string& object_name, cons
   return c;
 }
 
-void RegisterAll() {
+}  // namespace
+
+void RegisterBenchmarks() {
   const DataRoot data = DataDir("");
   if (!data) {
     Case c = MakeCase("gripper2", "box", data);
@@ -71,13 +73,4 @@ void RegisterAll() {
   }
 }
 
-}  // namespace
 }  // namespace geomatch
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  geomatch::RegisterAll();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

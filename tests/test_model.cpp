@@ -83,16 +83,24 @@ void MakeDataset(const std::filesystem::path& dir, int per_object) {
 }
 
 struct Fixture {
-  Fixture() {
-    MakeDataset(dir.path(), 12);
-  }
+  Fixture() { MakeDataset(dir.path(), 12); }
   TempDir dir;
 };
 
+// One data set and one training set for the suite: both are read-only, and tests write only
+// into folders of their own below the data set's.
+const Fixture& Shared() {
+  static const Fixture f;
+  return f;
+}
+const TrainingSet& SharedSet() {
+  static const TrainingSet set(GraspDataset::Open(Shared().dir.path()), std::nullopt, Tiny());
+  return set;
+}
+
 TEST(GeoMatchNet, ShapesOfEveryOutput) {
-  Fixture f;
   const ModelConfig c = Tiny();
-  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  const TrainingSet& set = SharedSet();
   EXPECT_EQ(set.samples().size(), 96u);
   EXPECT_EQ(set.hands().size(), 2u);
   EXPECT_EQ(set.objects().size(), 4u);
@@ -143,9 +151,8 @@ TEST(GeoMatchNet, LossMatchesAHandComputedCase) {
 }
 
 TEST(GeoMatchNet, GradientsReachEveryParameter) {
-  Fixture f;
   const ModelConfig c = Tiny();
-  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  const TrainingSet& set = SharedSet();
   torch::manual_seed(2);
   GeoMatchNet net(c);
   Rng rng(1);
@@ -161,9 +168,9 @@ TEST(GeoMatchNet, GradientsReachEveryParameter) {
 }
 
 TEST(GeoMatchNet, CheckpointsRoundTripAndBadFilesAreRefused) {
-  Fixture f;
+  const Fixture& f = Shared();
   const ModelConfig c = Tiny();
-  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  const TrainingSet& set = SharedSet();
   torch::manual_seed(3);
   GeoMatchNet net(c);
   CheckpointHeader header;
@@ -203,10 +210,10 @@ TEST(GeoMatchNet, CheckpointsRoundTripAndBadFilesAreRefused) {
 }
 
 TEST(GeoMatchNet, TrainingLearnsContactsBetterThanRandomAndResumesExactly) {
-  Fixture f;
+  const Fixture& f = Shared();
   ModelConfig c = Tiny();
   c.epochs = 8;
-  const TrainingSet set(GraspDataset::Open(f.dir.path()), std::nullopt, c);
+  const TrainingSet& set = SharedSet();  // the epoch count does not change the samples
   // Held-out grasps: every fourth of each object and hand.
   std::vector<int> train, val;
   for (int i = 0; i < static_cast<int>(set.samples().size()); ++i) (i % 4 == 3 ? val : train).push_back(i);

@@ -188,6 +188,7 @@ void InspectorState::OpenDataset(const fs::path& dir) {
   for (const GraspRecord& r : d.records()) kept += r.kept;
   dataset_ = std::move(d);
   dataset_grasp_ = nullptr;
+  label_source_.reset();
   labels_.reset();
   heatmap_.reset();
   message_ = "opened data set " + dir.string() + ": " + std::to_string(dataset_->manifest().hands.size()) + " hand(s), " +
@@ -204,13 +205,18 @@ void InspectorState::ShowDatasetGrasp(const std::string& hand, const std::string
   const std::string& source = dataset_->manifest().objects.at(object).source;
   if (object_name_ != source) LoadObject(source);
   SetPoseJson(nlohmann::json({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())}}).dump());
-  // Labels from the keypoints the data set was made with, on its own object cloud.
-  const KeypointSet set =
-      KeypointsFromJson(dataset_->manifest().hands.at(hand).keypoints, *hand_, dataset_->dir().string() + " manifest");
-  const PointCloud cloud = dataset_->Cloud(object);
-  const KdTree tree(cloud.points);
-  labels_ = ComputeContactLabels(tree, KeypointPositions(*hand_, set, LinkTransforms(*hand_, r.q)));
-  heatmap_ = Heatmap{cloud.points, {}, ""};
+  // Labels from the keypoints the data set was made with, on its own object cloud; both are
+  // read once per hand and object, not at every step.
+  if (!label_source_ || label_source_->hand != hand || label_source_->object != object) {
+    const PointCloud cloud = dataset_->Cloud(object);
+    label_source_ = std::make_unique<LabelSource>(LabelSource{
+        hand, object,
+        KeypointsFromJson(dataset_->manifest().hands.at(hand).keypoints, *hand_, dataset_->dir().string() + " manifest"),
+        cloud.points, KdTree(cloud.points)});
+  }
+  labels_ = ComputeContactLabels(label_source_->tree,
+                                 KeypointPositions(*hand_, label_source_->keypoints, LinkTransforms(*hand_, r.q)));
+  heatmap_ = Heatmap{label_source_->points, {}, ""};
   dataset_grasp_ = &r;
   dataset_index_ = index;
   UpdateLabelHeatmap();
@@ -439,14 +445,16 @@ render::Scene InspectorState::BuildScene() const {
     AddHeatmap(scene, heatmap_->points, heatmap_->values, render::Colormap::kViridis, heatmap_->title,
                static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));
   }
-  for (const auto& [vertex, label] : prediction_markers_) {
-    render::MarkerDraw m;
-    m.position = prediction_points_.row(vertex).transpose().cast<float>();
-    m.label = label;
-    m.color = Eigen::Vector4f(0.95f, 0.45f, 0.1f, 1);
+  if (!prediction_markers_.empty()) {
     const render::Bounds3f b = render::SceneBounds(scene);
-    m.radius = 0.012f * (b.max - b.min).norm();
-    scene.markers.push_back(m);
+    for (const auto& [vertex, label] : prediction_markers_) {
+      render::MarkerDraw m;
+      m.position = prediction_points_.row(vertex).transpose().cast<float>();
+      m.label = label;
+      m.color = Eigen::Vector4f(0.95f, 0.45f, 0.1f, 1);
+      m.radius = 0.012f * (b.max - b.min).norm();
+      scene.markers.push_back(m);
+    }
   }
   if (!hand_) return scene;
   const auto T = Transforms();

@@ -13,6 +13,7 @@
 #include "core/data/catalog.h"
 #include "core/data/contact_labels.h"
 #include "core/data/grasp_dataset.h"
+#include "core/geometry/kd_tree.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
 #include "core/ik/contacts_io.h"
@@ -155,6 +156,13 @@ class InspectorState {
   std::optional<ShakeResult> shake_;
   std::optional<GraspDataset> dataset_;
   const GraspRecord* dataset_grasp_ = nullptr;
+  struct LabelSource {  // what the labels of one hand on one object of the data set need
+    std::string hand, object;
+    KeypointSet keypoints;
+    Points points;
+    KdTree tree;
+  };
+  std::unique_ptr<LabelSource> label_source_;
   int dataset_index_ = 0;
   int label_keypoint_ = -1;
   std::optional<ContactLabels> labels_;

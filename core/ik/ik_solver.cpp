@@ -10,6 +10,7 @@
 
 #include "core/common/error.h"
 #include "core/hand/kinematics.h"
+#include "core/ik/lm_options.h"
 #include "core/ik/pose_variables.h"
 
 namespace geomatch {
@@ -164,20 +165,8 @@ IkResult IkSolver::Solve(const IkProblem& problem) const {
               options_.penetration_weight, maps);
   ceres::EigenQuaternionManifold quaternion_manifold;
 
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options_.max_iterations;
-  // Damp every direction, not only those with large Jacobian columns: 18 residuals against up
-  // to 30 variables leave directions (a distal joint near its limit) whose columns are tiny, and
-  // Marquardt's diag(J'J) damping alone lets steps there run away. Measured on the shadowhand
-  // round trip: 40% solved with Ceres's default 1e-6, 100% with 1e-2.
-  solver_options.min_lm_diagonal = options_.min_damping;
-  solver_options.jacobi_scaling = false;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-10;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.num_threads = 1;
+  const ceres::Solver::Options solver_options =
+      PoseSolverOptions(ceres::DENSE_QR, options_.max_iterations, options_.min_damping, 1e-12);
 
   IkResult best;
   double best_cost = std::numeric_limits<double>::infinity();

@@ -10,6 +10,7 @@
 #include "core/common/error.h"
 #include "core/common/rng.h"
 #include "core/hand/kinematics.h"
+#include "core/ik/lm_options.h"
 #include "core/ik/pose_variables.h"
 
 namespace geomatch {
@@ -259,16 +260,8 @@ struct State {
 class Annealer {
  public:
   Annealer(const SynthHand& hand, const SynthObject& object, const SynthOptions& o)
-      : hand_(hand), object_(object), o_(o), maps_(hand.hand(), kTranslationBound) {
-    solver_options_.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    solver_options_.max_num_iterations = o.iterations;
-    solver_options_.min_lm_diagonal = 1e-2;  // as in IK: damp the redundant directions too
-    solver_options_.jacobi_scaling = false;
-    solver_options_.function_tolerance = 1e-10;
-    solver_options_.gradient_tolerance = 1e-12;
-    solver_options_.parameter_tolerance = 1e-10;
-    solver_options_.logging_type = ceres::SILENT;
-    solver_options_.num_threads = 1;
+      : hand_(hand), object_(object), o_(o), maps_(hand.hand(), kTranslationBound),
+        solver_options_(PoseSolverOptions(ceres::DENSE_NORMAL_CHOLESKY, o.iterations, 1e-2, 1e-10)) {
     all_points_.resize(hand.cloud().Size());
     for (int j = 0; j < hand.cloud().Size(); ++j) all_points_[j] = j;
   }
@@ -346,7 +339,7 @@ Eigen::VectorXd JoltJoints(const HandModel& hand, Eigen::VectorXd joints, double
 }  // namespace
 
 SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const Eigen::VectorXd& q,
-                         const std::vector<Eigen::Vector3d>& contacts) {
+                         const std::vector<Eigen::Vector3d>& contacts, const SynthOptions& options) {
   SynthEnergy e;
   const SurfaceDistance& exact = *object.sim.distance;
   const auto T = LinkTransforms(hand.hand(), q);
@@ -356,7 +349,7 @@ SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const
     Eigen::Vector3d n;
     exact.Closest(c, nullptr, &n);
     force -= n;
-    torque -= (c - object.centre).cross(n) / SynthOptions().torque_scale;
+    torque -= (c - object.centre).cross(n) / options.torque_scale;
   }
   e.force_closure = std::sqrt(force.squaredNorm() + torque.squaredNorm());
   const HandCloud& cloud = hand.cloud();
@@ -452,7 +445,7 @@ SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object,
     const auto& c = hand.fingers()[f][best.contact[f]];
     result.contacts.push_back(T[c.link] * c.p_link);
   }
-  result.energy = MeasureGrasp(hand, object, result.q, result.contacts);
+  result.energy = MeasureGrasp(hand, object, result.q, result.contacts, o);
   result.energy.total = best.energy;
   char why[128] = "";
   if (result.energy.distance > o.max_contact_distance) {

@@ -117,7 +117,7 @@ struct SynthCandidate {
 
 // The gate measures of pose q with the given contact points (world), with the exact distance.
 SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const Eigen::VectorXd& q,
-                         const std::vector<Eigen::Vector3d>& contacts);
+                         const std::vector<Eigen::Vector3d>& contacts, const SynthOptions& options = {});
 
 // One attempt: start, anneal, gate, shake test. Deterministic in `seed`.
 SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object, uint64_t seed,
