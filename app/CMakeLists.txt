@@ -36,6 +36,6 @@ target_link_libraries(geomatch-inspector PRIVATE geomatch_inspector_state CLI11:
   PkgConfig::GLFW_APP ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 
 # The network's commands: the only executable with LibTorch (train, predict, bench).
-add_executable(geomatch-learn learn_main.cpp cli_util.cpp progress.cpp)
+add_executable(geomatch-learn learn_main.cpp learn_dataset.cpp cli_util.cpp progress.cpp)
 target_link_libraries(geomatch-learn PRIVATE geomatch_model geomatch_ik geomatch_sim geomatch_eval geomatch_render
   CLI11::CLI11)

@@ -1,4 +1,4 @@
-// geomatch dataset info | sheet: what a grasp data set (geomatch synth) holds, in numbers and
+// geomatch dataset info | sheet (import | export are in learn_dataset.cpp): what a grasp data set (geomatch synth) holds, in numbers and
 // in pictures.
 #include <iostream>
 #include <map>
@@ -124,6 +124,9 @@ void AddDatasetCommand(CLI::App& app) {
   sheet->add_option("-o,--out", out, "output PNG")->required();
   std::string* data = AddDataOption(sheet);
   sheet->callback([data] { Sheet(dir, hand, count, view, out, ResolveDataRoot(*data)); });
+  // Listed for --help; run by geomatch-learn (LibTorch reads the pickles), see main.cpp.
+  cmd->add_subcommand("import", "make a data set from MultiDex's PyTorch pickles (runs geomatch-learn)");
+  cmd->add_subcommand("export", "write kept grasps as MultiDex pickles (runs geomatch-learn)");
 }
 
 }  // namespace geomatch::app

@@ -4,6 +4,7 @@
 //   train    --dataset ds/ --preset cpu|paper --out run/   (resumes run/last.pt)
 //   predict  --model run/best.pt --hand H --object O [--topk 0,20,50,100] -o grasps.json
 //   bench    training-step and inference timings at a preset
+//   dataset import|export   MultiDex pickles (learn_dataset.cpp)
 #include <time.h>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "app/cli_util.h"
+#include "app/learn_commands.h"
 #include "app/progress.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
@@ -72,6 +74,8 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
   SplitByObject(set, SplitList(a.val_objects), &o.train, &o.val);
   std::string hands;
   for (const NetHand& h : set.hands()) hands += (hands.empty() ? "" : ", ") + h.name;
+  std::cerr << "train: contact labels of " << set.cached_label_hands() << " of " << set.hands().size()
+            << " hand(s) from the cache in " << (fs::path(a.dataset) / "labels").string() << ", the rest computed\n";
   std::cerr << "train: " << o.train.size() << " training and " << o.val.size() << " validation grasps, hands " << hands
             << ", " << set.objects().size() << " objects; preset " << config.preset << ", " << config.epochs
             << " epochs of batch " << config.batch << "\n";
@@ -384,6 +388,7 @@ int main(int argc, char** argv) {
   bench->add_option("--batch", b.batch, "batch size")->capture_default_str();
   bench->add_option("--steps", b.steps, "timed steps (median reported)")->capture_default_str();
   bench->callback([] { RunBench(b); });
+  AddMultiDexCommands(app);
   // Debian's LibTorch starts with one intra-op thread on this machine; use every core unless
   // told otherwise (measured: the paper-preset training step runs on 1 thread by default).
   if (!std::getenv("OMP_NUM_THREADS")) torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));

@@ -34,7 +34,9 @@ int RunLearn(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && (std::strcmp(argv[1], "train") == 0 || std::strcmp(argv[1], "predict") == 0 ||
-                   std::strcmp(argv[1], "learn-bench") == 0)) {
+                   std::strcmp(argv[1], "learn-bench") == 0 ||
+                   (std::strcmp(argv[1], "dataset") == 0 && argc > 2 &&
+                    (std::strcmp(argv[2], "import") == 0 || std::strcmp(argv[2], "export") == 0)))) {
     if (std::strcmp(argv[1], "learn-bench") == 0) argv[1] = const_cast<char*>("bench");
     return RunLearn(argc, argv);
   }

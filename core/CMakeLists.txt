@@ -22,7 +22,8 @@ add_library(geomatch_geometry
   geometry/point_cloud_io.cpp
   geometry/ray_pick.cpp
   geometry/surface_distance.cpp
-  geometry/sdf_grid.cpp)
+  geometry/sdf_grid.cpp
+  geometry/normal_estimation.cpp)
 target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)
 
@@ -41,7 +42,8 @@ target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::
 add_library(geomatch_data
   data/catalog.cpp
   data/grasp_dataset.cpp
-  data/contact_labels.cpp)
+  data/contact_labels.cpp
+  data/multidex.cpp)
 target_link_libraries(geomatch_data PUBLIC geomatch_hand)
 
 find_package(Ceres REQUIRED)
@@ -71,6 +73,7 @@ target_link_libraries(geomatch_model_config PUBLIC geomatch_common)
 add_library(geomatch_model
   model/geomatch_net.cpp
   model/training.cpp
-  model/predict.cpp)
+  model/predict.cpp
+  model/multidex_pickle.cpp)
 target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES})
 target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")

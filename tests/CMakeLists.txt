@@ -24,10 +24,12 @@ geomatch_add_test(test_geometry LABEL unit SOURCES
   test_point_cloud_io.cpp test_surface_distance.cpp test_sdf_grid.cpp)
 geomatch_add_test(test_hand LABEL unit SOURCES
   test_rotation6d.cpp test_kinematics.cpp test_hand_model.cpp test_keypoints.cpp
-  test_hand_cloud.cpp test_catalog.cpp test_hand_connectivity.cpp test_grasp_dataset.cpp)
+  test_hand_cloud.cpp test_catalog.cpp test_hand_connectivity.cpp test_grasp_dataset.cpp
+  test_multidex.cpp)
 geomatch_add_test(test_sim LABEL unit SOURCES test_sim.cpp LIBS geomatch_sim)
 # LibTorch tests: label "model" (the sanitizer run skips them: LibTorch is not built with ASan).
-geomatch_add_test(test_model LABEL model SOURCES test_model.cpp LIBS geomatch_model geomatch_ik)
+geomatch_add_test(test_model LABEL model SOURCES test_model.cpp test_multidex_pickle.cpp LIBS geomatch_model geomatch_ik)
+target_compile_definitions(test_model PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 geomatch_add_test(test_synth LABEL unit SOURCES test_synth.cpp LIBS geomatch_synth)
 geomatch_add_test(test_ik LABEL unit SOURCES test_ik.cpp test_contacts_io.cpp LIBS geomatch_ik)
 
@@ -55,6 +57,6 @@ if(NOT GEOMATCH_SANITIZE)
   endif()
 
   geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp LIBS geomatch_render)
-  target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
+  target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli geomatch geomatch-learn)
 endif()

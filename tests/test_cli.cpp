@@ -356,6 +356,11 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   const CliRun train = Geomatch("train --dataset " + ds.string() + " --preset cpu --epochs 2 -o " + run.string());
   ASSERT_EQ(train.code, 0) << train.output;
   EXPECT_NE(train.output.find("epoch   2"), std::string::npos) << train.output;
+  EXPECT_NE(train.output.find("labels of 0 of 1 hand(s) from the cache"), std::string::npos) << train.output;
+  // A second run reads the labels the first one cached in the data set.
+  const CliRun again = Geomatch("train --dataset " + ds.string() + " --preset cpu --epochs 1 -o " + (dir / "run2").string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("labels of 1 of 1 hand(s) from the cache"), std::string::npos) << again.output;
   for (const char* f : {"best.pt", "last.pt", "log.csv", "loss.png"}) EXPECT_TRUE(std::filesystem::exists(run / f)) << f;
   EXPECT_TRUE(IsPng(run / "loss.png"));
   const auto grasps = dir / "grasps.json", maps = dir / "maps.json";
@@ -388,6 +393,37 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
                               (dir / "x.json").string()),
                      "--topk rank 5000");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
+TEST(Cli, MultiDexPicklesImportAndExportThroughGeomatchLearn) {
+  GEOMATCH_REQUIRE_DATA(root);
+  TempDir dir;
+  const std::string fixtures = std::string(GEOMATCH_SOURCE_DIR) + "/tests/fixtures/multidex/";
+  const std::string data = " --data " + root->string();
+  const CliRun import = Geomatch("dataset import --grasps " + fixtures + "multidex_small.pt --clouds " + fixtures +
+                                 "object_point_clouds.pt -o " + (dir / "ds").string() + data);
+  ASSERT_EQ(import.code, 0) << import.output;
+  EXPECT_NE(import.output.find("imported 10 grasps on 2 objects"), std::string::npos) << import.output;
+  const CliRun info = Geomatch("dataset info " + (dir / "ds").string());
+  EXPECT_NE(info.output.find("barrett            fixture+box                           2         2"), std::string::npos)
+      << info.output;
+  const CliRun exp = Geomatch("dataset export " + (dir / "ds").string() + " --hands ezgripper -o " + (dir / "out").string());
+  ASSERT_EQ(exp.code, 0) << exp.output;
+  EXPECT_NE(exp.output.find("exported 6 kept grasps on 2 objects"), std::string::npos) << exp.output;
+  const CliRun back = Geomatch("dataset import --grasps " + (dir / "out" / "multidex_grasps.pt").string() + " --clouds " +
+                               (dir / "out" / "object_point_clouds.pt").string() + " -o " + (dir / "ds2").string() + data);
+  ASSERT_EQ(back.code, 0) << back.output;
+  EXPECT_NE(back.output.find("ezgripper: 6 grasps"), std::string::npos) << back.output;
+  ExpectOneLineError(Geomatch("dataset import --grasps " + fixtures + "multidex_small.pt --clouds " + fixtures +
+                              "one_entry.pt -o " + (dir / "ds3").string() + data),
+                     "one_entry.pt: LibTorch cannot unpickle it");
+  ExpectOneLineError(Geomatch("dataset import --grasps " + fixtures + "wrong_q_size.pt --clouds " + fixtures +
+                              "object_point_clouds.pt -o " + (dir / "ds3").string() + data),
+                     "wrong_q_size.pt: metadata[0]: q has 12 values");
+  ExpectOneLineError(Geomatch("dataset import --grasps " + fixtures + "multidex_small.pt --clouds " + fixtures +
+                              "object_point_clouds.pt -o " + (dir / "ds").string() + data),
+                     "already exists");
+  EXPECT_FALSE(std::filesystem::exists(dir / "ds3"));
 }
 
 TEST(Cli, EvalRejectsBadGraspsWithoutWritingAReport) {

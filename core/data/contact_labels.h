@@ -6,6 +6,9 @@
 // ground-truth contact vertex (teacher forcing).
 #include <Eigen/Core>
 #include <array>
+#include <filesystem>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "core/geometry/kd_tree.h"
@@ -27,5 +30,14 @@ constexpr double kContactThreshold = 0.04;  // m
 // `object` is a k-d tree over the object cloud (object frame = world); keypoints in world.
 ContactLabels ComputeContactLabels(const KdTree& object, const Eigen::Matrix<double, Eigen::Dynamic, 3>& keypoints,
                                    int m = kProximityPoints, double threshold = kContactThreshold);
+
+// The labels of `count` grasps, cached on disk: read from `file` when it was written for the same
+// `key` (which must identify everything the labels depend on: grasps, keypoints, object clouds,
+// M, threshold) and count, else computed with `compute(i)` and written atomically. A missing,
+// stale or damaged cache is recomputed; a cache that cannot be written is only a warning on
+// stderr (read-only data sets still train). `from_cache`, if given, says which happened.
+std::vector<ContactLabels> CachedContactLabels(const std::filesystem::path& file, const std::string& key, int count,
+                                               const std::function<ContactLabels(int)>& compute,
+                                               bool* from_cache = nullptr);
 
 }  // namespace geomatch

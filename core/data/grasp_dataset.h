@@ -12,6 +12,7 @@
 //   <dir>/grasps/<hand>.jsonl  (or <hand>.shard-I-of-N.jsonl) one attempt per line:
 //       {"hand", "object", "attempt": k, "seed", "kept": bool, "q": [9 + dof],
 //        "metrics": {energy terms and shake-test results}, "rejection": "" or why not kept}
+//   <dir>/labels/<hand>-n<points>.bin   contact-label cache written by training (contact_labels.h)
 //
 // Lines are appended and fsync'ed one by one, so a killed run loses at most the line being
 // written; RecordWriter repairs such a torn tail when the run resumes. Readers refuse anything

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
@@ -113,6 +114,7 @@ TrainingSet::TrainingSet(const GraspDataset& dataset, const DataRoot& root, cons
     if (!hand_index.count(h)) throw Error("data set " + dataset.dir().string() + " has no hand '" + h + "'");
   }
   std::vector<std::unique_ptr<KdTree>> trees;
+  std::vector<std::vector<std::pair<int, const GraspRecord*>>> by_hand(hands_.size());  // sample index, record
   for (const GraspRecord& r : dataset.records()) {
     if (!r.kept || !hand_index.count(r.hand)) continue;
     if (!object_index.count(r.object)) {
@@ -123,12 +125,36 @@ TrainingSet::TrainingSet(const GraspDataset& dataset, const DataRoot& root, cons
     NetSample s;
     s.hand = hand_index[r.hand];
     s.object = object_index[r.object];
-    const HandModel& model = *models_[s.hand];
-    s.labels = ComputeContactLabels(*trees[s.object],
-                                    KeypointPositions(model, keypoint_sets[s.hand], LinkTransforms(model, r.q)));
+    by_hand[s.hand].emplace_back(static_cast<int>(samples_.size()), &r);
     samples_.push_back(std::move(s));
   }
   if (samples_.empty()) throw Error("data set " + dataset.dir().string() + " has no kept grasps to train on");
+  // Labels per hand, cached in the data set (<dir>/labels/<hand>-n<points>.bin) under a key of
+  // everything they depend on.
+  for (size_t h = 0; h < hands_.size(); ++h) {
+    const auto& items = by_hand[h];
+    std::ostringstream key;
+    key.precision(17);
+    key << dataset.manifest().id << ' ' << hands_[h].name << ' ' << hands_[h].keypoints_hash << ' '
+        << config.object_points << ' ' << kProximityPoints << ' ' << kContactThreshold << '\n';
+    for (const auto& [index, r] : items) {
+      key << r->object << ' ' << r->attempt;
+      for (Eigen::Index d = 0; d < r->q.size(); ++d) key << ' ' << r->q[d];
+      key << '\n';
+    }
+    const HandModel& model = *models_[h];
+    bool cached = false;
+    const std::vector<ContactLabels> labels = CachedContactLabels(
+        dataset.dir() / "labels" / (hands_[h].name + "-n" + std::to_string(config.object_points) + ".bin"),
+        HashText(key.str()), static_cast<int>(items.size()), [&](int i) {
+          const auto& [index, r] = items[i];
+          return ComputeContactLabels(*trees[samples_[index].object],
+                                      KeypointPositions(model, keypoint_sets[h], LinkTransforms(model, r->q)));
+        },
+        &cached);
+    cached_label_hands_ += cached;
+    for (size_t i = 0; i < items.size(); ++i) samples_[items[i].first].labels = labels[i];
+  }
 }
 
 GraphBatch TrainingSet::Batch(const std::vector<int>& indices, bool augment, Rng* rng) const {

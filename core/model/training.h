@@ -76,6 +76,8 @@ class TrainingSet {
   const std::vector<NetObject>& objects() const { return objects_; }
   const std::vector<NetSample>& samples() const { return samples_; }
   const std::string& dataset_id() const { return dataset_id_; }
+  // Hands whose contact labels came from the data set's label cache (the rest were computed).
+  int cached_label_hands() const { return cached_label_hands_; }
   // Samples i in `indices`, optionally rotated by small random angles (PROTOCOL augmentation).
   GraphBatch Batch(const std::vector<int>& indices, bool augment, Rng* rng) const;
 
@@ -85,6 +87,7 @@ class TrainingSet {
   std::vector<NetObject> objects_;
   std::vector<NetSample> samples_;
   std::string dataset_id_;
+  int cached_label_hands_ = 0;
   ModelConfig config_;
 };
 
