@@ -1,5 +1,7 @@
 #include "core/model/geomatch_net.h"
 
+#include <cmath>
+
 #include "core/common/error.h"
 #include "core/hand/keypoints.h"
 
@@ -34,6 +36,10 @@ GeoMatchNetImpl::GeoMatchNetImpl(const ModelConfig& config) : config_(config) {
       "object_proj", torch::nn::Linear(torch::nn::LinearOptions(config.embedding, config.projection).bias(false)));
   hand_proj_ = register_module(
       "hand_proj", torch::nn::Linear(torch::nn::LinearOptions(config.embedding, config.projection).bias(false)));
+  if (!(config.logit_scale > 0) || !(config.input_scale > 0)) {
+    throw Error("model config: logit_scale and input_scale must be positive");
+  }
+  log_logit_scale_ = register_parameter("log_logit_scale", torch::full({1}, std::log(config.logit_scale)));
   for (int k = 1; k < kNumKeypoints; ++k) {
     const int in = 2 * config.projection + 3 * k;
     torch::nn::Sequential mlp(torch::nn::Linear(in, config.ar_hidden), torch::nn::ReLU(),
@@ -46,12 +52,13 @@ GeoMatchNetImpl::GeoMatchNetImpl(const ModelConfig& config) : config_(config) {
 
 GeoMatchNetImpl::Encoded GeoMatchNetImpl::Encode(const GraphBatch& batch) {
   Encoded e;
-  e.object = object_encoder_->forward(batch.object_x, batch.object_adj);
-  e.hand = hand_encoder_->forward(batch.hand_x, batch.hand_adj);
+  const double s = config_.input_scale;
+  e.object = object_encoder_->forward(batch.object_x * s, batch.object_adj);
+  e.hand = hand_encoder_->forward(batch.hand_x * s, batch.hand_adj);
   // The paper's keypoint k: the hand embedding at keypoint k's graph vertex.
   const torch::Tensor index = batch.keypoints.unsqueeze(2).expand({-1, -1, e.hand.size(2)});
   const torch::Tensor at_keypoints = torch::gather(e.hand, 1, index);  // [B, 6, E]
-  e.likelihood = torch::bmm(e.object, at_keypoints.transpose(1, 2));   // [B, N, 6]
+  e.likelihood = torch::bmm(e.object, at_keypoints.transpose(1, 2)) * log_logit_scale_.exp();  // [B, N, 6]
   e.object_proj = object_proj_->forward(e.object);
   e.hand_proj = hand_proj_->forward(at_keypoints);
   return e;
@@ -62,7 +69,7 @@ torch::Tensor GeoMatchNetImpl::ArLogits(const Encoded& e, const torch::Tensor& o
   if (k < 1 || k >= kNumKeypoints) throw Error("AR module index must be 1..5");
   const int64_t b = object_x.size(0), n = object_x.size(1);
   std::vector<torch::Tensor> parts = {e.object_proj, e.hand_proj.select(1, k).unsqueeze(1).expand({b, n, -1})};
-  for (int j = 0; j < k; ++j) parts.push_back(object_x - previous.select(1, j).unsqueeze(1));
+  for (int j = 0; j < k; ++j) parts.push_back((object_x - previous.select(1, j).unsqueeze(1)) * config_.input_scale);
   const torch::Tensor input = torch::cat(parts, 2).reshape({b * n, -1});
   return ar_[k - 1]->forward(input).reshape({b, n});
 }

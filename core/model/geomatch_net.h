@@ -69,6 +69,7 @@ class GeoMatchNetImpl : public torch::nn::Module {
   GcnEncoder object_encoder_{nullptr}, hand_encoder_{nullptr};
   torch::nn::Linear object_proj_{nullptr}, hand_proj_{nullptr};
   std::vector<torch::nn::Sequential> ar_;
+  torch::Tensor log_logit_scale_;  // log s of the P_F logits s * cosine
 };
 TORCH_MODULE(GeoMatchNet);
 

@@ -23,6 +23,13 @@ ModelConfig PresetConfig(const std::string& name) {
     // collapses onto one direction (measured on 128 points: precision stuck at the positive
     // fraction, recall 1, top-1 error no better than random; balanced: top-1 error 0.64 x random).
     c.pos_weight_contact = c.pos_weight_ar = (512.0 - 20) / 20;
+    // Measured on ds2 (5 hands, 10 objects, 2000 grasps), 10 epochs: with bare cosines the loss
+    // fell 2% and validation precision stayed near 0; a learnt scale starting at 10 lets
+    // P_F reach confident values.
+    c.logit_scale = 10;
+    // Also measured there: with coordinates in metres the embeddings hardly vary over an object
+    // (the first layer's biases are 10x the positions) and neither loss term moved.
+    c.input_scale = 20;
     c.lr = 1e-3;
     c.batch = 16;
     c.epochs = 30;
@@ -36,7 +43,8 @@ nlohmann::json ToJson(const ModelConfig& c) {
           {"hand_points", c.hand_points}, {"hidden", c.hidden},
           {"embedding", c.embedding}, {"projection", c.projection},
           {"ar_hidden", c.ar_hidden}, {"pos_weight_contact", c.pos_weight_contact},
-          {"pos_weight_ar", c.pos_weight_ar}, {"alpha", c.alpha},
+          {"pos_weight_ar", c.pos_weight_ar}, {"logit_scale", c.logit_scale},
+          {"input_scale", c.input_scale}, {"alpha", c.alpha},
           {"beta", c.beta},         {"lr", c.lr},
           {"beta1", c.beta1},       {"beta2", c.beta2},
           {"clip", c.clip},         {"batch", c.batch},
@@ -56,6 +64,8 @@ ModelConfig ConfigFromJson(const nlohmann::json& j) {
     c.ar_hidden = j.at("ar_hidden").get<int>();
     c.pos_weight_contact = j.at("pos_weight_contact").get<double>();
     c.pos_weight_ar = j.at("pos_weight_ar").get<double>();
+    c.logit_scale = j.at("logit_scale").get<double>();
+    c.input_scale = j.at("input_scale").get<double>();
     c.alpha = j.at("alpha").get<double>();
     c.beta = j.at("beta").get<double>();
     c.lr = j.at("lr").get<double>();

@@ -17,6 +17,12 @@ struct ModelConfig {
   int projection = 64;       // AR projections (no bias)
   int ar_hidden = 256;       // AR MLP width (3 hidden layers)
   double pos_weight_contact = 500, pos_weight_ar = 200;
+  // P_F logits are s * cosine with s learnt from this start. The paper uses the bare cosine
+  // (s = 1), which bounds every contact probability to sigmoid(+-1) = 0.27..0.73.
+  double logit_scale = 1;
+  // Coordinates enter the network (GCN inputs, AR relative positions) multiplied by this. In
+  // metres an object spans about +-0.05, so the first layer's biases swamp the positions.
+  double input_scale = 1;
   double alpha = 0.5, beta = 0.5;
   // training
   double lr = 1e-4, beta1 = 0.9, beta2 = 0.99, clip = 1.0;
