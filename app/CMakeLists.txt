@@ -16,9 +16,11 @@ add_executable(geomatch
   cmd_ik.cpp
   cmd_eval.cpp
   cmd_synth.cpp
-  cmd_dataset.cpp)
+  cmd_dataset.cpp
+  cmd_baseline.cpp
+  shake_report.cpp)
 target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik geomatch_sim geomatch_eval
-  geomatch_synth CLI11::CLI11)
+  geomatch_synth geomatch_baselines CLI11::CLI11)
 
 # The inspector: state and commands (testable without a window), then the ImGui front end.
 add_library(geomatch_inspector_state
@@ -36,6 +38,6 @@ target_link_libraries(geomatch-inspector PRIVATE geomatch_inspector_state CLI11:
   PkgConfig::GLFW_APP ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 
 # The network's commands: the only executable with LibTorch (train, predict, bench).
-add_executable(geomatch-learn learn_main.cpp learn_dataset.cpp cli_util.cpp progress.cpp)
+add_executable(geomatch-learn learn_main.cpp learn_dataset.cpp cli_util.cpp progress.cpp shake_report.cpp)
 target_link_libraries(geomatch-learn PRIVATE geomatch_model geomatch_ik geomatch_sim geomatch_eval geomatch_render
   CLI11::CLI11)

@@ -17,5 +17,6 @@ void AddContactsCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddDatasetCommand(CLI::App& app);
+void AddBaselineCommand(CLI::App& app);
 
 }  // namespace geomatch::app

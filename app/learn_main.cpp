@@ -17,6 +17,7 @@
 #include "app/cli_util.h"
 #include "app/learn_commands.h"
 #include "app/progress.h"
+#include "app/shake_report.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/common/rng.h"
@@ -28,7 +29,6 @@
 #include "core/ik/contacts_io.h"
 #include "core/ik/ik_solver.h"
 #include "core/model/predict.h"
-#include "core/sim/shake_test.h"
 #include "render/plot.h"
 
 namespace geomatch::app {
@@ -240,16 +240,13 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
     std::cout << "likelihood maps -> " << a.maps << "\n";
   }
   if (a.eval) {
-    const HandCollision collision = MakeHandCollision(hand);
-    const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
-    const SimObject object = MakeSimObject(a.object, mesh);
-    int held = 0;
+    std::vector<Eigen::VectorXd> poses;
+    std::vector<std::string> labels;
     for (size_t g = 0; g < specs.size(); ++g) {
-      const ShakeResult r = RunShakeTest(hand, collision, cloud, object, specs[g].q);
-      held += r.success;
-      std::cout << "  rank " << p.grasps[g].rank << ": " << (r.success ? "held" : "failed: " + r.failure) << "\n";
+      poses.push_back(specs[g].q);
+      labels.push_back("rank " + std::to_string(p.grasps[g].rank));
     }
-    std::cout << "shake test: " << held << "/" << specs.size() << " held\n";
+    ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);
   }
 }
 

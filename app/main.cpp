@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddEvalCommand(app);
   geomatch::app::AddSynthCommand(app);
   geomatch::app::AddDatasetCommand(app);
+  geomatch::app::AddBaselineCommand(app);
   // Listed for --help; run by geomatch-learn (see RunLearn).
   app.add_subcommand("train", "train the GeoMatch network on a data set (runs geomatch-learn train)");
   app.add_subcommand("predict", "predict grasps with a trained model (runs geomatch-learn predict)");

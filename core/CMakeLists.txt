@@ -65,6 +65,10 @@ add_library(geomatch_synth
   synth/grasp_synth.cpp)
 target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres)
 
+add_library(geomatch_baselines
+  baselines/baselines.cpp)
+target_link_libraries(geomatch_baselines PUBLIC geomatch_hand geomatch_ik)
+
 # The network: the only library with LibTorch; linked by geomatch-learn and its tests only.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE GEOMATCH_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

@@ -32,6 +32,7 @@ geomatch_add_test(test_model LABEL model SOURCES test_model.cpp test_multidex_pi
 target_compile_definitions(test_model PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 geomatch_add_test(test_synth LABEL unit SOURCES test_synth.cpp LIBS geomatch_synth)
 geomatch_add_test(test_ik LABEL unit SOURCES test_ik.cpp test_contacts_io.cpp LIBS geomatch_ik)
+geomatch_add_test(test_baselines LABEL unit SOURCES test_baselines.cpp LIBS geomatch_baselines geomatch_sim)
 
 # Rendering runs on Mesa's llvmpipe JIT, which the sanitizers do not cover: label "render".
 if(NOT GEOMATCH_SANITIZE)

@@ -1,0 +1,84 @@
+// geomatch baseline: the Table 1 baselines (random contacts + IK, approach and close) for a hand
+// on an object, written as a grasps file `geomatch eval` reads, like `geomatch predict`'s.
+#include <iostream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/shake_report.h"
+#include "core/baselines/baselines.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/surface_sampler.h"
+
+namespace geomatch::app {
+namespace {
+
+struct BaselineArgs {
+  std::string method = "approach", hand, object, keypoints, out;
+  int count = 4;
+  uint64_t seed = 0;
+  bool eval = false;
+};
+
+void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
+  const BaselineMethod method = BaselineMethodFromName(a.method);
+  if (a.count < 1 || a.count > 10000) throw Error("--count must be within 1..10000");
+  const HandModel hand = LoadHand(a.hand, root);
+  const auto keypoint_file =
+      a.keypoints.empty() ? DefaultKeypointFile(hand) : std::optional<std::filesystem::path>(a.keypoints);
+  if (!keypoint_file) throw Error("hand '" + hand.name() + "' has no keypoint file; pass --keypoints");
+  const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
+  const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
+  const SurfaceDistance surface(mesh);
+  const PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
+  BaselineObject object;
+  object.surface = &surface;
+  object.cloud = &cloud;
+  object.centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
+  const std::vector<BaselineGrasp> grasps = BaselineGrasps(method, hand, keypoints, object, a.count, a.seed);
+  nlohmann::json out = nlohmann::json::array();
+  std::vector<Eigen::VectorXd> poses;
+  std::vector<std::string> labels;
+  double seconds = 0;
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    nlohmann::json contacts = nlohmann::json::array();
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      contacts.push_back({grasps[g].contacts(i, 0), grasps[g].contacts(i, 1), grasps[g].contacts(i, 2)});
+    }
+    const Eigen::VectorXd& q = grasps[g].q;
+    out.push_back({{"hand", hand.name()},
+                   {"object", a.object},
+                   {"method", BaselineMethodName(method)},
+                   {"index", g},
+                   {"q", std::vector<double>(q.data(), q.data() + q.size())},
+                   {"contacts", contacts},
+                   {"seconds", grasps[g].seconds}});
+    poses.push_back(q);
+    labels.push_back("grasp " + std::to_string(g));
+    seconds += grasps[g].seconds;
+  }
+  WriteJsonFileAtomically(a.out, {{"method", BaselineMethodName(method)}, {"seed", a.seed}, {"grasps", out}});
+  std::cout << grasps.size() << " " << BaselineMethodName(method) << " grasps for " << hand.name() << " on " << a.object
+            << " in " << std::lround(1000 * seconds) << " ms -> " << a.out << "\n";
+  if (a.eval) ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);
+}
+
+}  // namespace
+
+void AddBaselineCommand(CLI::App& app) {
+  static BaselineArgs a;
+  auto* cmd = app.add_subcommand("baseline", "Table 1 baselines: random contacts + IK, or approach and close");
+  cmd->add_option("--method", a.method, "random | approach")->capture_default_str();
+  cmd->add_option("--hand", a.hand, "hand")->required();
+  cmd->add_option("--object", a.object, "object name or mesh")->required();
+  cmd->add_option("--count", a.count, "grasps")->capture_default_str();
+  cmd->add_option("--seed", a.seed, "seed (grasp g uses seed and g)")->capture_default_str();
+  cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
+  cmd->add_flag("--eval", a.eval, "run the shake test on every grasp");
+  cmd->add_option("-o,--out", a.out, "grasps JSON (geomatch eval --grasps reads it)")->required();
+  std::string* data = AddDataOption(cmd);
+  cmd->callback([data] { RunBaseline(a, ResolveDataRoot(*data)); });
+}
+
+}  // namespace geomatch::app

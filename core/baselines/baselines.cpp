@@ -1,0 +1,164 @@
+#include "core/baselines/baselines.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/common/rng.h"
+#include "core/hand/kinematics.h"
+#include "core/ik/ik_solver.h"
+
+namespace geomatch {
+
+namespace {
+
+constexpr double kTouch = 0.001;       // m: a link this close to the surface touches it
+constexpr double kJointStep = 0.02;    // rad (or m for prismatic joints) per closing step
+constexpr double kBackoffStep = 0.0025;
+
+uint64_t GraspSeed(uint64_t seed, int g) { return seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(g) * 7919 + 1; }
+
+// The smallest signed distance of the hand cloud points on `links` (all links if empty).
+double Clearance(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& surface,
+                 const Eigen::VectorXd& q, const std::vector<bool>& links) {
+  const auto T = LinkTransforms(hand, q);
+  double least = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < cloud.Size(); ++i) {
+    if (!links.empty() && !links[cloud.link[i]]) continue;
+    least = std::min(least, surface.Signed(T[cloud.link[i]] * cloud.p_link.row(i).transpose()));
+  }
+  return least;
+}
+
+double KeypointSpread(const HandModel& hand, const KeypointSet& keypoints, const Eigen::VectorXd& q,
+                      const Eigen::Vector3d& centre) {
+  const auto p = KeypointPositions(hand, keypoints, LinkTransforms(hand, q));
+  return (p.rowwise() - centre.transpose()).rowwise().norm().sum();
+}
+
+BaselineGrasp RandomContacts(const IkSolver& solver, const BaselineObject& object, Rng& rng) {
+  BaselineGrasp g;
+  Eigen::Matrix<double, kNumKeypoints, 3> normals;
+  for (int i = 0; i < kNumKeypoints; ++i) {
+    const int v = rng.UniformInt(object.cloud->Size());
+    g.contacts.row(i) = object.cloud->points.row(v);
+    normals.row(i) = object.cloud->normals.row(v);
+  }
+  IkProblem problem;
+  problem.targets = ContactTargets(g.contacts, normals);
+  problem.object_centre = object.centre;
+  problem.object_surface = object.surface;
+  g.q = solver.Solve(problem).q;
+  return g;
+}
+
+BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoints, const IkSolver& solver,
+                               const HandCloud& cloud, const BaselineObject& object, Rng& rng) {
+  const SurfaceDistance& surface = *object.surface;
+  // A random side and roll; the palm faces the object there.
+  Eigen::Vector3d side(rng.Normal(), rng.Normal(), rng.Normal());
+  side.normalize();
+  Eigen::VectorXd q = solver.FacingPose(surface, object.centre, object.centre + side, 2 * M_PI * rng.Uniform());
+  // Each joint closes the way that brings the keypoints towards the object centre.
+  const int dof = hand.NumDof();
+  // Joints that hardly change that distance (finger spread, thumb rotation) stay at rest.
+  std::vector<double> direction(dof, 0), effect(dof, 0);
+  for (int d = 0; d < dof; ++d) {
+    const Joint& joint = hand.joints()[hand.DofJoint(d)];
+    Eigen::VectorXd plus = q, minus = q;
+    plus[9 + d] = std::min(joint.upper, q[9 + d] + kJointStep);
+    minus[9 + d] = std::max(joint.lower, q[9 + d] - kJointStep);
+    const double f_plus = KeypointSpread(hand, keypoints, plus, object.centre);
+    const double f_minus = KeypointSpread(hand, keypoints, minus, object.centre);
+    direction[d] = f_plus < f_minus ? 1 : -1;
+    effect[d] = std::abs(f_plus - f_minus) / std::max(1e-9, plus[9 + d] - minus[9 + d]);
+  }
+  const double strongest = dof ? *std::max_element(effect.begin(), effect.end()) : 0;
+  for (int d = 0; d < dof; ++d) {
+    // Prismatic fingers (parallel jaws) always close; weak revolute joints are spread joints.
+    const bool prismatic = hand.joints()[hand.DofJoint(d)].type == JointType::kPrismatic;
+    if (!prismatic && effect[d] < 0.2 * strongest) direction[d] = 0;
+  }
+  // Open the hand (closing joints at their opening limit), then back off along the side until
+  // no hand point is inside the object: the palm comes as close as the open fingers allow.
+  for (int d = 0; d < dof; ++d) {
+    const Joint& joint = hand.joints()[hand.DofJoint(d)];
+    if (direction[d] != 0) q[9 + d] = direction[d] > 0 ? joint.lower : joint.upper;
+  }
+  for (int s = 0; s < 200 && Clearance(hand, cloud, surface, q, {}) < 0; ++s) q.head<3>() += kBackoffStep * side;
+  // The links each joint moves.
+  std::vector<std::vector<bool>> moved(dof);
+  const auto T0 = LinkTransforms(hand, q);
+  for (int d = 0; d < dof; ++d) {
+    Eigen::VectorXd turned = q;
+    turned[9 + d] += direction[d] * kJointStep;
+    const auto T = LinkTransforms(hand, turned);
+    moved[d].assign(T.size(), false);
+    for (size_t l = 0; l < T.size(); ++l) moved[d][l] = !T[l].isApprox(T0[l], 1e-12);
+  }
+  // Close: step every joint that is free until its links touch or its limit stops it.
+  std::vector<bool> done(dof, false);
+  for (int step = 0; step < 400; ++step) {
+    bool any = false;
+    for (int d = 0; d < dof; ++d) {
+      if (done[d] || direction[d] == 0) continue;
+      const Joint& joint = hand.joints()[hand.DofJoint(d)];
+      Eigen::VectorXd next = q;
+      next[9 + d] = std::clamp(q[9 + d] + direction[d] * kJointStep, joint.lower, joint.upper);
+      if (next[9 + d] == q[9 + d] || Clearance(hand, cloud, surface, q, moved[d]) < kTouch) {
+        done[d] = true;
+        continue;
+      }
+      if (Clearance(hand, cloud, surface, next, moved[d]) < -kTouch) {
+        done[d] = true;  // the step would push into the object: stop short of it
+        continue;
+      }
+      q = next;
+      any = true;
+    }
+    if (!any) break;
+  }
+  BaselineGrasp g;
+  g.q = q;
+  g.contacts = KeypointPositions(hand, keypoints, LinkTransforms(hand, q));
+  return g;
+}
+
+}  // namespace
+
+BaselineMethod BaselineMethodFromName(const std::string& name) {
+  if (name == "random") return BaselineMethod::kRandomContacts;
+  if (name == "approach") return BaselineMethod::kApproachAndClose;
+  throw Error("unknown baseline '" + name + "' (known: random, approach)");
+}
+
+const char* BaselineMethodName(BaselineMethod method) {
+  return method == BaselineMethod::kRandomContacts ? "random" : "approach";
+}
+
+std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
+                                          const BaselineObject& object, int count, uint64_t seed) {
+  if (!object.surface) throw Error("baseline grasps need the object's surface");
+  if (method == BaselineMethod::kRandomContacts && (!object.cloud || !object.cloud->HasNormals() || object.cloud->Size() == 0)) {
+    throw Error("random-contact grasps need the object's cloud with normals");
+  }
+  if (count < 1) throw Error("baseline grasp count must be at least 1");
+  IkOptions options;
+  options.penetration = true;
+  const IkSolver solver(hand, keypoints, options);
+  const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), 400, kHandCloudSeed);
+  std::vector<BaselineGrasp> out;
+  for (int g = 0; g < count; ++g) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Rng rng(GraspSeed(seed, g));
+    BaselineGrasp grasp = method == BaselineMethod::kRandomContacts
+                              ? RandomContacts(solver, object, rng)
+                              : ApproachAndClose(hand, keypoints, solver, cloud, object, rng);
+    grasp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.push_back(std::move(grasp));
+  }
+  return out;
+}
+
+}  // namespace geomatch

@@ -1,0 +1,43 @@
+#pragma once
+// The baselines of the paper's Table 1, run in the same harness as GeoMatch (same IK, same
+// shake test), so success rates compare like with like:
+//   random contacts + IK   six object surface points drawn at random, one per keypoint, then
+//                          the IK GeoMatch's predictions go through (penetration term on);
+//   approach and close     palm towards the object from a random side (the IK start), moved back
+//                          until no hand point is inside the object, then every joint turned in
+//                          its closing direction until its links touch the object or the joint
+//                          limit stops it (GraspIt's auto-grasp, AdaGrasp's initial grasp).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/geometry/point_cloud.h"
+#include "core/geometry/surface_distance.h"
+#include "core/hand/hand_cloud.h"
+#include "core/hand/keypoints.h"
+
+namespace geomatch {
+
+struct BaselineObject {
+  const SurfaceDistance* surface = nullptr;  // signed distance and normals of the object
+  const PointCloud* cloud = nullptr;         // surface samples with normals (random contacts)
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+};
+
+struct BaselineGrasp {
+  Eigen::VectorXd q;                                   // MultiDex layout
+  Eigen::Matrix<double, kNumKeypoints, 3> contacts;    // the points aimed at (random) or reached
+  double seconds = 0;
+};
+
+// "random" or "approach"; throws geomatch::Error on other names.
+enum class BaselineMethod { kRandomContacts, kApproachAndClose };
+BaselineMethod BaselineMethodFromName(const std::string& name);
+const char* BaselineMethodName(BaselineMethod method);
+
+// `count` grasps, seeded: grasp g uses seed (seed, g), so any one can be reproduced alone.
+std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
+                                          const BaselineObject& object, int count, uint64_t seed);
+
+}  // namespace geomatch
