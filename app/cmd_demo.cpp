@@ -1,46 +1,411 @@
-// geomatch demo: the main job. For now it loads the built-in hand and object, builds their
-// point clouds and graphs, and reports what it loaded; later stages (synthesis, training,
-// prediction, IK, shake test) extend it.
+// geomatch demo: the main job, end to end. On the built-in default (the project's two hands and
+// generated objects, no outside data, CPU only) it
+//   1. writes the objects: a family of boxes, cylinders, spheres and a torus for training and
+//      three shapes of other sizes held out from it;
+//   2. synthesises a grasp data set for every hand on the training objects (geomatch synth);
+//   3. trains the cpu preset on it (geomatch train);
+//   4. predicts grasps on the held-out objects with IK (geomatch predict), and makes the two
+//      baselines there (geomatch baseline --method random | approach);
+//   5. runs the shake test on all of them (geomatch eval);
+//   6. writes <out>/report.md and <out>/index.html: the success table (GeoMatch against both
+//      baselines), per-object results, the loss curve, snapshots of every GeoMatch grasp and the
+//      contact-likelihood heatmaps behind them.
+// Every step is one of the project's own commands, run as a child process with its output in
+// <out>/logs/; synthesis and training resume, so rerunning after an interruption loses nothing.
+// `--real` runs the same job on the five GenDexGrasp hands and objects (GEOMATCH_DATA).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <map>
+#include <sstream>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "core/geometry/knn_graph.h"
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/eval/grasp_eval.h"
 #include "core/geometry/mesh_io.h"
-#include "core/geometry/surface_sampler.h"
-#include "core/hand/hand_cloud.h"
-#include "core/hand/kinematics.h"
+#include "core/geometry/point_cloud_io.h"
+#include "core/geometry/primitives.h"
+
+extern char** environ;
 
 namespace geomatch::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset;
+  int per_object = 0, epochs = 0, jobs = 0;
+  bool real = false, quick = false;
+};
+
+struct Plan {
+  std::vector<std::string> hands;
+  std::vector<std::string> train, test;  // object names or mesh paths
+  int per_object = 0, epochs = 0;
+};
+
+std::vector<std::string> Split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+std::string Key(const std::string& object) {
+  return object.find('/') != std::string::npos || fs::path(object).has_extension() ? fs::path(object).stem().string()
+                                                                                     : object;
+}
+
+// The built-in objects: generated primitives (metres), written once into <out>/objects.
+void WriteBuiltinObjects(const fs::path& dir, bool quick, Plan* plan) {
+  struct Shape {
+    std::string name;
+    TriMesh mesh;
+    bool test;
+  };
+  std::vector<Shape> shapes = {
+      {"box_4x4x8", MakeBox({0.04, 0.04, 0.08}), false},
+      {"box_3x6x9", MakeBox({0.03, 0.06, 0.09}), false},
+      {"cube_5", MakeBox({0.05, 0.05, 0.05}), false},
+      {"cylinder_r25_l90", MakeCylinder(0.025, 0.09, 48), false},
+      {"cylinder_r30_l60", MakeCylinder(0.03, 0.06, 48), false},
+      {"sphere_r30", MakeSphere(0.03, 24, 48), false},
+      {"sphere_r22", MakeSphere(0.022, 24, 48), false},
+      {"torus_40_12", MakeTorus(0.04, 0.012, 48, 24), false},
+      {"box_45x35x70", MakeBox({0.045, 0.035, 0.07}), true},
+      {"cylinder_r20_l100", MakeCylinder(0.02, 0.10, 48), true},
+      {"sphere_r26", MakeSphere(0.026, 24, 48), true},
+  };
+  fs::create_directories(dir);
+  int train = 0, test = 0;
+  for (const Shape& s : shapes) {
+    if (quick && (s.test ? test >= 1 : train >= 2)) continue;
+    const fs::path path = fs::absolute(dir / (s.name + ".obj"));
+    if (!fs::exists(path)) WriteObj(path, s.mesh);
+    (s.test ? plan->test : plan->train).push_back(path.string());
+    ++(s.test ? test : train);
+  }
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+class Runner {
+ public:
+  Runner(fs::path self, fs::path logs, int steps) : self_(std::move(self)), logs_(std::move(logs)), steps_(steps) {
+    fs::create_directories(logs_);
+  }
+  // Runs `geomatch <args>`: stdout to logs/<NN>-<name>.log, stderr (progress bars, errors) to
+  // ours. Throws on failure, naming the step and its log.
+  void Run(const std::string& title, const std::string& name, const std::vector<std::string>& args) {
+    if (!title.empty()) Title(title);
+    const fs::path log = logs_ / (std::to_string(1000 + count_++).substr(1) + "-" + name + ".log");
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<std::string> all = {self_.string()};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, self_.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) throw Error("demo: cannot run " + self_.string() + ": " + std::strerror(rc));
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::string command;
+      for (const std::string& a : all) command += (command.empty() ? "" : " ") + Quote(a);
+      throw Error("step '" + name + "' failed (" +
+                  (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) +
+                  "); its output is in " + log.string() + "; command: " + command);
+    }
+    // Time per kind of step ("predict", "render", ...), for the report.
+    seconds_[name.substr(0, name.find('-'))] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  // A step of the plan that runs no command of its own (or several untitled ones).
+  void Title(const std::string& title) { std::cerr << "[" << ++done_ << "/" << steps_ << "] " << title << "\n"; }
+  const std::map<std::string, double>& seconds() const { return seconds_; }
+
+ private:
+  fs::path self_, logs_;
+  int steps_, done_ = 0, count_ = 0;
+  std::map<std::string, double> seconds_;
+};
+
+// Writes `grasps` as a {"grasps": [...]} file: the predictions and baselines of one method.
+void JoinGrasps(const std::vector<fs::path>& files, const fs::path& out) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const fs::path& f : files) {
+    const nlohmann::json j = ReadJsonFile(f);  // kept alive for the loop
+    for (const auto& g : j.at("grasps")) all.push_back(g);
+  }
+  WriteJsonFileAtomically(out, {{"grasps", all}}, -1);
+}
+
+struct MethodResult {
+  std::string label;
+  std::map<std::string, HandSummary> per_hand;
+  int grasps = 0, successes = 0;
+};
+
+MethodResult Summary(const std::string& label, const fs::path& report) {
+  MethodResult m;
+  m.label = label;
+  const auto outcomes = ReadReportOutcomes(report);
+  m.per_hand = Summarise(outcomes);
+  for (const auto& o : outcomes) {
+    ++m.grasps;
+    m.successes += o.success;
+  }
+  return m;
+}
+
+std::string Percent(int a, int b) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << (b ? 100.0 * a / b : 0.0) << "% (" << a << "/" << b << ")";
+  return s.str();
+}
+
+struct Snapshot {
+  std::string hand, object, grasp_png, heatmap_png;
+  int rank = 0;
+};
+
+void WriteReport(const fs::path& out, const Plan& plan, const std::vector<MethodResult>& methods,
+                 const std::vector<Snapshot>& snaps, const std::map<std::string, double>& seconds, double total) {
+  std::ostringstream md, html;
+  md << "# GeoMatch main job\n\n"
+     << "Hands: " << plan.hands.size() << "; training objects: " << plan.train.size() << " ("
+     << plan.per_object << " synthesised grasps each per hand); held-out objects: ";
+  for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << Key(plan.test[i]);
+  md << ". Success = the object held through the six pushes of the shake test (PROTOCOL.md).\n\n";
+  md << "## Success on held-out objects\n\n| hand |";
+  for (const auto& m : methods) md << " " << m.label << " |";
+  md << "\n|---|";
+  for (size_t i = 0; i < methods.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& h : plan.hands) {
+    md << "| " << h << " |";
+    for (const auto& m : methods) {
+      const auto it = m.per_hand.find(h);
+      md << " " << (it == m.per_hand.end() ? "-" : Percent(it->second.successes, it->second.grasps)) << " |";
+    }
+    md << "\n";
+  }
+  md << "| **all** |";
+  for (const auto& m : methods) md << " **" << Percent(m.successes, m.grasps) << "** |";
+  md << "\n\n## Per object (GeoMatch)\n\n| hand | object | held |\n|---|---|---|\n";
+  for (const auto& [hand, s] : methods[0].per_hand) {
+    for (const auto& [object, c] : s.per_object) md << "| " << hand << " | " << Key(object) << " | " << c.first << "/" << c.second << " |\n";
+  }
+  md << "\n## Training\n\n![loss curve](model/loss.png)\n\n## GeoMatch grasps\n\n"
+     << "Each row: the grasp from keypoint 0's top-ranked vertex (hand, object and the six "
+        "keypoints), and the contact likelihood P_F of keypoint 0 on the object cloud.\n\n";
+  for (const Snapshot& s : snaps) {
+    md << "### " << s.hand << " on " << s.object << "\n\n![grasp](" << s.grasp_png << ") ![P_F keypoint 0](" << s.heatmap_png
+       << ")\n\n";
+  }
+  md << "## Time\n\n| step (all of its kind) | seconds |\n|---|---|\n";
+  for (const auto& [step, t] : seconds) md << "| " << step << " | " << std::lround(t) << " |\n";
+  md << "| total | " << std::lround(total) << " |\n";
+  WriteTextAtomically(out / "report.md", md.str());
+
+  html << "<!doctype html><html><head><meta charset='utf-8'><title>GeoMatch main job</title><style>"
+       << "body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
+       << "td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:49%}</style></head><body>"
+       << "<h1>GeoMatch main job</h1><h2>Success on held-out objects</h2><table><tr><th>hand</th>";
+  for (const auto& m : methods) html << "<th>" << m.label << "</th>";
+  html << "</tr>";
+  for (const std::string& h : plan.hands) {
+    html << "<tr><td>" << h << "</td>";
+    for (const auto& m : methods) {
+      const auto it = m.per_hand.find(h);
+      html << "<td>" << (it == m.per_hand.end() ? "-" : Percent(it->second.successes, it->second.grasps)) << "</td>";
+    }
+    html << "</tr>";
+  }
+  html << "<tr><th>all</th>";
+  for (const auto& m : methods) html << "<th>" << Percent(m.successes, m.grasps) << "</th>";
+  html << "</tr></table><h2>Training</h2><img src='model/loss.png'><h2>GeoMatch grasps</h2>";
+  for (const Snapshot& s : snaps) {
+    html << "<h3>" << s.hand << " on " << s.object << "</h3><img src='" << s.grasp_png << "'><img src='" << s.heatmap_png
+         << "'>";
+  }
+  html << "<p>Full tables: <a href='report.md'>report.md</a>; logs in <code>logs/</code>.</p></body></html>\n";
+  WriteTextAtomically(out / "index.html", html.str());
+}
+
+void RunDemo(const DemoArgs& a, const std::string& data_flag) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const DataRoot root = ResolveDataRoot(data_flag);
+  if (a.real && !root) throw Error("--real needs the GenDexGrasp data (--data or GEOMATCH_DATA)");
+  const fs::path out = fs::absolute(a.out);
+  Plan plan;
+  plan.hands = Split(a.hands);
+  if (plan.hands.empty()) {
+    plan.hands = a.real ? std::vector<std::string>{"ezgripper", "barrett", "robotiq_3finger", "allegro", "shadowhand"}
+                        : std::vector<std::string>{"gripper2", "gripper3"};
+  }
+  if (!a.train_objects.empty() || !a.test_objects.empty()) {
+    plan.train = Split(a.train_objects);
+    plan.test = Split(a.test_objects);
+    if (plan.test.empty()) throw Error("--test-objects is needed with --train-objects");
+    if (plan.train.empty() && a.dataset.empty()) throw Error("--train-objects (or --dataset) is needed with --test-objects");
+  } else if (a.real) {
+    const nlohmann::json split = ReadJsonFile(*root / "split_train_validate_objects.json");
+    const auto train = split.at("train").get<std::vector<std::string>>();
+    const auto test = split.at("validate").get<std::vector<std::string>>();
+    plan.train.assign(train.begin(), train.begin() + std::min<size_t>(train.size(), a.quick ? 2 : 10));
+    plan.test.assign(test.begin(), test.begin() + std::min<size_t>(test.size(), a.quick ? 1 : 4));
+  }
+  for (const std::string& h : plan.hands) LoadHand(h, root);  // unknown hands fail before any work
+  fs::create_directories(out);
+  if (plan.train.empty() && plan.test.empty()) WriteBuiltinObjects(out / "objects", a.quick, &plan);
+  plan.per_object = a.per_object > 0 ? a.per_object : (a.quick ? 2 : 40);
+  plan.epochs = a.epochs > 0 ? a.epochs : (a.quick ? 1 : 30);
+  for (const std::string& o : plan.test) ResolveObject(o, root);
+  for (const std::string& o : plan.train) ResolveObject(o, root);
+
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("demo: cannot find its own executable (/proc/self/exe)");
+  const int synth_steps = a.dataset.empty() ? static_cast<int>(plan.hands.size()) : 0;
+  Runner run(self, out / "logs", synth_steps + 1 + static_cast<int>(plan.hands.size()) + 3 + 1);
+  std::vector<std::string> data;
+  if (root) data = {"--data", root->string()};
+  auto with_data = [&](std::vector<std::string> args) {
+    args.insert(args.end(), data.begin(), data.end());
+    return args;
+  };
+  const std::string jobs = std::to_string(a.jobs > 0 ? a.jobs : DefaultJobs());
+
+  // 2. Data set.
+  const fs::path dataset = a.dataset.empty() ? out / "dataset" : fs::path(a.dataset);
+  if (a.dataset.empty()) {
+    std::string list;
+    for (const std::string& o : plan.train) list += (list.empty() ? "" : ",") + o;
+    for (const std::string& h : plan.hands) {
+      run.Run("synthesise " + std::to_string(plan.per_object) + " grasps per object for " + h + " on " +
+                  std::to_string(plan.train.size()) + " objects",
+              "synth-" + h,
+              with_data({"synth", "--hand", h, "--objects", list, "--per-object", std::to_string(plan.per_object), "-j",
+                         jobs, "-o", dataset.string()}));
+    }
+  }
+  // 3. Model.
+  std::string hands;
+  for (const std::string& h : plan.hands) hands += (hands.empty() ? "" : ",") + h;
+  run.Run("train the cpu preset for " + std::to_string(plan.epochs) + " epochs", "train",
+          with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", hands, "--epochs",
+                     std::to_string(plan.epochs), "-o", (out / "model").string()}));
+  // 4. Grasps on the held-out objects: GeoMatch and both baselines, 4 per hand and object.
+  std::map<std::string, std::vector<fs::path>> files;  // method -> grasps files
+  std::vector<Snapshot> snaps;
+  fs::create_directories(out / "grasps");
+  fs::create_directories(out / "snapshots");
+  for (const std::string& h : plan.hands) {
+    run.Title(h + ": predict, baselines and snapshots on " + std::to_string(plan.test.size()) + " held-out object(s)");
+    for (const std::string& o : plan.test) {
+      const std::string stem = h + "-" + Key(o);
+      const fs::path pred = out / "grasps" / (stem + ".geomatch.json"), maps = out / "grasps" / (stem + ".maps.json");
+      run.Run("", "predict-" + stem,
+              with_data({"predict", "--model", (out / "model" / "best.pt").string(), "--hand", h, "--object", o, "--maps",
+                         maps.string(), "-o", pred.string()}));
+      files["geomatch"].push_back(pred);
+      for (const char* method : {"random", "approach"}) {
+        const fs::path b = out / "grasps" / (stem + "." + method + ".json");
+        run.Run("", std::string(method) + "-" + stem,
+                with_data({"baseline", "--method", method, "--hand", h, "--object", o, "--count", "4", "-o", b.string()}));
+        files[method].push_back(b);
+      }
+      // Snapshots: the rank-0 grasp and keypoint 0's likelihood map.
+      const nlohmann::json p = ReadJsonFile(pred);
+      const fs::path pose = out / "grasps" / (stem + ".rank0.pose.json");
+      WriteJsonFileAtomically(pose, {{"hand", h}, {"q", p.at("grasps").at(0).at("q")}});
+      const nlohmann::json m = ReadJsonFile(maps);
+      PointCloud cloud;
+      const auto& pts = m.at("points");
+      cloud.points.resize(static_cast<Eigen::Index>(pts.size()), 3);
+      for (size_t v = 0; v < pts.size(); ++v) {
+        for (int c = 0; c < 3; ++c) cloud.points(static_cast<Eigen::Index>(v), c) = pts[v][c].get<double>();
+      }
+      const fs::path ply = out / "grasps" / (stem + ".cloud.ply"), values = out / "grasps" / (stem + ".pf0.txt");
+      WritePointCloud(ply, cloud);
+      std::ostringstream text;
+      for (const auto& x : m.at("likelihood").at(0)) text << x.get<double>() << "\n";
+      WriteTextAtomically(values, text.str());
+      Snapshot s{h, Key(o), "snapshots/" + stem + ".grasp.png", "snapshots/" + stem + ".pf0.png", 0};
+      std::vector<std::string> render = {"render", "--hand", h, "--object", o, "--q", pose.string(), "--view",
+                                         "iso,front", "--size", "800x400", "-o", (out / s.grasp_png).string()};
+      if (const auto keypoints = DefaultKeypointFile(LoadHand(h, root))) {
+        render.insert(render.end(), {"--keypoints", keypoints->string()});
+      }
+      run.Run("", "render-" + stem, with_data(render));
+      run.Run("", "heatmap-" + stem,
+              with_data({"render", "--object", o, "--cloud", ply.string(), "--scalar", values.string(), "--scalar-title",
+                         "P_F keypoint 0", "--view", "iso,top", "--size", "800x400", "-o",
+                         (out / s.heatmap_png).string()}));
+      snaps.push_back(s);
+    }
+  }
+  // 5. Shake tests.
+  std::vector<MethodResult> methods;
+  const std::vector<std::pair<std::string, std::string>> labels = {
+      {"geomatch", "GeoMatch"}, {"random", "random contacts + IK"}, {"approach", "approach and close"}};
+  for (const auto& [method, label] : labels) {
+    const fs::path joined = out / ("grasps-" + method + ".json"), report = out / ("eval-" + method + ".json");
+    JoinGrasps(files[method], joined);
+    run.Run("shake test: " + label, "eval-" + method,
+            with_data({"eval", "--grasps", joined.string(), "-j", jobs, "-o", report.string()}));
+    methods.push_back(Summary(label, report));
+  }
+  // 6. Report.
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WriteReport(out, plan, methods, snaps, run.seconds(), total);
+  run.Title("report");
+  std::cout << "\nsuccess on " << plan.test.size() << " held-out object(s), 4 grasps per hand and object:\n";
+  for (const MethodResult& m : methods) std::cout << "  " << std::left << std::setw(22) << m.label << Percent(m.successes, m.grasps) << "\n";
+  std::cout << "report: " << (out / "index.html").string() << " and report.md (" << std::lround(total) << " s)\n";
+}
+
+}  // namespace
 
 void AddDemoCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("demo", "Main job on the built-in hand and object (headless)");
-  static std::string hand_name = "gripper2";
-  static std::string object_name = "box";
-  cmd->add_option("--hand", hand_name, "hand name or URDF")->capture_default_str();
-  cmd->add_option("--object", object_name, "object name or mesh")->capture_default_str();
+  static DemoArgs a;
+  auto* cmd = app.add_subcommand(
+      "demo", "Main job: synthesise, train, predict on held-out objects, shake-test against baselines, report");
+  cmd->add_option("-o,--out", a.out, "report folder (resumes what is there)")->capture_default_str();
+  cmd->add_option("--hands", a.hands, "hands (a,b); default: the built-in gripper2,gripper3, or the five with --real");
+  cmd->add_option("--train-objects", a.train_objects, "training objects (a,b; names or meshes)");
+  cmd->add_option("--test-objects", a.test_objects, "held-out objects (a,b)");
+  cmd->add_option("--dataset", a.dataset, "train on this existing data set instead of synthesising one");
+  cmd->add_option("--per-object", a.per_object, "synthesised grasps per hand and object (default 40; quick 2)");
+  cmd->add_option("--epochs", a.epochs, "training epochs (default 30; quick 1)");
+  cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
+  cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
+  cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");
   std::string* data = AddDataOption(cmd);
-  cmd->callback([data] {
-    const DataRoot root = ResolveDataRoot(*data);
-    const HandModel hand = LoadHand(hand_name, root);
-    std::cout << "[1/3] hand   " << hand.name() << ": " << hand.links().size() << " links, "
-              << hand.NumDof() << " DOF  (" << hand.urdf_path().string() << ")\n";
-    const std::filesystem::path object_file = ResolveObject(object_name, root);
-    const TriMesh object = LoadMesh(object_file);
-    const Eigen::AlignedBox3d box = Bounds(object);
-    std::cout << "[2/3] object " << object_name << ": " << object.NumFaces() << " triangles, "
-              << "size " << box.sizes().transpose() << " m, volume " << SignedVolume(object)
-              << " m^3  (" << object_file.string() << ")\n";
-    const SurfaceSample object_cloud = SampleSurface(object, 2048, 0);
-    const SparseGraph object_graph = BuildKnnGraph(object_cloud.cloud.points);
-    const HandCloud hand_cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, 0);
-    const SparseGraph hand_graph =
-        BuildKnnGraph(HandCloudInWorld(hand_cloud, LinkTransforms(hand, RestPose(hand))).points);
-    std::cout << "[3/3] graphs object " << object_cloud.cloud.Size() << " vertices / "
-              << object_graph.nonZeros() << " edges, hand " << hand_cloud.Size() << " vertices / "
-              << hand_graph.nonZeros() << " edges\n"
-              << "demo: loaded and prepared " << hand.name() << " and " << object_name << "\n";
-  });
+  cmd->callback([data] { RunDemo(a, *data); });
 }
 
 }  // namespace geomatch::app

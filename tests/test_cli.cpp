@@ -140,10 +140,32 @@ TEST(Cli, RenderRejectsBadInputWithoutWritingAnything) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-TEST(Cli, DemoRunsOnTheBuiltinDefault) {
-  const CliRun run = Geomatch("demo");
-  EXPECT_EQ(run.code, 0) << run.output;
-  EXPECT_NE(run.output.find("gripper2"), std::string::npos) << run.output;
+TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
+  // --quick: the full pipeline (objects, synthesis, training, prediction, baselines, shake
+  // tests, report) at its smallest; the real main job is the same code with more of each.
+  TempDir dir;
+  const auto out = dir / "demo";
+  const CliRun run = Geomatch("demo --quick -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  for (const char* line : {"GeoMatch", "random contacts + IK", "approach and close", "report: "}) {
+    EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
+  }
+  for (const char* f : {"report.md", "index.html", "model/loss.png", "eval-geomatch.json", "eval-random.json",
+                        "eval-approach.json", "snapshots/gripper2-box_45x35x70.grasp.png",
+                        "snapshots/gripper3-box_45x35x70.pf0.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  EXPECT_TRUE(IsPng(out / "snapshots/gripper2-box_45x35x70.grasp.png"));
+  std::ifstream in(out / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("| gripper2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("![loss curve](model/loss.png)"), std::string::npos) << md;
+  // Every method was shake-tested on 4 grasps per hand and held-out object (2 hands x 1 object).
+  for (const char* method : {"geomatch", "random", "approach"}) {
+    std::ifstream r(out / (std::string("eval-") + method + ".json"));
+    EXPECT_EQ(nlohmann::json::parse(r)["grasps"].size(), 8u) << method;
+  }
+  ExpectOneLineError(Geomatch("demo --quick --hands gripper9 -o " + (dir / "bad").string()), "unknown hand 'gripper9'");
 }
 
 TEST(Cli, DataHandsLoadFromTheCommandLine) {
