@@ -190,5 +190,41 @@ TEST(Ik, PenetrationTermPushesTheHandOutOfTheObject) {
       << "with " << with.max_penetration << " without " << without.max_penetration;
 }
 
+// The deepest point of a dense hand cloud inside the object at q (independent of the solver's).
+double DeepestPoint(const HandModel& hand, const SurfaceDistance& sdf, const Eigen::VectorXd& q) {
+  const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), 3000, 77);
+  const PointCloud world = HandCloudInWorld(cloud, LinkTransforms(hand, q));
+  double deepest = 0;
+  for (int i = 0; i < world.Size(); ++i) deepest = std::max(deepest, -sdf.Signed(world.points.row(i).transpose()));
+  return deepest;
+}
+
+TEST(Ik, DenseDepenetrationClearsWhatTheSparsePenaltyMisses) {
+  // Targets inside a box wider than the gripper's keypoints: the sparse penalty leaves links in
+  // the box between its points; the dense solve takes the hand out.
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  const auto T_rest = LinkTransforms(hand, RestPose(hand));
+  const Eigen::Vector3d palm = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
+  const TriMesh box = Transformed(MakeBox({0.05, 0.05, 0.05}), Eigen::Isometry3d(Eigen::Translation3d(palm)));
+  const SurfaceDistance sdf(box);
+  IkProblem problem;
+  problem.targets = KeypointPositions(hand, keypoints, T_rest);
+  problem.object_centre = palm;
+  problem.object_surface = &sdf;
+  IkOptions sparse;
+  sparse.penetration = true;
+  sparse.depenetrate_points = 0;
+  IkOptions dense;
+  dense.penetration = true;
+  const IkResult a = IkSolver(hand, keypoints, sparse).Solve(problem);
+  const IkResult b = IkSolver(hand, keypoints, dense).Solve(problem);
+  EXPECT_FALSE(a.depenetrated);
+  EXPECT_TRUE(b.depenetrated);
+  const double deep_a = DeepestPoint(hand, sdf, a.q), deep_b = DeepestPoint(hand, sdf, b.q);
+  EXPECT_LT(deep_b, 0.5 * deep_a) << "dense " << deep_b << " sparse " << deep_a;
+  EXPECT_LT(deep_b, 0.006);
+}
+
 }  // namespace
 }  // namespace geomatch

@@ -100,6 +100,9 @@ IkSolver::IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOption
   // Sampled always: the penalty uses them when switched on, the diagnostics whenever there is
   // an object surface.
   penalty_points_ = SampleHandCloud(hand_, RestPose(hand_), options_.penetration_points, kHandCloudSeed + 1);
+  if (options_.penetration && options_.depenetrate_points > 0) {
+    dense_points_ = SampleHandCloud(hand_, RestPose(hand_), options_.depenetrate_points, kHandCloudSeed + 2);
+  }
 }
 
 IkSolver::~IkSolver() = default;
@@ -154,29 +157,25 @@ IkResult IkSolver::Solve(const IkProblem& problem) const {
   for (double w : problem.weights) {
     if (!std::isfinite(w) || w < 0) throw Error("IK weights must be finite and non-negative");
   }
-  std::vector<PenaltyPoint> surface_points;
-  for (int i = 0; i < penalty_points_.Size(); ++i) {
-    surface_points.push_back({penalty_points_.link[i], penalty_points_.p_link.row(i).transpose()});
-  }
+  auto points_of = [](const HandCloud& cloud) {
+    std::vector<PenaltyPoint> out;
+    for (int i = 0; i < cloud.Size(); ++i) out.push_back({cloud.link[i], cloud.p_link.row(i).transpose()});
+    return out;
+  };
+  const std::vector<PenaltyPoint> surface_points = points_of(penalty_points_);
   const std::vector<PenaltyPoint> no_points;
   const bool penalise = options_.penetration && problem.object_surface;
   const PoseMaps maps(hand_, options_.translation_bound);
-  IkCost cost(hand_, keypoint_links_, keypoints_, problem, penalise ? surface_points : no_points,
-              options_.penetration_weight, maps);
   ceres::EigenQuaternionManifold quaternion_manifold;
-
   const ceres::Solver::Options solver_options =
       PoseSolverOptions(ceres::DENSE_QR, options_.max_iterations, options_.min_damping, 1e-12);
 
-  IkResult best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (int s = 0; s < options_.restarts; ++s) {
-    const Eigen::VectorXd q0 = InitialPose(problem, 2 * M_PI * s / options_.restarts);
+  // One Levenberg-Marquardt solve of `cost` from q0; returns the pose and the final cost.
+  auto solve = [&](IkCost& cost, const Eigen::VectorXd& q0, IkResult* result) {
     Eigen::Vector3d v;
     double quat[4];
     Eigen::VectorXd u;
     maps.ToParameters(hand_, q0, &v, quat, &u);
-
     ceres::Problem::Options problem_options;
     problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -185,27 +184,51 @@ IkResult IkSolver::Solve(const IkProblem& problem) const {
     ceres_problem.SetManifold(quat, &quaternion_manifold);
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &ceres_problem, &summary);
-    best.iterations += static_cast<int>(summary.iterations.size());
-    best.starts = s + 1;
-
-    const Eigen::VectorXd q = maps.FromParameters(hand_, v, quat, u);
-    if (summary.final_cost < best_cost) {
-      best_cost = summary.final_cost;
-      best.q = q;
-      best.best_start = s;
-      best.termination = ceres::TerminationTypeToString(summary.termination_type);
-      const auto T = LinkTransforms(hand_, q);
-      const Eigen::VectorXd errors = (KeypointPositions(hand_, keypoints_, T) - problem.targets).rowwise().norm();
-      best.rms_error = std::sqrt(errors.squaredNorm() / kNumKeypoints);
-      best.max_error = errors.maxCoeff();
-      best.max_penetration = 0;
-      if (problem.object_surface) {
-        for (const PenaltyPoint& p : surface_points) {
-          best.max_penetration = std::max(best.max_penetration, -problem.object_surface->Signed(T[p.link] * p.p_link));
-        }
+    result->iterations += static_cast<int>(summary.iterations.size());
+    return std::make_tuple(maps.FromParameters(hand_, v, quat, u), summary.final_cost,
+                           std::string(ceres::TerminationTypeToString(summary.termination_type)));
+  };
+  // Keypoint errors and the deepest penetration of `points` at q.
+  auto measure = [&](const Eigen::VectorXd& q, const std::vector<PenaltyPoint>& points, IkResult* r) {
+    const auto T = LinkTransforms(hand_, q);
+    const Eigen::VectorXd errors = (KeypointPositions(hand_, keypoints_, T) - problem.targets).rowwise().norm();
+    r->rms_error = std::sqrt(errors.squaredNorm() / kNumKeypoints);
+    r->max_error = errors.maxCoeff();
+    r->max_penetration = 0;
+    if (problem.object_surface) {
+      for (const PenaltyPoint& p : points) {
+        r->max_penetration = std::max(r->max_penetration, -problem.object_surface->Signed(T[p.link] * p.p_link));
       }
     }
+  };
+
+  IkCost cost(hand_, keypoint_links_, keypoints_, problem, penalise ? surface_points : no_points,
+              options_.penetration_weight, maps);
+  IkResult best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < options_.restarts; ++s) {
+    const auto [q, final_cost, termination] = solve(cost, InitialPose(problem, 2 * M_PI * s / options_.restarts), &best);
+    best.starts = s + 1;
+    if (final_cost < best_cost) {
+      best_cost = final_cost;
+      best.q = q;
+      best.best_start = s;
+      best.termination = termination;
+      measure(q, surface_points, &best);
+    }
     if (best.max_error < options_.stop_error && (!penalise || best.max_penetration < 1e-3)) break;
+  }
+  if (penalise && dense_points_.Size() > 0) {
+    const std::vector<PenaltyPoint> dense = points_of(dense_points_);
+    measure(best.q, dense, &best);
+    if (best.max_penetration > options_.depenetrate_above) {
+      IkCost strong(hand_, keypoint_links_, keypoints_, problem, dense, options_.depenetrate_weight, maps);
+      const auto [q, final_cost, termination] = solve(strong, best.q, &best);
+      best.q = q;
+      best.termination = termination;
+      best.depenetrated = true;
+      measure(q, dense, &best);
+    }
   }
   best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return best;

@@ -29,6 +29,13 @@ struct IkOptions {
   bool penetration = false;      // penalise hand points inside the object (needs an object)
   double penetration_weight = 3.0;
   int penetration_points = 128;  // hand cloud points used by the penalty
+  // With the penalty on: when the best start still has a hand point (of a denser cloud) deeper
+  // than `depenetrate_above` inside the object, one more solve from it with that cloud and a
+  // stronger penalty. The sparse penalty misses links that pass between its points (measured on
+  // real hands: most predicted grasps that failed the shake test started over 1 cm inside).
+  int depenetrate_points = 600;
+  double depenetrate_weight = 30.0;
+  double depenetrate_above = 0.002;  // m
 };
 
 struct IkProblem {
@@ -45,6 +52,7 @@ struct IkResult {
   double rms_error = 0;              // metres, over the 6 keypoints (unweighted)
   double max_error = 0;              // metres
   double max_penetration = 0;        // metres, of the penalised hand points (0 without object)
+  bool depenetrated = false;         // the dense depenetration solve ran
   int iterations = 0;                // over all starts
   int starts = 0;                    // starts run
   int best_start = 0;
@@ -74,7 +82,7 @@ class IkSolver {
   KeypointSet keypoints_;
   IkOptions options_;
   std::vector<int> keypoint_links_;
-  HandCloud penalty_points_;
+  HandCloud penalty_points_, dense_points_;
   Eigen::Vector3d palm_centre_rest_;    // base frame, rest pose
   Eigen::Vector3d keypoint_mean_rest_;  // base frame, rest pose
 };
