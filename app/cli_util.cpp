@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <deque>
+#include <sstream>
 #include <thread>
 
 #include "core/common/error.h"
@@ -29,5 +30,14 @@ std::pair<int, int> ParseShard(const std::string& text) {
 }
 
 int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
 
 }  // namespace geomatch::app

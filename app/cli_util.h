@@ -2,6 +2,7 @@
 // Small helpers shared by the subcommands.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "core/data/catalog.h"
 
@@ -13,6 +14,8 @@ std::string* AddDataOption(CLI::App* command);
 DataRoot ResolveDataRoot(const std::string& flag);
 // "i/N" of --shard: this is part i (0-based) of N.
 std::pair<int, int> ParseShard(const std::string& text);
+// "a,b,c" -> {"a", "b", "c"} (empty items dropped).
+std::vector<std::string> SplitList(const std::string& text);
 // Default worker count: all cores.
 int DefaultJobs();
 

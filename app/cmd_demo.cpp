@@ -55,15 +55,6 @@ struct Plan {
   int per_object = 0, epochs = 0;
 };
 
-std::vector<std::string> Split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 std::string Key(const std::string& object) {
   return object.find('/') != std::string::npos || fs::path(object).has_extension() ? fs::path(object).stem().string()
                                                                                      : object;
@@ -261,14 +252,14 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   if (a.real && !root) throw Error("--real needs the GenDexGrasp data (--data or GEOMATCH_DATA)");
   const fs::path out = fs::absolute(a.out);
   Plan plan;
-  plan.hands = Split(a.hands);
+  plan.hands = SplitList(a.hands);
   if (plan.hands.empty()) {
     plan.hands = a.real ? std::vector<std::string>{"ezgripper", "barrett", "robotiq_3finger", "allegro", "shadowhand"}
                         : std::vector<std::string>{"gripper2", "gripper3"};
   }
   if (!a.train_objects.empty() || !a.test_objects.empty()) {
-    plan.train = Split(a.train_objects);
-    plan.test = Split(a.test_objects);
+    plan.train = SplitList(a.train_objects);
+    plan.test = SplitList(a.test_objects);
     if (plan.test.empty()) throw Error("--test-objects is needed with --train-objects");
     if (plan.train.empty() && a.dataset.empty()) throw Error("--train-objects (or --dataset) is needed with --test-objects");
   } else if (a.real) {

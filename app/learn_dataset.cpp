@@ -2,7 +2,6 @@
 // Part of geomatch-learn because only LibTorch reads and writes torch.save files; the conversion
 // itself is core/data/multidex.h and this file includes no LibTorch header.
 #include <chrono>
-#include <sstream>
 #include <iostream>
 
 #include "app/cli_util.h"
@@ -36,12 +35,7 @@ struct ExportArgs {
 
 void RunExport(const ExportArgs& a) {
   const GraspDataset dataset = GraspDataset::Open(a.dir);
-  std::vector<std::string> hands;
-  std::stringstream in(a.hands);
-  for (std::string h; std::getline(in, h, ',');) {
-    if (!h.empty()) hands.push_back(h);
-  }
-  const MultiDexSet set = ExportMultiDex(dataset, hands);
+  const MultiDexSet set = ExportMultiDex(dataset, SplitList(a.hands));
   const fs::path out(a.out);
   fs::create_directories(out);
   const fs::path grasps = out / "multidex_grasps.pt", clouds = out / "object_point_clouds.pt";

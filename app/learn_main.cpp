@@ -36,15 +36,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 void WriteLossCurve(const fs::path& path, const std::vector<EpochMetrics>& history) {
   render::PlotSeries train{"train loss", {}, {}, Eigen::Vector4f(0.15f, 0.4f, 0.85f, 1)};
   render::PlotSeries val{"validation loss", {}, {}, Eigen::Vector4f(0.9f, 0.4f, 0.1f, 1)};

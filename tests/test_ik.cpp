@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
@@ -164,21 +165,32 @@ TEST(Ik, ContactTargetsArePushedOutAlongTheNormal) {
   EXPECT_EQ(targets(5, 2), 0.0);
 }
 
+// gripper3 at rest with `object` centred on its palm; the targets are the rest keypoints.
+struct BuriedPalm {
+  explicit BuriedPalm(const TriMesh& object_at_origin) : hand(LoadHand("gripper3", std::nullopt)) {
+    keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+    const auto T_rest = LinkTransforms(hand, RestPose(hand));
+    palm = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
+    sdf = std::make_unique<SurfaceDistance>(Transformed(object_at_origin, Eigen::Isometry3d(Eigen::Translation3d(palm))));
+    problem.targets = KeypointPositions(hand, keypoints, T_rest);
+    problem.object_centre = palm;
+    problem.object_surface = sdf.get();
+  }
+  HandModel hand;
+  KeypointSet keypoints;
+  Eigen::Vector3d palm;
+  std::unique_ptr<SurfaceDistance> sdf;
+  IkProblem problem;
+};
+
 TEST(Ik, PenetrationTermPushesTheHandOutOfTheObject) {
   // Keypoint targets taken from a pose whose palm is buried in a sphere: without the penalty
   // the solver reproduces the buried pose; with it, the hand comes out while the keypoints
   // stay close.
-  const HandModel hand = LoadHand("gripper3", std::nullopt);
-  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
-  const auto T_rest = LinkTransforms(hand, RestPose(hand));
-  const Eigen::Vector3d palm = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
-  const TriMesh sphere = Transformed(MakeSphere(0.03, 24, 48), Eigen::Isometry3d(Eigen::Translation3d(palm)));
-  const SurfaceDistance sdf(sphere);
-
-  IkProblem problem;
-  problem.targets = KeypointPositions(hand, keypoints, T_rest);
-  problem.object_centre = palm;
-  problem.object_surface = &sdf;
+  const BuriedPalm b(MakeSphere(0.03, 24, 48));
+  const HandModel& hand = b.hand;
+  const KeypointSet& keypoints = b.keypoints;
+  const IkProblem& problem = b.problem;
   IkOptions plain;
   IkOptions penalised;
   penalised.penetration = true;
@@ -202,16 +214,11 @@ double DeepestPoint(const HandModel& hand, const SurfaceDistance& sdf, const Eig
 TEST(Ik, DenseDepenetrationClearsWhatTheSparsePenaltyMisses) {
   // Targets inside a box wider than the gripper's keypoints: the sparse penalty leaves links in
   // the box between its points; the dense solve takes the hand out.
-  const HandModel hand = LoadHand("gripper3", std::nullopt);
-  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
-  const auto T_rest = LinkTransforms(hand, RestPose(hand));
-  const Eigen::Vector3d palm = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
-  const TriMesh box = Transformed(MakeBox({0.05, 0.05, 0.05}), Eigen::Isometry3d(Eigen::Translation3d(palm)));
-  const SurfaceDistance sdf(box);
-  IkProblem problem;
-  problem.targets = KeypointPositions(hand, keypoints, T_rest);
-  problem.object_centre = palm;
-  problem.object_surface = &sdf;
+  const BuriedPalm buried(MakeBox({0.05, 0.05, 0.05}));
+  const HandModel& hand = buried.hand;
+  const KeypointSet& keypoints = buried.keypoints;
+  const IkProblem& problem = buried.problem;
+  const SurfaceDistance& sdf = *buried.sdf;
   IkOptions sparse;
   sparse.penetration = true;
   sparse.depenetrate_points = 0;

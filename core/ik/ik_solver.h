@@ -35,7 +35,7 @@ struct IkOptions {
   // real hands: most predicted grasps that failed the shake test started over 1 cm inside).
   int depenetrate_points = 600;
   double depenetrate_weight = 30.0;
-  double depenetrate_above = 0.002;  // m
+  double depenetrate_above = 0.008;  // m: near the shake test's 1 cm start limit
 };
 
 struct IkProblem {
