@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -38,6 +39,12 @@ std::vector<std::string> SplitList(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
+}
+
+std::string ObjectKey(const std::string& name) {
+  return name.find('/') != std::string::npos || std::filesystem::path(name).has_extension()
+             ? std::filesystem::path(name).stem().string()
+             : name;
 }
 
 }  // namespace geomatch::app

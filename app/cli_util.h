@@ -16,6 +16,8 @@ DataRoot ResolveDataRoot(const std::string& flag);
 std::pair<int, int> ParseShard(const std::string& text);
 // "a,b,c" -> {"a", "b", "c"} (empty items dropped).
 std::vector<std::string> SplitList(const std::string& text);
+// The key a data set files an object under: a mesh path's stem, else the name itself.
+std::string ObjectKey(const std::string& name_or_mesh);
 // Default worker count: all cores.
 int DefaultJobs();
 

@@ -35,7 +35,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   BaselineObject object;
   object.surface = &surface;
   object.cloud = &cloud;
-  object.centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
+  object.centre = Bounds(mesh).center();
   const std::vector<BaselineGrasp> grasps = BaselineGrasps(method, hand, keypoints, object, a.count, a.seed);
   nlohmann::json out = nlohmann::json::array();
   std::vector<Eigen::VectorXd> poses;

@@ -55,11 +55,6 @@ struct Plan {
   int per_object = 0, epochs = 0;
 };
 
-std::string Key(const std::string& object) {
-  return object.find('/') != std::string::npos || fs::path(object).has_extension() ? fs::path(object).stem().string()
-                                                                                     : object;
-}
-
 // The built-in objects: generated primitives (metres), written once into <out>/objects.
 void WriteBuiltinObjects(const fs::path& dir, bool quick, Plan* plan) {
   struct Shape {
@@ -188,7 +183,7 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   md << "# GeoMatch main job\n\n"
      << "Hands: " << plan.hands.size() << "; training objects: " << plan.train.size() << " ("
      << plan.per_object << " synthesised grasps each per hand); held-out objects: ";
-  for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << Key(plan.test[i]);
+  for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << ObjectKey(plan.test[i]);
   md << ". Success = the object held through the six pushes of the shake test (PROTOCOL.md).\n\n";
   md << "## Success on held-out objects\n\n| hand |";
   for (const auto& m : methods) md << " " << m.label << " |";
@@ -207,7 +202,7 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   for (const auto& m : methods) md << " **" << Percent(m.successes, m.grasps) << "** |";
   md << "\n\n## Per object (GeoMatch)\n\n| hand | object | held |\n|---|---|---|\n";
   for (const auto& [hand, s] : methods[0].per_hand) {
-    for (const auto& [object, c] : s.per_object) md << "| " << hand << " | " << Key(object) << " | " << c.first << "/" << c.second << " |\n";
+    for (const auto& [object, c] : s.per_object) md << "| " << hand << " | " << ObjectKey(object) << " | " << c.first << "/" << c.second << " |\n";
   }
   md << "\n## Training\n\n![loss curve](model/loss.png)\n\n## GeoMatch grasps\n\n"
      << "Each row: the grasp from keypoint 0's top-ranked vertex (hand, object and the six "
@@ -317,7 +312,7 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   for (const std::string& h : plan.hands) {
     run.Title(h + ": predict, baselines and snapshots on " + std::to_string(plan.test.size()) + " held-out object(s)");
     for (const std::string& o : plan.test) {
-      const std::string stem = h + "-" + Key(o);
+      const std::string stem = h + "-" + ObjectKey(o);
       const fs::path pred = out / "grasps" / (stem + ".geomatch.json"), maps = out / "grasps" / (stem + ".maps.json");
       run.Run("", "predict-" + stem,
               with_data({"predict", "--model", (out / "model" / "best.pt").string(), "--hand", h, "--object", o, "--maps",
@@ -345,7 +340,7 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
       std::ostringstream text;
       for (const auto& x : m.at("likelihood").at(0)) text << x.get<double>() << "\n";
       WriteTextAtomically(values, text.str());
-      Snapshot s{h, Key(o), "snapshots/" + stem + ".grasp.png", "snapshots/" + stem + ".pf0.png", 0};
+      Snapshot s{h, ObjectKey(o), "snapshots/" + stem + ".grasp.png", "snapshots/" + stem + ".pf0.png", 0};
       std::vector<std::string> render = {"render", "--hand", h, "--object", o, "--q", pose.string(), "--view",
                                          "iso,front", "--size", "800x400", "-o", (out / s.grasp_png).string()};
       if (const auto keypoints = DefaultKeypointFile(LoadHand(h, root))) {

@@ -66,10 +66,6 @@ std::vector<std::string> ReadObjectList(const std::string& text) {
 }
 
 // The key an object has in the data set: its catalogue name, or a mesh file's stem.
-std::string ObjectKey(const std::string& name) {
-  return name.find('/') != std::string::npos || fs::path(name).has_extension() ? fs::path(name).stem().string() : name;
-}
-
 nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uint64_t seed) {
   return {{"method", "geomatch-synth-2"},
           {"seed", seed},

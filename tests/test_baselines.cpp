@@ -29,7 +29,7 @@ struct Fixture {
     BaselineObject o;
     o.surface = &surface;
     o.cloud = &cloud;
-    o.centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
+    o.centre = Bounds(mesh).center();
     return o;
   }
 };
