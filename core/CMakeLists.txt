@@ -79,5 +79,10 @@ add_library(geomatch_model
   model/training.cpp
   model/predict.cpp
   model/multidex_pickle.cpp)
-target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES})
+# Debian's Ceres puts ATLAS's libf77blas among the direct dependencies of every program that links
+# it, ahead of LibTorch's own libblas.so.3, so the dynamic linker bound LibTorch's sgemm_ to ATLAS:
+# measured in geomatch-learn, 40 GFLOP/s where OpenBLAS gives 160-180. Naming OpenBLAS next to
+# LibTorch puts it first in the lookup order of every program with the model.
+find_library(GEOMATCH_OPENBLAS NAMES libopenblas.so.0 openblas REQUIRED)
+target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES} ${GEOMATCH_OPENBLAS})
 target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")
