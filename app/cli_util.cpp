@@ -1,6 +1,7 @@
 #include "app/cli_util.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <sstream>
@@ -45,6 +46,12 @@ std::string ObjectKey(const std::string& name) {
   return name.find('/') != std::string::npos || std::filesystem::path(name).has_extension()
              ? std::filesystem::path(name).stem().string()
              : name;
+}
+
+bool SetLearnEnvironment() {
+  if (std::getenv("OMP_WAIT_POLICY")) return false;
+  ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  return true;
 }
 
 }  // namespace geomatch::app

@@ -20,5 +20,11 @@ std::vector<std::string> SplitList(const std::string& text);
 std::string ObjectKey(const std::string& name_or_mesh);
 // Default worker count: all cores.
 int DefaultJobs();
+// geomatch-learn's OpenMP settings, which libgomp reads once, when it loads: unless the user set
+// it, OMP_WAIT_POLICY=PASSIVE, so LibTorch's OpenMP threads sleep after each parallel region
+// instead of spinning on the cores that OpenBLAS's own threads need for the matrix products
+// (measured: paper-preset training step 0.38 -> 0.15 s per sample, inference 430 -> 134 ms).
+// Returns true if it changed the environment.
+bool SetLearnEnvironment();
 
 }  // namespace geomatch::app

@@ -5,14 +5,18 @@
 //   predict  --model run/best.pt --hand H --object O [--topk 0,20,50,100] -o grasps.json
 //   bench    training-step and inference timings at a preset
 //   dataset import|export   MultiDex pickles (learn_dataset.cpp)
+#include <malloc.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <thread>
+#include <torch/csrc/autograd/profiler_legacy.h>
 
 #include "app/cli_util.h"
 #include "app/learn_commands.h"
@@ -244,7 +248,64 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
 struct BenchArgs {
   std::string preset = "paper";
   int batch = 8, steps = 5;
+  bool profile = false;
 };
+
+// Runs `body` under LibTorch's profiler and prints the operators that took the most time of
+// their own (excluding the operators they called), summed over every thread; matrix products
+// are told apart by their operand shapes.
+template <class F>
+void PrintProfile(const char* title, F body) {
+  namespace prof = torch::autograd::profiler;
+  prof::enableProfilerLegacy(torch::profiler::impl::ProfilerConfig(torch::profiler::impl::ProfilerState::CPU, true));
+  const auto t0 = std::chrono::steady_clock::now();
+  body();
+  const double wall = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const prof::thread_event_lists lists = prof::disableProfilerLegacy();
+  std::map<std::string, std::pair<double, int>> self;  // name -> (microseconds, calls)
+  for (const auto& list : lists) {
+    struct Open {
+      const prof::LegacyEvent* start;
+      double children;
+    };
+    std::vector<Open> stack;
+    for (const prof::LegacyEvent& e : list) {
+      if (e.kind() == prof::EventKind::PushRange) {
+        stack.push_back({&e, 0});
+      } else if (e.kind() == prof::EventKind::PopRange && !stack.empty()) {
+        const Open o = stack.back();
+        stack.pop_back();
+        const double us = o.start->cpuElapsedUs(e);
+        std::string key = o.start->name();
+        if (key == "aten::mm" || key == "aten::addmm" || key == "aten::bmm") {
+          for (const auto& shape : o.start->shapes()) {
+            if (shape.empty()) continue;
+            key += " [";
+            for (size_t d = 0; d < shape.size(); ++d) key += (d ? "," : "") + std::to_string(shape[d]);
+            key += "]";
+          }
+        }
+        auto& entry = self[key];
+        entry.first += us - o.children;
+        entry.second += 1;
+        if (!stack.empty()) stack.back().children += us;
+      }
+    }
+  }
+  std::vector<std::pair<double, std::string>> order;
+  double total = 0;
+  for (const auto& [name, v] : self) {
+    order.emplace_back(v.first, name);
+    total += v.first;
+  }
+  std::sort(order.rbegin(), order.rend());
+  std::printf("%s: %.1f ms wall, %.1f ms in operators over all threads; top operators by own time:\n", title, wall / 1000,
+              total / 1000);
+  for (size_t i = 0; i < std::min<size_t>(order.size(), 16); ++i) {
+    std::printf("  %8.1f ms %5.1f%%  %6d calls  %s\n", order[i].first / 1000, 100 * order[i].first / total,
+                self[order[i].second].second, order[i].second.c_str());
+  }
+}
 
 // Timings at a preset on synthetic clouds (sphere and box samples): a training step
 // (forward + backward + Adam) per sample, and inference for 4 grasps (network only).
@@ -301,20 +362,30 @@ void RunBench(const BenchArgs& a) {
     optimizer.step();
     if (s > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
+  if (a.profile) {
+    PrintProfile("training step", [&] {
+      const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
+      optimizer.zero_grad();
+      loss.total.backward();
+      torch::nn::utils::clip_grad_value_(params, c.clip);
+      optimizer.step();
+    });
+  }
   std::sort(times.begin(), times.end());
   const double step = times[times.size() / 2];
   // Dense multiply-adds of one sample's forward pass; backward is about twice that.
   const double h = c.hidden, e = c.embedding, p = c.projection, r = c.ar_hidden;
   double macs = (n + m) * (3 * h + 3 * h * h + h * e) + n * e * p + kNumKeypoints * e * p + n * kNumKeypoints * e;
-  for (int k = 1; k < kNumKeypoints; ++k) macs += n * ((2 * p + 3 * k) * r + 2 * r * r + r);
+  // Each AR module's first layer runs as a per-vertex [P + 3] -> R product (GeoMatchNetImpl::ArLogits).
+  for (int k = 1; k < kNumKeypoints; ++k) macs += n * ((p + 3) * r + 2 * r * r + r);
   const double flops = 3 * 2 * macs * b;
   // The machine's matrix-multiply peak, measured here on the encoder's widest shape.
   const torch::Tensor x = torch::randn({8192, static_cast<int64_t>(h)}), w = torch::randn({static_cast<int64_t>(h), static_cast<int64_t>(h)});
   std::vector<double> mm;
+  torch::Tensor y = torch::empty({8192, static_cast<int64_t>(h)});  // preallocated: times the product, not page faults
   for (int s = 0; s < 6; ++s) {
     const auto t0 = std::chrono::steady_clock::now();
-    torch::Tensor y = torch::mm(x, w.t());
-    (void)y;
+    torch::mm_out(y, x, w.t());
     if (s > 0) mm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(mm.begin(), mm.end());
@@ -330,6 +401,7 @@ void RunBench(const BenchArgs& a) {
     const Prediction pr = PredictContacts(net, hand, single, {0, 20, 50, 100});
     if (s > 0) infer.push_back(pr.seconds);
   }
+  if (a.profile) PrintProfile("inference", [&] { PredictContacts(net, hand, single, {0, 20, 50, 100}); });
   std::sort(infer.begin(), infer.end());
   std::printf("inference, preset %s: median %.1f ms for 4 grasps (encoder + 5 AR steps each)\n", c.preset.c_str(),
               1000 * infer[infer.size() / 2]);
@@ -340,6 +412,14 @@ void RunBench(const BenchArgs& a) {
 
 int main(int argc, char** argv) {
   using namespace geomatch::app;
+  // libgomp has read its settings by now; with new ones, start again (once: the variable is set).
+  if (SetLearnEnvironment()) ::execv("/proc/self/exe", argv);
+  // glibc serves blocks over 32 MiB (and smaller ones at first) with fresh mmap pages and unmaps
+  // them on free, so every large tensor paid a page fault per 4 KiB: the paper preset's
+  // [16384, 512] products ran at 35 GFLOP/s instead of 160. Keep freed memory for reuse instead.
+  ::mallopt(M_MMAP_MAX, 0);
+  ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  ::mallopt(M_TOP_PAD, 256 << 20);
   CLI::App app{"GeoMatch Studio: train the GeoMatch network and predict grasps (LibTorch)", "geomatch-learn"};
   app.require_subcommand(1);
   static TrainArgs t;
@@ -375,6 +455,7 @@ int main(int argc, char** argv) {
   bench->add_option("--preset", b.preset, "paper | cpu")->capture_default_str();
   bench->add_option("--batch", b.batch, "batch size")->capture_default_str();
   bench->add_option("--steps", b.steps, "timed steps (median reported)")->capture_default_str();
+  bench->add_flag("--profile", b.profile, "also print the operators that take the time (LibTorch profiler)");
   bench->callback([] { RunBench(b); });
   AddMultiDexCommands(app);
   // Debian's LibTorch starts with one intra-op thread on this machine; use every core unless

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <vector>
 
+#include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/common/error.h"
 
@@ -25,6 +26,7 @@ int RunLearn(int argc, char** argv) {
   std::vector<char*> args = {const_cast<char*>(learn.c_str())};
   for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
   args.push_back(nullptr);
+  geomatch::app::SetLearnEnvironment();  // here, so geomatch-learn need not start twice
   ::execv(learn.c_str(), args.data());
   std::cerr << "geomatch: error: cannot run " << learn.string() << ": " << std::strerror(errno) << "\n";
   return 1;
