@@ -114,13 +114,56 @@ TEST(GeoMatchNet, ShapesOfEveryOutput) {
   EXPECT_EQ(e.hand.sizes(), (std::vector<int64_t>{3, 64, 32}));
   EXPECT_EQ(e.likelihood.sizes(), (std::vector<int64_t>{3, 128, 6}));
   EXPECT_EQ(e.hand_proj.sizes(), (std::vector<int64_t>{3, 6, 8}));
-  // Unit embeddings: the likelihood logits are cosines.
+  // Unit embeddings: the likelihood logits are the learnt scale (starting at the config's) times
+  // the cosines between object vertices and the hand's keypoint vertices.
   EXPECT_NEAR(e.object.norm(2, 2).mean().item<double>(), 1.0, 1e-5);
-  EXPECT_LE(e.likelihood.abs().max().item<double>(), 1.0 + 1e-5);
+  const double scale = net->named_parameters()["log_logit_scale"].exp().item<double>();
+  EXPECT_NEAR(scale, c.logit_scale, 1e-4);
+  const torch::Tensor at_keypoints =
+      torch::gather(e.hand, 1, batch.keypoints.unsqueeze(2).expand({-1, -1, e.hand.size(2)}));
+  const torch::Tensor cosines = torch::bmm(e.object, at_keypoints.transpose(1, 2));
+  EXPECT_LE(cosines.abs().max().item<double>(), 1.0 + 1e-5);
+  EXPECT_LT((e.likelihood - scale * cosines).abs().max().item<double>(), 1e-4);
   const auto out = net->Forward(batch);
   ASSERT_EQ(out.ar.size(), 5u);
   for (const auto& a : out.ar) EXPECT_EQ(a.sizes(), (std::vector<int64_t>{3, 128}));
   EXPECT_THROW(net->ArLogits(e, batch.object_x, 0, torch::zeros({3, 0, 3})), Error);
+}
+
+// ArLogits never builds the module's input; its result must be the module applied to the
+// concatenation the paper describes, for batched samples and for several contact sets against
+// one encoded object (inference).
+TEST(GeoMatchNet, ArModulesMatchTheMlpOnTheConcatenatedInput) {
+  const ModelConfig c = Tiny();
+  const TrainingSet& set = SharedSet();
+  torch::manual_seed(4);
+  GeoMatchNet net(c);
+  torch::NoGradGuard no_grad;
+  const GraphBatch batch = set.Batch({3, 20, 61}, false, nullptr);
+  const auto e = net->Encode(batch);
+  const torch::Tensor previous = torch::randn({3, 5, 3}) * 0.05;
+  auto reference = [&](int64_t s, int k, const torch::Tensor& contacts) {
+    const int64_t n = batch.object_x.size(1);
+    std::vector<torch::Tensor> parts = {e.object_proj[s], e.hand_proj[s][k].unsqueeze(0).expand({n, -1})};
+    for (int j = 0; j < k; ++j) parts.push_back((batch.object_x[s] - contacts[j].unsqueeze(0)) * c.input_scale);
+    auto module = net->named_children()["ar" + std::to_string(k)]->as<torch::nn::SequentialImpl>();
+    return module->forward(torch::cat(parts, 1)).squeeze(1);
+  };
+  for (int k = 1; k < kNumKeypoints; ++k) {
+    const torch::Tensor batched = net->ArLogits(e, batch.object_x, k, previous.narrow(1, 0, k));
+    ASSERT_EQ(batched.sizes(), (std::vector<int64_t>{3, c.object_points}));
+    for (int64_t s = 0; s < 3; ++s) {
+      EXPECT_LT((batched[s] - reference(s, k, previous[s])).abs().max().item<double>(), 1e-4) << "module " << k;
+    }
+    // Sample 1's object and hand against all three contact sets.
+    GeoMatchNetImpl::Encoded one;
+    one.object_proj = e.object_proj.narrow(0, 1, 1);
+    one.hand_proj = e.hand_proj.narrow(0, 1, 1);
+    const torch::Tensor shared = net->ArLogits(one, batch.object_x.narrow(0, 1, 1), k, previous.narrow(1, 0, k));
+    for (int64_t g = 0; g < 3; ++g) {
+      EXPECT_LT((shared[g] - reference(1, k, previous[g])).abs().max().item<double>(), 1e-4) << "module " << k;
+    }
+  }
 }
 
 TEST(GeoMatchNet, LossMatchesAHandComputedCase) {

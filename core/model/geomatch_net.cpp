@@ -67,11 +67,32 @@ GeoMatchNetImpl::Encoded GeoMatchNetImpl::Encode(const GraphBatch& batch) {
 torch::Tensor GeoMatchNetImpl::ArLogits(const Encoded& e, const torch::Tensor& object_x, int k,
                                         const torch::Tensor& previous) {
   if (k < 1 || k >= kNumKeypoints) throw Error("AR module index must be 1..5");
-  const int64_t b = object_x.size(0), n = object_x.size(1);
-  std::vector<torch::Tensor> parts = {e.object_proj, e.hand_proj.select(1, k).unsqueeze(1).expand({b, n, -1})};
-  for (int j = 0; j < k; ++j) parts.push_back((object_x - previous.select(1, j).unsqueeze(1)) * config_.input_scale);
-  const torch::Tensor input = torch::cat(parts, 2).reshape({b * n, -1});
-  return ar_[k - 1]->forward(input).reshape({b, n});
+  const int64_t b = previous.size(0), n = object_x.size(1), p = config_.projection;
+  if (object_x.size(0) != b && object_x.size(0) != 1) throw Error("AR module: object batch does not match the contacts");
+  // The first layer applied to [object proj, hand proj of keypoint k, s (x - c_0) .. s (x - c_{k-1})]
+  // without building that input: with W = [W_o | W_h | W_0 .. W_{k-1}],
+  //   W . input + bias = W_o proj(v) + s (sum_j W_j) x_v  +  (W_h hand_k + bias - s sum_j W_j c_j),
+  // a per-vertex part and a per-sample constant. Same numbers as the concatenation (up to
+  // rounding), no [B N, 2P + 3k] copy, and a 2048-point object encoded once serves every
+  // grasp of a batch of contacts at inference (object tensors of batch 1 broadcast).
+  // Layers of ar_[k - 1]: 0 Linear(2P + 3k, R), 2 and 4 Linear(R, R), 6 Linear(R, 1); ReLUs between.
+  const torch::nn::Sequential& seq = ar_[k - 1];
+  auto linear = [&](size_t i) { return seq->ptr(i)->as<torch::nn::LinearImpl>(); };
+  const torch::Tensor& w = linear(0)->weight;  // [R, 2P + 3k]
+  const double s = config_.input_scale;
+  const torch::Tensor w_rel = w.narrow(1, 2 * p, 3 * k).reshape({-1, k, 3});  // [R, k, 3]
+  const torch::Tensor per_vertex = torch::matmul(e.object_proj, w.narrow(1, 0, p).t()) +
+                                   torch::matmul(object_x * s, w_rel.sum(1).t());  // [B|1, N, R]
+  const torch::Tensor shift = torch::einsum("bjc,rjc->br", {previous * s, w_rel});  // [B, R]
+  const torch::Tensor per_sample =
+      torch::matmul(e.hand_proj.select(1, k), w.narrow(1, p, p).t()) + linear(0)->bias - shift;  // [B, R]
+  torch::Tensor h = torch::relu(per_vertex + per_sample.unsqueeze(1)).reshape({b * n, -1});
+  h = torch::relu(linear(2)->forward(h));
+  h = torch::relu(linear(4)->forward(h));
+  // The last layer R -> 1 as a matrix-vector product: autograd then forms the input gradient as
+  // an elementwise outer product; as a [B N, 1] x [1, R] matrix product it took 35 ms a call.
+  const torch::nn::LinearImpl* last = linear(6);
+  return (torch::mv(h, last->weight.squeeze(0)) + last->bias).reshape({b, n});
 }
 
 GeoMatchNetImpl::Output GeoMatchNetImpl::Forward(const GraphBatch& batch) {

@@ -27,27 +27,39 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   p.likelihood = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, kNumKeypoints, Eigen::RowMajor>>(
       prob.data_ptr<float>(), n, kNumKeypoints);
   const torch::Tensor order = std::get<1>(e.likelihood[0].select(1, 0).sort(0, /*descending=*/true)).cpu();
-  for (int rank : ranks) {
-    PredictedGrasp g;
-    g.rank = rank;
-    g.vertex[0] = static_cast<int>(order[rank].item<int64_t>());
-    g.probability[0] = p.likelihood(g.vertex[0], 0);
-    const torch::Tensor x = batch.object_x[0];
-    torch::Tensor previous = x[g.vertex[0]].reshape({1, 1, 3});
-    for (int k = 1; k < kNumKeypoints; ++k) {
-      const torch::Tensor logits = net->ArLogits(e, batch.object_x, k, previous)[0];
-      const torch::Tensor marginal = torch::sigmoid(logits).cpu().contiguous();
-      g.marginals.push_back(Eigen::Map<const Eigen::VectorXf>(marginal.data_ptr<float>(), n));
-      g.vertex[k] = static_cast<int>(logits.argmax().item<int64_t>());
+  // Every rank's grasp walks the five AR steps together: one batch of G contact sets against
+  // the object encoded once.
+  const int64_t g_count = static_cast<int64_t>(ranks.size());
+  const torch::Tensor x = batch.object_x[0];
+  std::vector<int64_t> first(ranks.size());
+  for (size_t i = 0; i < ranks.size(); ++i) first[i] = order[ranks[i]].item<int64_t>();
+  torch::Tensor chosen = torch::tensor(first, torch::kLong).to(x.device()).unsqueeze(1);  // [G, k]
+  p.grasps.resize(ranks.size());
+  for (size_t i = 0; i < ranks.size(); ++i) {
+    p.grasps[i].rank = ranks[i];
+    p.grasps[i].vertex[0] = static_cast<int>(first[i]);
+    p.grasps[i].probability[0] = p.likelihood(p.grasps[i].vertex[0], 0);
+  }
+  for (int k = 1; k < kNumKeypoints && g_count > 0; ++k) {
+    const torch::Tensor previous = x.index_select(0, chosen.reshape({-1})).reshape({g_count, k, 3});
+    const torch::Tensor logits = net->ArLogits(e, batch.object_x, k, previous);  // [G, N]
+    const torch::Tensor best = logits.argmax(1);
+    const torch::Tensor marginal = torch::sigmoid(logits).cpu().contiguous();
+    const torch::Tensor best_cpu = best.cpu();
+    for (int64_t i = 0; i < g_count; ++i) {
+      PredictedGrasp& g = p.grasps[i];
+      g.marginals.push_back(Eigen::Map<const Eigen::VectorXf>(marginal[i].data_ptr<float>(), n));
+      g.vertex[k] = static_cast<int>(best_cpu[i].item<int64_t>());
       g.probability[k] = g.marginals.back()[g.vertex[k]];
-      previous = torch::cat({previous, x[g.vertex[k]].reshape({1, 1, 3})}, 1);
     }
+    chosen = torch::cat({chosen, best.unsqueeze(1)}, 1);
+  }
+  for (PredictedGrasp& g : p.grasps) {
     for (int i = 0; i < kNumKeypoints; ++i) {
       g.flag[i] = g.probability[i] >= 0.5;
       g.contacts.row(i) = object.points.row(g.vertex[i]);
       g.normals.row(i) = object.normals.row(g.vertex[i]);
     }
-    p.grasps.push_back(std::move(g));
   }
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return p;
