@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -44,16 +45,41 @@ namespace {
 namespace fs = std::filesystem;
 
 struct DemoArgs {
-  std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset;
+  std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset, ranks = "0,10,20,30,50,75,100,150",
+              new_hand;
   int per_object = 0, epochs = 0, jobs = 0;
-  bool real = false, quick = false;
+  bool real = false, quick = false, robustness = false, single = false;
 };
 
 struct Plan {
   std::vector<std::string> hands;
   std::vector<std::string> train, test;  // object names or mesh paths
   int per_object = 0, epochs = 0;
+  std::string ranks;  // of keypoint 0's vertex: one GeoMatch grasp each per hand and object
+  int grasps = 0;     // per hand and object and method
 };
+
+// The paper's robustness inputs (Table 3): GeoMatch on edited clouds of the held-out objects.
+struct Condition {
+  std::string key, label;
+  std::vector<std::string> predict_flags;
+};
+// Grasps per object of the new hand that its fine-tuning runs get, and their epochs.
+std::vector<int> NewHandDataSizes(int per_object) {
+  std::vector<int> sizes;
+  for (int n : {2, 5, 10, 20}) {
+    if (n <= per_object) sizes.push_back(n);
+  }
+  return sizes;
+}
+constexpr int kFineTuneEpochs = 15;
+
+const std::vector<Condition>& RobustnessConditions() {
+  static const std::vector<Condition> c = {{"noisy", "GeoMatch, noisy cloud", {"--noise", "0.001"}},
+                                           {"partial", "GeoMatch, partial cloud", {"--partial"}},
+                                           {"noisy-partial", "GeoMatch, noisy partial", {"--noise", "0.001", "--partial"}}};
+  return c;
+}
 
 // The built-in objects: generated primitives (metres), written once into <out>/objects.
 void WriteBuiltinObjects(const fs::path& dir, bool quick, Plan* plan) {
@@ -184,7 +210,8 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
      << "Hands: " << plan.hands.size() << "; training objects: " << plan.train.size() << " ("
      << plan.per_object << " synthesised grasps each per hand); held-out objects: ";
   for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << ObjectKey(plan.test[i]);
-  md << ". Success = the object held through the six pushes of the shake test (PROTOCOL.md).\n\n";
+  md << ". " << plan.grasps << " grasps per hand, object and method (GeoMatch: keypoint 0 at ranks " << plan.ranks
+     << " of P_F). Success = the object held through the six pushes of the shake test (PROTOCOL.md).\n\n";
   md << "## Success on held-out objects\n\n| hand |";
   for (const auto& m : methods) md << " " << m.label << " |";
   md << "\n|---|";
@@ -269,6 +296,13 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   if (plan.train.empty() && plan.test.empty()) WriteBuiltinObjects(out / "objects", a.quick, &plan);
   plan.per_object = a.per_object > 0 ? a.per_object : (a.quick ? 2 : 40);
   plan.epochs = a.epochs > 0 ? a.epochs : (a.quick ? 1 : 30);
+  if (!a.new_hand.empty() &&
+      (std::find(plan.hands.begin(), plan.hands.end(), a.new_hand) == plan.hands.end() || plan.hands.size() < 2)) {
+    throw Error("--new-hand '" + a.new_hand + "' must be one of the (at least two) hands of the run");
+  }
+  plan.ranks = a.quick ? "0,20" : a.ranks;
+  plan.grasps = static_cast<int>(SplitList(plan.ranks).size());
+  if (plan.grasps == 0) throw Error("--ranks needs at least one rank");
   for (const std::string& o : plan.test) ResolveObject(o, root);
   for (const std::string& o : plan.train) ResolveObject(o, root);
 
@@ -276,7 +310,13 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("demo: cannot find its own executable (/proc/self/exe)");
   const int synth_steps = a.dataset.empty() ? static_cast<int>(plan.hands.size()) : 0;
-  Runner run(self, out / "logs", synth_steps + 1 + static_cast<int>(plan.hands.size()) + 3 + 1);
+  const bool single = a.single && plan.hands.size() > 1;
+  const int new_hand_steps = a.new_hand.empty() ? 0 : 1 + static_cast<int>(NewHandDataSizes(plan.per_object).size());
+  const int methods_count = 3 + single + (a.robustness ? static_cast<int>(RobustnessConditions().size()) : 0) +
+                            new_hand_steps;
+  Runner run(self, out / "logs",
+             synth_steps + 1 + (single ? static_cast<int>(plan.hands.size()) : 0) + new_hand_steps +
+                 static_cast<int>(plan.hands.size()) + methods_count + 1);
   std::vector<std::string> data;
   if (root) data = {"--data", root->string()};
   auto with_data = [&](std::vector<std::string> args) {
@@ -304,7 +344,37 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   run.Run("train the cpu preset for " + std::to_string(plan.epochs) + " epochs", "train",
           with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", hands, "--epochs",
                      std::to_string(plan.epochs), "-o", (out / "model").string()}));
-  // 4. Grasps on the held-out objects: GeoMatch and both baselines, 4 per hand and object.
+  // Table 2: the same training on each hand's grasps alone (model-<hand>/).
+  if (single) {
+    for (const std::string& h : plan.hands) {
+      run.Run("train the cpu preset on " + h + " alone (single-embodiment model)", "train-" + h,
+              with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", h, "--epochs",
+                         std::to_string(plan.epochs), "-o", (out / ("model-" + h)).string()}));
+    }
+  }
+  // The new-hand story: a model of the other hands, then fine-tuned on a few grasps per object of
+  // the new one (its keypoints annotated, its data small): model-without-<H>/, model-<H>-n<N>/.
+  std::vector<std::pair<std::string, fs::path>> new_hand_models;  // method key -> checkpoint
+  if (!a.new_hand.empty()) {
+    std::string others;
+    for (const std::string& h : plan.hands) {
+      if (h != a.new_hand) others += (others.empty() ? "" : ",") + h;
+    }
+    const fs::path base = out / ("model-without-" + a.new_hand);
+    run.Run("train the cpu preset without " + a.new_hand + " (" + others + ")", "train-without-" + a.new_hand,
+            with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", others, "--epochs",
+                       std::to_string(plan.epochs), "-o", base.string()}));
+    new_hand_models.emplace_back("geomatch-new-0", base / "best.pt");
+    for (int n : NewHandDataSizes(plan.per_object)) {
+      const fs::path tuned = out / ("model-" + a.new_hand + "-n" + std::to_string(n));
+      run.Run("fine-tune on " + std::to_string(n) + " grasps per object of " + a.new_hand, "finetune-" + std::to_string(n),
+              with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", a.new_hand, "--per-object",
+                         std::to_string(n), "--init", (base / "last.pt").string(), "--epochs",
+                         std::to_string(kFineTuneEpochs), "-o", tuned.string()}));
+      new_hand_models.emplace_back("geomatch-new-" + std::to_string(n), tuned / "best.pt");
+    }
+  }
+  // 4. Grasps on the held-out objects: GeoMatch and both baselines, plan.grasps per hand and object.
   std::map<std::string, std::vector<fs::path>> files;  // method -> grasps files
   std::vector<Snapshot> snaps;
   fs::create_directories(out / "grasps");
@@ -314,14 +384,41 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
     for (const std::string& o : plan.test) {
       const std::string stem = h + "-" + ObjectKey(o);
       const fs::path pred = out / "grasps" / (stem + ".geomatch.json"), maps = out / "grasps" / (stem + ".maps.json");
-      run.Run("", "predict-" + stem,
-              with_data({"predict", "--model", (out / "model" / "best.pt").string(), "--hand", h, "--object", o, "--maps",
-                         maps.string(), "-o", pred.string()}));
+      const std::vector<std::string> predict = {"predict", "--model", (out / "model" / "best.pt").string(), "--hand", h,
+                                                "--object", o, "--topk", plan.ranks};
+      std::vector<std::string> args = predict;
+      args.insert(args.end(), {"--maps", maps.string(), "-o", pred.string()});
+      run.Run("", "predict-" + stem, with_data(args));
       files["geomatch"].push_back(pred);
+      for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
+        const fs::path edited = out / "grasps" / (stem + ".geomatch-" + c.key + ".json");
+        args = predict;
+        args.insert(args.end(), c.predict_flags.begin(), c.predict_flags.end());
+        args.insert(args.end(), {"-o", edited.string()});
+        run.Run("", "predict-" + c.key + "-" + stem, with_data(args));
+        files["geomatch-" + c.key].push_back(edited);
+      }
+      if (single) {
+        const fs::path single = out / "grasps" / (stem + ".geomatch-single.json");
+        args = predict;
+        args[2] = (out / ("model-" + h) / "best.pt").string();
+        args.insert(args.end(), {"-o", single.string()});
+        run.Run("", "predict-single-" + stem, with_data(args));
+        files["geomatch-single"].push_back(single);
+      }
+      for (const auto& [key, model] : h == a.new_hand ? new_hand_models : decltype(new_hand_models){}) {
+        const fs::path grasps = out / "grasps" / (stem + "." + key + ".json");
+        args = predict;
+        args[2] = model.string();
+        args.insert(args.end(), {"--unseen-hand", "-o", grasps.string()});
+        run.Run("", "predict-" + key.substr(9) + "-" + stem, with_data(args));
+        files[key].push_back(grasps);
+      }
       for (const char* method : {"random", "approach"}) {
         const fs::path b = out / "grasps" / (stem + "." + method + ".json");
         run.Run("", std::string(method) + "-" + stem,
-                with_data({"baseline", "--method", method, "--hand", h, "--object", o, "--count", "4", "-o", b.string()}));
+                with_data({"baseline", "--method", method, "--hand", h, "--object", o, "--count",
+                           std::to_string(plan.grasps), "-o", b.string()}));
         files[method].push_back(b);
       }
       // Snapshots: the rank-0 grasp and keypoint 0's likelihood map.
@@ -356,8 +453,16 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   }
   // 5. Shake tests.
   std::vector<MethodResult> methods;
-  const std::vector<std::pair<std::string, std::string>> labels = {
+  std::vector<std::pair<std::string, std::string>> labels = {
       {"geomatch", "GeoMatch"}, {"random", "random contacts + IK"}, {"approach", "approach and close"}};
+  if (single) labels.emplace_back("geomatch-single", "GeoMatch, trained on the hand alone");
+  for (const auto& [key, model] : new_hand_models) {
+    const std::string n = key.substr(std::string("geomatch-new-").size());
+    labels.emplace_back(key, "new hand: without it" + (n == "0" ? std::string(" (zero-shot)") : ", +" + n + "/object"));
+  }
+  for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
+    labels.emplace_back("geomatch-" + c.key, c.label);
+  }
   for (const auto& [method, label] : labels) {
     const fs::path joined = out / ("grasps-" + method + ".json"), report = out / ("eval-" + method + ".json");
     JoinGrasps(files[method], joined);
@@ -369,7 +474,8 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteReport(out, plan, methods, snaps, run.seconds(), total);
   run.Title("report");
-  std::cout << "\nsuccess on " << plan.test.size() << " held-out object(s), 4 grasps per hand and object:\n";
+  std::cout << "\nsuccess on " << plan.test.size() << " held-out object(s), " << plan.grasps
+            << " grasps per hand and object:\n";
   for (const MethodResult& m : methods) std::cout << "  " << std::left << std::setw(22) << m.label << Percent(m.successes, m.grasps) << "\n";
   std::cout << "report: " << (out / "index.html").string() << " and report.md (" << std::lround(total) << " s)\n";
 }
@@ -387,6 +493,14 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--dataset", a.dataset, "train on this existing data set instead of synthesising one");
   cmd->add_option("--per-object", a.per_object, "synthesised grasps per hand and object (default 40; quick 2)");
   cmd->add_option("--epochs", a.epochs, "training epochs (default 30; quick 1)");
+  cmd->add_option("--ranks", a.ranks, "keypoint-0 ranks of the GeoMatch grasps (one each; baselines make as many)")
+      ->capture_default_str();
+  cmd->add_option("--new-hand", a.new_hand,
+                  "leave this hand out of a second model, then fine-tune that on 2, 5, 10, 20 of its grasps per object");
+  cmd->add_flag("--single", a.single,
+                "also train one model per hand on its grasps alone and compare it (single- vs multi-embodiment, Table 2)");
+  cmd->add_flag("--robustness", a.robustness,
+                "also predict from noisy (1 mm), partial (table-top cut) and noisy partial clouds (Table 3)");
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

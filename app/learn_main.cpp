@@ -53,8 +53,8 @@ void WriteLossCurve(const fs::path& path, const std::vector<EpochMetrics>& histo
 }
 
 struct TrainArgs {
-  std::string dataset, preset = "cpu", out, hands, val_objects;
-  int epochs = 0, batch = 0;
+  std::string dataset, preset = "cpu", out, hands, val_objects, init;
+  int epochs = 0, batch = 0, per_object = 0;
 };
 
 void RunTrain(const TrainArgs& a, const DataRoot& root) {
@@ -67,6 +67,11 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
   TrainOptions o;
   o.out = a.out;
   SplitByObject(set, SplitList(a.val_objects), &o.train, &o.val);
+  if (a.per_object > 0) {  // as if only that much data existed: validation too
+    LimitPerObject(set, a.per_object, &o.train);
+    LimitPerObject(set, a.per_object, &o.val);
+  }
+  o.init = a.init;
   std::string hands;
   for (const NetHand& h : set.hands()) hands += (hands.empty() ? "" : ", ") + h.name;
   std::cerr << "train: contact labels of " << set.cached_label_hands() << " of " << set.hands().size()
@@ -97,7 +102,7 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
   double noise = 0;
-  bool partial = false, eval = false;
+  bool partial = false, eval = false, unseen_hand = false;
   uint64_t seed = 0;
 };
 
@@ -152,16 +157,20 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   if (ranks.empty()) throw Error("--topk needs at least one rank");
   const CheckpointHeader header = ReadCheckpointHeader(a.model);
   const HandModel hand = LoadHand(a.hand, root);
-  if (std::find(header.hands.begin(), header.hands.end(), hand.name()) == header.hands.end()) {
+  const bool known_hand = std::find(header.hands.begin(), header.hands.end(), hand.name()) != header.hands.end();
+  if (!known_hand && !a.unseen_hand) {
     std::string known;
     for (const auto& h : header.hands) known += (known.empty() ? "" : ", ") + h;
-    ThrowFileError(a.model, "was not trained on hand '" + hand.name() + "' (it knows: " + known + ")");
+    ThrowFileError(a.model, "was not trained on hand '" + hand.name() + "' (it knows: " + known +
+                                "; --unseen-hand predicts for it anyway)");
   }
   const auto keypoint_file = a.keypoints.empty() ? DefaultKeypointFile(hand) : std::optional<fs::path>(a.keypoints);
   if (!keypoint_file) throw Error("hand '" + hand.name() + "' has no keypoint file");
   const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
   const std::string hash = HashText(ReadJsonFile(*keypoint_file).dump());
-  if (header.keypoint_hashes.at(hand.name()) != hash) {
+  if (!known_hand) {
+    std::cerr << "predict: " << a.model << " never saw " << hand.name() << "; predicting zero-shot\n";
+  } else if (header.keypoint_hashes.at(hand.name()) != hash) {
     ThrowFileError(a.model, "was trained with other keypoints of '" + hand.name() + "' than " + keypoint_file->string() +
                                 " (hash " + header.keypoint_hashes.at(hand.name()) + " vs " + hash + ")");
   }
@@ -431,6 +440,9 @@ int main(int argc, char** argv) {
   train->add_option("--val-objects", t.val_objects, "validation objects (a,b); default every fifth object");
   train->add_option("--epochs", t.epochs, "epochs (default: the preset's)");
   train->add_option("--batch", t.batch, "batch size (default: the preset's)");
+  train->add_option("--per-object", t.per_object, "use the first N grasps of each hand and object only (training and validation)");
+  train->add_option("--init", t.init, "start from this checkpoint's weights (fine-tuning; same preset)")
+      ->check(CLI::ExistingFile);
   train->add_option("-o,--out", t.out, "run folder: last.pt, best.pt, log.csv, loss.png")->required();
   train->callback([train_data] { RunTrain(t, ResolveDataRoot(*train_data)); });
 
@@ -446,6 +458,7 @@ int main(int argc, char** argv) {
   predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
   predict->add_option("--seed", p.seed, "cloud sampling seed")->capture_default_str();
   predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
+  predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();
   predict->callback([predict_data] { RunPredict(p, ResolveDataRoot(*predict_data)); });

@@ -145,9 +145,12 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   // tests, report) at its smallest; the real main job is the same code with more of each.
   TempDir dir;
   const auto out = dir / "demo";
-  const CliRun run = Geomatch("demo --quick -o " + out.string());
+  // With the experiments' options: Table 2 (--single), Table 3 (--robustness) and the new hand.
+  const CliRun run = Geomatch("demo --quick --single --robustness --new-hand gripper3 -o " + out.string());
   ASSERT_EQ(run.code, 0) << run.output;
-  for (const char* line : {"GeoMatch", "random contacts + IK", "approach and close", "report: "}) {
+  for (const char* line : {"GeoMatch", "random contacts + IK", "approach and close", "GeoMatch, noisy partial",
+                           "GeoMatch, trained on the hand alone", "new hand: without it (zero-shot)",
+                           "new hand: without it, +2/object", "report: "}) {
     EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
   }
   for (const char* f : {"report.md", "index.html", "model/loss.png", "eval-geomatch.json", "eval-random.json",
@@ -160,12 +163,24 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(md.find("| gripper2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("![loss curve](model/loss.png)"), std::string::npos) << md;
-  // Every method was shake-tested on 4 grasps per hand and held-out object (2 hands x 1 object).
-  for (const char* method : {"geomatch", "random", "approach"}) {
+  // Every method was shake-tested on 2 grasps (--quick: ranks 0 and 20) per hand and held-out
+  // object (2 hands x 1 object); the new-hand models on gripper3 only.
+  for (const char* method : {"geomatch", "random", "approach", "geomatch-single", "geomatch-noisy",
+                             "geomatch-partial", "geomatch-noisy-partial"}) {
     std::ifstream r(out / (std::string("eval-") + method + ".json"));
-    EXPECT_EQ(nlohmann::json::parse(r)["grasps"].size(), 8u) << method;
+    EXPECT_EQ(nlohmann::json::parse(r)["grasps"].size(), 4u) << method;
   }
+  for (const char* method : {"geomatch-new-0", "geomatch-new-2"}) {
+    std::ifstream r(out / (std::string("eval-") + method + ".json"));
+    const auto grasps = nlohmann::json::parse(r)["grasps"];
+    EXPECT_EQ(grasps.size(), 2u) << method;
+    for (const auto& g : grasps) EXPECT_EQ(g["hand"], "gripper3") << method;
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "model-without-gripper3/best.pt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "model-gripper3-n2/best.pt"));
   ExpectOneLineError(Geomatch("demo --quick --hands gripper9 -o " + (dir / "bad").string()), "unknown hand 'gripper9'");
+  ExpectOneLineError(Geomatch("demo --quick --new-hand gripper9 -o " + (dir / "bad").string()),
+                     "--new-hand 'gripper9' must be one of");
 }
 
 TEST(Cli, DataHandsLoadFromTheCommandLine) {

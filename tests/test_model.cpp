@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
@@ -289,6 +290,46 @@ TEST(GeoMatchNet, TrainingLearnsContactsBetterThanRandomAndResumesExactly) {
   ModelConfig other = c;
   other.lr = 5e-3;
   EXPECT_THROW(Train(other, set, part), Error);
+}
+
+// Fine-tuning (the new-hand experiment): a run started from a trained model's weights begins
+// where that model ended, not where a fresh one begins; a model of other sizes is refused.
+TEST(GeoMatchNet, FineTuningStartsFromTheGivenWeightsOnAFewGraspsPerObject) {
+  const Fixture& f = Shared();
+  const TrainingSet& set = SharedSet();
+  std::vector<int> all(set.samples().size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  std::vector<int> few = all;
+  LimitPerObject(set, 3, &few);
+  ASSERT_EQ(few.size(), 2u * 4u * 3u);  // 2 hands x 4 objects x 3
+  std::map<std::pair<int, int>, int> count;
+  for (int i : few) ++count[{set.samples()[i].hand, set.samples()[i].object}];
+  for (const auto& [key, n] : count) EXPECT_EQ(n, 3);
+  EXPECT_EQ(few.front(), 0);  // the first grasps, in data-set order
+
+  ModelConfig c = Tiny();
+  c.epochs = 6;
+  TrainOptions base;
+  base.out = f.dir / "finetune-base";
+  base.train = all;
+  const auto trained = Train(c, set, base);
+  ModelConfig one = c;
+  one.epochs = 1;
+  TrainOptions fresh;
+  fresh.out = f.dir / "finetune-fresh";
+  fresh.train = few;
+  const double fresh_loss = Train(one, set, fresh).front().train_loss;
+  TrainOptions tuned = fresh;
+  tuned.out = f.dir / "finetune-tuned";
+  tuned.init = base.out / "last.pt";
+  const double tuned_loss = Train(one, set, tuned).front().train_loss;
+  EXPECT_LT(tuned_loss, fresh_loss - 0.5 * (trained.front().train_loss - trained.back().train_loss))
+      << "fine-tuned " << tuned_loss << " vs fresh " << fresh_loss;
+  ModelConfig wider = one;
+  wider.hidden = 24;
+  TrainOptions refused = tuned;
+  refused.out = f.dir / "finetune-refused";
+  EXPECT_THROW(Train(wider, set, refused), Error);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -361,6 +362,7 @@ std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& se
       }
     }
   }
+  if (start_epoch == 0 && !options.init.empty()) LoadCheckpoint(options.init, net);  // same sizes, or a clear error
   net->train();
   const std::vector<torch::Tensor> params = net->parameters();
   for (int epoch = start_epoch; epoch < config.epochs; ++epoch) {
@@ -435,6 +437,16 @@ void SplitByObject(const TrainingSet& set, const std::vector<std::string>& val_o
   for (size_t i = 0; i < set.samples().size(); ++i) {
     (held.count(set.samples()[i].object) ? val : train)->push_back(static_cast<int>(i));
   }
+}
+
+void LimitPerObject(const TrainingSet& set, int n, std::vector<int>* indices) {
+  std::map<std::pair<int, int>, int> seen;
+  std::vector<int> kept;
+  for (int i : *indices) {
+    const NetSample& s = set.samples()[i];
+    if (seen[{s.hand, s.object}]++ < n) kept.push_back(i);
+  }
+  *indices = std::move(kept);
 }
 
 }  // namespace geomatch

@@ -123,12 +123,16 @@ struct TrainOptions {
   std::filesystem::path out;                 // run folder: last.pt, best.pt, log.csv
   std::vector<int> train, val;               // sample indices
   bool resume = true;                        // continue from out/last.pt when it is there
+  std::filesystem::path init;                // else, if set, start from this checkpoint's weights (fine-tuning)
   // Called after every batch (epoch, batch, batches) and every epoch.
   std::function<void(int, int, int, double)> on_batch;
   std::function<void(const EpochMetrics&)> on_epoch;
 };
 // Trains for config.epochs (from the last checkpoint's epoch when resuming); returns all epochs' metrics.
 std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& set, const TrainOptions& options);
+
+// Keeps the first `n` samples (in data-set order) of every hand and object among `indices`.
+void LimitPerObject(const TrainingSet& set, int n, std::vector<int>* indices);
 
 // Splits samples by object: those on `val_objects` validate; with none given, every fifth
 // object (sorted by name, at least one) is held out.
