@@ -176,6 +176,7 @@ void JoinGrasps(const std::vector<fs::path>& files, const fs::path& out) {
 
 struct MethodResult {
   std::string label;
+  std::string group;  // "" for Table 1 (GeoMatch and the baselines), else the experiment's section
   std::map<std::string, HandSummary> per_hand;
   int grasps = 0, successes = 0;
 };
@@ -212,22 +213,51 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << ObjectKey(plan.test[i]);
   md << ". " << plan.grasps << " grasps per hand, object and method (GeoMatch: keypoint 0 at ranks " << plan.ranks
      << " of P_F). Success = the object held through the six pushes of the shake test (PROTOCOL.md).\n\n";
-  md << "## Success on held-out objects\n\n| hand |";
-  for (const auto& m : methods) md << " " << m.label << " |";
-  md << "\n|---|";
-  for (size_t i = 0; i < methods.size(); ++i) md << "---|";
-  md << "\n";
-  for (const std::string& h : plan.hands) {
-    md << "| " << h << " |";
-    for (const auto& m : methods) {
-      const auto it = m.per_hand.find(h);
-      md << " " << (it == m.per_hand.end() ? "-" : Percent(it->second.successes, it->second.grasps)) << " |";
-    }
-    md << "\n";
+  // One table per experiment: Table 1 (GeoMatch and the baselines), then each experiment's
+  // columns beside plain GeoMatch, in Markdown and HTML.
+  std::vector<std::string> groups = {""};
+  for (const auto& m : methods) {
+    if (std::find(groups.begin(), groups.end(), m.group) == groups.end()) groups.push_back(m.group);
   }
-  md << "| **all** |";
-  for (const auto& m : methods) md << " **" << Percent(m.successes, m.grasps) << "** |";
-  md << "\n\n## Per object (GeoMatch)\n\n| hand | object | held |\n|---|---|---|\n";
+  std::ostringstream tables_html;
+  for (const std::string& group : groups) {
+    std::vector<const MethodResult*> columns;
+    for (const auto& m : methods) {
+      if (m.group == group || (&m == &methods[0] && !group.empty())) columns.push_back(&m);
+    }
+    const std::string title = group.empty() ? "Success on held-out objects" : group;
+    md << "## " << title << "\n\n| hand |";
+    tables_html << "<h2>" << title << "</h2><table><tr><th>hand</th>";
+    for (const auto* m : columns) {
+      md << " " << m->label << " |";
+      tables_html << "<th>" << m->label << "</th>";
+    }
+    md << "\n|---|";
+    for (size_t i = 0; i < columns.size(); ++i) md << "---|";
+    md << "\n";
+    tables_html << "</tr>";
+    for (const std::string& h : plan.hands) {
+      md << "| " << h << " |";
+      tables_html << "<tr><td>" << h << "</td>";
+      for (const auto* m : columns) {
+        const auto it = m->per_hand.find(h);
+        const std::string cell = it == m->per_hand.end() ? "-" : Percent(it->second.successes, it->second.grasps);
+        md << " " << cell << " |";
+        tables_html << "<td>" << cell << "</td>";
+      }
+      md << "\n";
+      tables_html << "</tr>";
+    }
+    md << "| **all** |";
+    tables_html << "<tr><th>all</th>";
+    for (const auto* m : columns) {
+      md << " **" << Percent(m->successes, m->grasps) << "** |";
+      tables_html << "<th>" << Percent(m->successes, m->grasps) << "</th>";
+    }
+    md << "\n\n";
+    tables_html << "</tr></table>";
+  }
+  md << "## Per object (GeoMatch)\n\n| hand | object | held |\n|---|---|---|\n";
   for (const auto& [hand, s] : methods[0].per_hand) {
     for (const auto& [object, c] : s.per_object) md << "| " << hand << " | " << ObjectKey(object) << " | " << c.first << "/" << c.second << " |\n";
   }
@@ -246,20 +276,8 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   html << "<!doctype html><html><head><meta charset='utf-8'><title>GeoMatch main job</title><style>"
        << "body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
        << "td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:49%}</style></head><body>"
-       << "<h1>GeoMatch main job</h1><h2>Success on held-out objects</h2><table><tr><th>hand</th>";
-  for (const auto& m : methods) html << "<th>" << m.label << "</th>";
-  html << "</tr>";
-  for (const std::string& h : plan.hands) {
-    html << "<tr><td>" << h << "</td>";
-    for (const auto& m : methods) {
-      const auto it = m.per_hand.find(h);
-      html << "<td>" << (it == m.per_hand.end() ? "-" : Percent(it->second.successes, it->second.grasps)) << "</td>";
-    }
-    html << "</tr>";
-  }
-  html << "<tr><th>all</th>";
-  for (const auto& m : methods) html << "<th>" << Percent(m.successes, m.grasps) << "</th>";
-  html << "</tr></table><h2>Training</h2><img src='model/loss.png'><h2>GeoMatch grasps</h2>";
+       << "<h1>GeoMatch main job</h1>" << tables_html.str();
+  html << "<h2>Training</h2><img src='model/loss.png'><h2>GeoMatch grasps</h2>";
   for (const Snapshot& s : snaps) {
     html << "<h3>" << s.hand << " on " << s.object << "</h3><img src='" << s.grasp_png << "'><img src='" << s.heatmap_png
          << "'>";
@@ -453,22 +471,29 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   }
   // 5. Shake tests.
   std::vector<MethodResult> methods;
-  std::vector<std::pair<std::string, std::string>> labels = {
-      {"geomatch", "GeoMatch"}, {"random", "random contacts + IK"}, {"approach", "approach and close"}};
-  if (single) labels.emplace_back("geomatch-single", "GeoMatch, trained on the hand alone");
-  for (const auto& [key, model] : new_hand_models) {
-    const std::string n = key.substr(std::string("geomatch-new-").size());
-    labels.emplace_back(key, "new hand: without it" + (n == "0" ? std::string(" (zero-shot)") : ", +" + n + "/object"));
+  struct Column {
+    std::string method, label, group;
+  };
+  std::vector<Column> labels = {
+      {"geomatch", "GeoMatch", ""}, {"random", "random contacts + IK", ""}, {"approach", "approach and close", ""}};
+  if (single) {
+    labels.push_back({"geomatch-single", "GeoMatch, trained on the hand alone", "Single- vs multi-embodiment (Table 2)"});
   }
   for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
-    labels.emplace_back("geomatch-" + c.key, c.label);
+    labels.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)"});
   }
-  for (const auto& [method, label] : labels) {
+  for (const auto& [key, model] : new_hand_models) {
+    const std::string n = key.substr(std::string("geomatch-new-").size());
+    labels.push_back({key, n == "0" ? std::string("without it (zero-shot)") : "fine-tuned on " + n + " per object",
+                      "New hand " + a.new_hand + ": a model of the other hands, then fine-tuned on a few of its grasps"});
+  }
+  for (const auto& [method, label, group] : labels) {
     const fs::path joined = out / ("grasps-" + method + ".json"), report = out / ("eval-" + method + ".json");
     JoinGrasps(files[method], joined);
     run.Run("shake test: " + label, "eval-" + method,
             with_data({"eval", "--grasps", joined.string(), "-j", jobs, "-o", report.string()}));
     methods.push_back(Summary(label, report));
+    methods.back().group = group;
   }
   // 6. Report.
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -476,7 +501,12 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   run.Title("report");
   std::cout << "\nsuccess on " << plan.test.size() << " held-out object(s), " << plan.grasps
             << " grasps per hand and object:\n";
-  for (const MethodResult& m : methods) std::cout << "  " << std::left << std::setw(22) << m.label << Percent(m.successes, m.grasps) << "\n";
+  size_t width = 0;
+  for (const MethodResult& m : methods) width = std::max(width, m.label.size());
+  for (const MethodResult& m : methods) {
+    std::cout << "  " << std::left << std::setw(static_cast<int>(width + 2)) << m.label << Percent(m.successes, m.grasps)
+              << "\n";
+  }
   std::cout << "report: " << (out / "index.html").string() << " and report.md (" << std::lround(total) << " s)\n";
 }
 

@@ -149,8 +149,8 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   const CliRun run = Geomatch("demo --quick --single --robustness --new-hand gripper3 -o " + out.string());
   ASSERT_EQ(run.code, 0) << run.output;
   for (const char* line : {"GeoMatch", "random contacts + IK", "approach and close", "GeoMatch, noisy partial",
-                           "GeoMatch, trained on the hand alone", "new hand: without it (zero-shot)",
-                           "new hand: without it, +2/object", "report: "}) {
+                           "GeoMatch, trained on the hand alone", "without it (zero-shot)",
+                           "fine-tuned on 2 per object", "report: "}) {
     EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
   }
   for (const char* f : {"report.md", "index.html", "model/loss.png", "eval-geomatch.json", "eval-random.json",
@@ -163,6 +163,10 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(md.find("| gripper2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("![loss curve](model/loss.png)"), std::string::npos) << md;
+  for (const char* section : {"## Success on held-out objects", "## Single- vs multi-embodiment (Table 2)",
+                              "## Robustness to the input cloud (Table 3)", "## New hand gripper3"}) {
+    EXPECT_NE(md.find(section), std::string::npos) << section << "\n" << md;
+  }
   // Every method was shake-tested on 2 grasps (--quick: ranks 0 and 20) per hand and held-out
   // object (2 hands x 1 object); the new-hand models on gripper3 only.
   for (const char* method : {"geomatch", "random", "approach", "geomatch-single", "geomatch-noisy",
