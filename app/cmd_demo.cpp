@@ -81,6 +81,14 @@ const std::vector<Condition>& RobustnessConditions() {
   return c;
 }
 
+// A GeoMatch column beside the main one: another model, or other predict flags, or both.
+struct Variant {
+  std::string key, label, group;     // grasps/eval file key ("geomatch-..."), column, report section
+  fs::path model;                    // checkpoint; empty: the hand's own single-hand model (model-<hand>/)
+  std::vector<std::string> flags;    // extra predict flags
+  std::string only_hand;             // if set, predicted for this hand only
+};
+
 // The built-in objects: generated primitives (metres), written once into <out>/objects.
 void WriteBuiltinObjects(const fs::path& dir, bool quick, Plan* plan) {
   struct Shape {
@@ -328,13 +336,33 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("demo: cannot find its own executable (/proc/self/exe)");
   const int synth_steps = a.dataset.empty() ? static_cast<int>(plan.hands.size()) : 0;
+  // The experiments' GeoMatch columns (Tables 2 and 3, the new hand), each trained model's folder.
   const bool single = a.single && plan.hands.size() > 1;
-  const int new_hand_steps = a.new_hand.empty() ? 0 : 1 + static_cast<int>(NewHandDataSizes(plan.per_object).size());
-  const int methods_count = 3 + single + (a.robustness ? static_cast<int>(RobustnessConditions().size()) : 0) +
-                            new_hand_steps;
+  std::vector<Variant> variants;
+  if (single) {
+    variants.push_back(
+        {"geomatch-single", "GeoMatch, trained on the hand alone", "Single- vs multi-embodiment (Table 2)", {}, {}, ""});
+  }
+  for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
+    variants.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)", out / "model" / "best.pt",
+                        c.predict_flags, ""});
+  }
+  const fs::path new_hand_base = out / ("model-without-" + a.new_hand);
+  const std::vector<int> new_hand_sizes = a.new_hand.empty() ? std::vector<int>{} : NewHandDataSizes(plan.per_object);
+  auto tuned_model = [&](int n) { return out / ("model-" + a.new_hand + "-n" + std::to_string(n)); };
+  if (!a.new_hand.empty()) {
+    const std::string group = "New hand " + a.new_hand + ": a model of the other hands, then fine-tuned on a few of its grasps";
+    variants.push_back({"geomatch-new-0", "without it (zero-shot)", group, new_hand_base / "best.pt", {"--unseen-hand"},
+                        a.new_hand});
+    for (int n : new_hand_sizes) {
+      variants.push_back({"geomatch-new-" + std::to_string(n), "fine-tuned on " + std::to_string(n) + " per object", group,
+                          tuned_model(n) / "best.pt", {}, a.new_hand});
+    }
+  }
+  const int trainings = 1 + (single ? static_cast<int>(plan.hands.size()) : 0) +
+                        (a.new_hand.empty() ? 0 : 1 + static_cast<int>(new_hand_sizes.size()));
   Runner run(self, out / "logs",
-             synth_steps + 1 + (single ? static_cast<int>(plan.hands.size()) : 0) + new_hand_steps +
-                 static_cast<int>(plan.hands.size()) + methods_count + 1);
+             synth_steps + trainings + static_cast<int>(plan.hands.size()) + 3 + static_cast<int>(variants.size()) + 1);
   std::vector<std::string> data;
   if (root) data = {"--data", root->string()};
   auto with_data = [&](std::vector<std::string> args) {
@@ -372,24 +400,19 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   }
   // The new-hand story: a model of the other hands, then fine-tuned on a few grasps per object of
   // the new one (its keypoints annotated, its data small): model-without-<H>/, model-<H>-n<N>/.
-  std::vector<std::pair<std::string, fs::path>> new_hand_models;  // method key -> checkpoint
   if (!a.new_hand.empty()) {
     std::string others;
     for (const std::string& h : plan.hands) {
       if (h != a.new_hand) others += (others.empty() ? "" : ",") + h;
     }
-    const fs::path base = out / ("model-without-" + a.new_hand);
     run.Run("train the cpu preset without " + a.new_hand + " (" + others + ")", "train-without-" + a.new_hand,
             with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", others, "--epochs",
-                       std::to_string(plan.epochs), "-o", base.string()}));
-    new_hand_models.emplace_back("geomatch-new-0", base / "best.pt");
-    for (int n : NewHandDataSizes(plan.per_object)) {
-      const fs::path tuned = out / ("model-" + a.new_hand + "-n" + std::to_string(n));
+                       std::to_string(plan.epochs), "-o", new_hand_base.string()}));
+    for (int n : new_hand_sizes) {
       run.Run("fine-tune on " + std::to_string(n) + " grasps per object of " + a.new_hand, "finetune-" + std::to_string(n),
               with_data({"train", "--dataset", dataset.string(), "--preset", "cpu", "--hands", a.new_hand, "--per-object",
-                         std::to_string(n), "--init", (base / "last.pt").string(), "--epochs",
-                         std::to_string(kFineTuneEpochs), "-o", tuned.string()}));
-      new_hand_models.emplace_back("geomatch-new-" + std::to_string(n), tuned / "best.pt");
+                         std::to_string(n), "--init", (new_hand_base / "last.pt").string(), "--epochs",
+                         std::to_string(kFineTuneEpochs), "-o", tuned_model(n).string()}));
     }
   }
   // 4. Grasps on the held-out objects: GeoMatch and both baselines, plan.grasps per hand and object.
@@ -402,35 +425,20 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
     for (const std::string& o : plan.test) {
       const std::string stem = h + "-" + ObjectKey(o);
       const fs::path pred = out / "grasps" / (stem + ".geomatch.json"), maps = out / "grasps" / (stem + ".maps.json");
-      const std::vector<std::string> predict = {"predict", "--model", (out / "model" / "best.pt").string(), "--hand", h,
-                                                "--object", o, "--topk", plan.ranks};
-      std::vector<std::string> args = predict;
-      args.insert(args.end(), {"--maps", maps.string(), "-o", pred.string()});
-      run.Run("", "predict-" + stem, with_data(args));
+      auto predict = [&](const fs::path& model, const std::vector<std::string>& extra, const fs::path& grasps) {
+        std::vector<std::string> args = {"predict", "--model", model.string(), "--hand", h, "--object", o, "--topk", plan.ranks};
+        args.insert(args.end(), extra.begin(), extra.end());
+        args.insert(args.end(), {"-o", grasps.string()});
+        return with_data(args);
+      };
+      run.Run("", "predict-" + stem, predict(out / "model" / "best.pt", {"--maps", maps.string()}, pred));
       files["geomatch"].push_back(pred);
-      for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
-        const fs::path edited = out / "grasps" / (stem + ".geomatch-" + c.key + ".json");
-        args = predict;
-        args.insert(args.end(), c.predict_flags.begin(), c.predict_flags.end());
-        args.insert(args.end(), {"-o", edited.string()});
-        run.Run("", "predict-" + c.key + "-" + stem, with_data(args));
-        files["geomatch-" + c.key].push_back(edited);
-      }
-      if (single) {
-        const fs::path single = out / "grasps" / (stem + ".geomatch-single.json");
-        args = predict;
-        args[2] = (out / ("model-" + h) / "best.pt").string();
-        args.insert(args.end(), {"-o", single.string()});
-        run.Run("", "predict-single-" + stem, with_data(args));
-        files["geomatch-single"].push_back(single);
-      }
-      for (const auto& [key, model] : h == a.new_hand ? new_hand_models : decltype(new_hand_models){}) {
-        const fs::path grasps = out / "grasps" / (stem + "." + key + ".json");
-        args = predict;
-        args[2] = model.string();
-        args.insert(args.end(), {"--unseen-hand", "-o", grasps.string()});
-        run.Run("", "predict-" + key.substr(9) + "-" + stem, with_data(args));
-        files[key].push_back(grasps);
+      for (const Variant& v : variants) {
+        if (!v.only_hand.empty() && v.only_hand != h) continue;
+        const fs::path grasps = out / "grasps" / (stem + "." + v.key + ".json");
+        const fs::path model = v.model.empty() ? out / ("model-" + h) / "best.pt" : v.model;
+        run.Run("", "predict-" + v.key.substr(std::string("geomatch-").size()) + "-" + stem, predict(model, v.flags, grasps));
+        files[v.key].push_back(grasps);
       }
       for (const char* method : {"random", "approach"}) {
         const fs::path b = out / "grasps" / (stem + "." + method + ".json");
@@ -476,17 +484,7 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   };
   std::vector<Column> labels = {
       {"geomatch", "GeoMatch", ""}, {"random", "random contacts + IK", ""}, {"approach", "approach and close", ""}};
-  if (single) {
-    labels.push_back({"geomatch-single", "GeoMatch, trained on the hand alone", "Single- vs multi-embodiment (Table 2)"});
-  }
-  for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
-    labels.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)"});
-  }
-  for (const auto& [key, model] : new_hand_models) {
-    const std::string n = key.substr(std::string("geomatch-new-").size());
-    labels.push_back({key, n == "0" ? std::string("without it (zero-shot)") : "fine-tuned on " + n + " per object",
-                      "New hand " + a.new_hand + ": a model of the other hands, then fine-tuned on a few of its grasps"});
-  }
+  for (const Variant& v : variants) labels.push_back({v.key, v.label, v.group});
   for (const auto& [method, label, group] : labels) {
     const fs::path joined = out / ("grasps-" + method + ".json"), report = out / ("eval-" + method + ".json");
     JoinGrasps(files[method], joined);

@@ -16,6 +16,7 @@
 #include <iostream>
 #include <map>
 #include <thread>
+#include <tuple>
 #include <torch/csrc/autograd/profiler_legacy.h>
 
 #include "app/cli_util.h"
@@ -185,6 +186,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
 
   // IK for every grasp (PROTOCOL: targets 5 mm out along the normals; unflagged contacts weigh less).
   const SurfaceDistance surface(mesh);
+  const Eigen::Vector3d object_centre = Bounds(mesh).center();
   IkOptions ik_options;
   ik_options.penetration = true;
   const IkSolver solver(hand, keypoints, ik_options);
@@ -195,7 +197,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
     IkProblem problem;
     problem.targets = ContactTargets(g.contacts, g.normals);
     for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : kNoContactWeight;
-    problem.object_centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
+    problem.object_centre = object_centre;
     problem.object_surface = &surface;
     const IkResult r = solver.Solve(problem);
     ik_seconds += r.seconds;
@@ -301,18 +303,18 @@ void PrintProfile(const char* title, F body) {
       }
     }
   }
-  std::vector<std::pair<double, std::string>> order;
+  std::vector<std::tuple<double, std::string, int>> order;  // own time, name, calls
   double total = 0;
   for (const auto& [name, v] : self) {
-    order.emplace_back(v.first, name);
+    order.emplace_back(v.first, name, v.second);
     total += v.first;
   }
   std::sort(order.rbegin(), order.rend());
   std::printf("%s: %.1f ms wall, %.1f ms in operators over all threads; top operators by own time:\n", title, wall / 1000,
               total / 1000);
   for (size_t i = 0; i < std::min<size_t>(order.size(), 16); ++i) {
-    std::printf("  %8.1f ms %5.1f%%  %6d calls  %s\n", order[i].first / 1000, 100 * order[i].first / total,
-                self[order[i].second].second, order[i].second.c_str());
+    const auto& [us, name, calls] = order[i];
+    std::printf("  %8.1f ms %5.1f%%  %6d calls  %s\n", us / 1000, 100 * us / total, calls, name.c_str());
   }
 }
 
@@ -362,24 +364,19 @@ void RunBench(const BenchArgs& a) {
   batch = batch.To(device);
   const std::vector<torch::Tensor> params = net->parameters();
   std::vector<double> times;
-  for (int s = 0; s < a.steps + 1; ++s) {
-    const auto t0 = std::chrono::steady_clock::now();
+  auto train_step = [&] {
     const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
     optimizer.zero_grad();
     loss.total.backward();
     torch::nn::utils::clip_grad_value_(params, c.clip);
     optimizer.step();
+  };
+  for (int s = 0; s < a.steps + 1; ++s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    train_step();
     if (s > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  if (a.profile) {
-    PrintProfile("training step", [&] {
-      const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
-      optimizer.zero_grad();
-      loss.total.backward();
-      torch::nn::utils::clip_grad_value_(params, c.clip);
-      optimizer.step();
-    });
-  }
+  if (a.profile) PrintProfile("training step", train_step);
   std::sort(times.begin(), times.end());
   const double step = times[times.size() / 2];
   // Dense multiply-adds of one sample's forward pass; backward is about twice that.
