@@ -53,7 +53,8 @@ std::vector<std::string> ReadObjectList(const std::string& text) {
     if (name.empty() || name[0] == '#') return;
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   };
-  if (fs::is_regular_file(text)) {
+  std::error_code ec;  // a long a,b,c list is no file name (ENAMETOOLONG), not an error
+  if (fs::is_regular_file(text, ec)) {
     std::ifstream in(text);
     for (std::string line; std::getline(in, line);) add(line.substr(0, line.find('#')));
     if (names.empty()) ThrowFileError(text, "lists no objects");
