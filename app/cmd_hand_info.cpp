@@ -1,11 +1,14 @@
 // geomatch hand-info: what a hand is made of (links, joints, limits, rest pose).
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/geometry/tri_mesh.h"
+#include "core/data/catalog.h"
+#include "core/hand/keypoint_reach.h"
 #include "core/hand/kinematics.h"
 
 namespace geomatch::app {
@@ -70,6 +73,22 @@ void PrintHand(const HandModel& hand) {
     for (const Visual& v : link.visuals) Append(merged, v.mesh);
   }
   std::cout << "  visual triangles " << merged.NumFaces() << "\n";
+  const auto keypoint_file = DefaultKeypointFile(hand);
+  if (!keypoint_file) return;
+  // What prediction's reach test uses: how near and how far apart each pair of keypoints can be.
+  const KeypointReach reach = ComputeKeypointReach(hand, LoadKeypoints(*keypoint_file, hand));
+  std::cout << "  keypoint reach, cm (min-max over the joint space; " << keypoint_file->string() << "):\n     ";
+  for (int j = 0; j < kNumKeypoints; ++j) std::cout << std::setw(11) << j;
+  std::cout << std::setprecision(1) << "\n";
+  for (int i = 0; i < kNumKeypoints; ++i) {
+    std::cout << "    " << i;
+    for (int j = 0; j < kNumKeypoints; ++j) {
+      std::ostringstream cell;
+      cell << std::fixed << std::setprecision(1) << 100 * reach.min_m(i, j) << "-" << 100 * reach.max_m(i, j);
+      std::cout << std::setw(11) << (i == j ? std::string("-") : cell.str());
+    }
+    std::cout << "\n";
+  }
 }
 
 }  // namespace

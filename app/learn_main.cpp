@@ -102,8 +102,8 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
 
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
-  double noise = 0;
-  bool partial = false, eval = false, unseen_hand = false;
+  double noise = 0, reach_slack = 0.01;
+  bool partial = false, eval = false, unseen_hand = false, plain_argmax = false;
   uint64_t seed = 0;
 };
 
@@ -182,7 +182,11 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   net->to(TrainingDevice());
   const NetHand net_hand = MakeNetHand(hand, keypoints, hash, header.config);
   const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
-  const Prediction p = PredictContacts(net, net_hand, net_object, ranks);
+  PredictOptions options;
+  const KeypointReach reach = ComputeKeypointReach(hand, keypoints);
+  if (!a.plain_argmax) options.reach = &reach;
+  options.reach_slack = a.reach_slack;
+  const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
   // IK for every grasp (PROTOCOL: targets 5 mm out along the normals; unflagged contacts weigh less).
   const SurfaceDistance surface(mesh);
@@ -215,6 +219,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
                       {"flags", g.flag},
                       {"likelihoods", g.probability},
                       {"vertices", g.vertex},
+                      {"reach_fallbacks", g.reach_fallbacks},
                       {"ik_max_error_m", r.max_error}});
     specs.push_back({hand.name(), a.object, r.q});
   }
@@ -455,6 +460,11 @@ int main(int argc, char** argv) {
   predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
   predict->add_option("--seed", p.seed, "cloud sampling seed")->capture_default_str();
   predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
+  predict->add_flag("--plain-argmax", p.plain_argmax,
+                    "the paper's AR decoding: arg-max over all vertices, also those out of the hand's reach");
+  predict->add_option("--reach-slack", p.reach_slack, "give on the keypoint-distance reach test (m)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

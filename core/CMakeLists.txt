@@ -36,7 +36,8 @@ add_library(geomatch_hand
   hand/keypoints.cpp
   hand/hand_cloud.cpp
   hand/pose_io.cpp
-  hand/keypoint_suggest.cpp)
+  hand/keypoint_suggest.cpp
+  hand/keypoint_reach.cpp)
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
 
 add_library(geomatch_data

@@ -145,12 +145,13 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   // tests, report) at its smallest; the real main job is the same code with more of each.
   TempDir dir;
   const auto out = dir / "demo";
-  // With the experiments' options: Table 2 (--single), Table 3 (--robustness) and the new hand.
-  const CliRun run = Geomatch("demo --quick --single --robustness --new-hand gripper3 -o " + out.string());
+  // With the experiments' options: Table 2 (--single), Table 3 (--robustness), the new hand and
+  // the paper's plain AR decoding.
+  const CliRun run = Geomatch("demo --quick --single --robustness --new-hand gripper3 --plain-argmax -o " + out.string());
   ASSERT_EQ(run.code, 0) << run.output;
   for (const char* line : {"GeoMatch", "random contacts + IK", "approach and close", "GeoMatch, noisy partial",
                            "GeoMatch, trained on the hand alone", "without it (zero-shot)",
-                           "fine-tuned on 2 per object", "report: "}) {
+                           "fine-tuned on 2 per object", "the paper's decoding", "report: "}) {
     EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
   }
   for (const char* f : {"report.md", "index.html", "model/loss.png", "eval-geomatch.json", "eval-random.json",
@@ -164,13 +165,14 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   EXPECT_NE(md.find("| gripper2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("![loss curve](model/loss.png)"), std::string::npos) << md;
   for (const char* section : {"## Success on held-out objects", "## Single- vs multi-embodiment (Table 2)",
-                              "## Robustness to the input cloud (Table 3)", "## New hand gripper3"}) {
+                              "## Robustness to the input cloud (Table 3)", "## New hand gripper3",
+                              "## AR decoding"}) {
     EXPECT_NE(md.find(section), std::string::npos) << section << "\n" << md;
   }
   // Every method was shake-tested on 2 grasps (--quick: ranks 0 and 20) per hand and held-out
   // object (2 hands x 1 object); the new-hand models on gripper3 only.
   for (const char* method : {"geomatch", "random", "approach", "geomatch-single", "geomatch-noisy",
-                             "geomatch-partial", "geomatch-noisy-partial"}) {
+                             "geomatch-partial", "geomatch-noisy-partial", "geomatch-plain"}) {
     std::ifstream r(out / (std::string("eval-") + method + ".json"));
     EXPECT_EQ(nlohmann::json::parse(r)["grasps"].size(), 4u) << method;
   }
@@ -381,6 +383,10 @@ TEST(Cli, SynthRejectsBadInputWithoutWritingAnything) {
   TempDir dir;
   const auto out = dir / "ds";
   ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box,no_such_thing -o " + out.string()), "no_such_thing");
+  // A list longer than a file name may be (255 bytes) is still read as a list.
+  std::string many = "box";
+  for (int i = 0; i < 30; ++i) many += ",no_such_object_number_" + std::to_string(i);
+  ExpectOneLineError(Geomatch("synth --hand gripper2 --objects " + many + " -o " + out.string()), "no_such_object_number_0");
   ExpectOneLineError(Geomatch("synth --hand nohand --objects box -o " + out.string()), "unknown hand 'nohand'");
   ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box --per-object 0 -o " + out.string()), "--per-object");
   ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box --shard 3/2 -o " + out.string()), "bad --shard");

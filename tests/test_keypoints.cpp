@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
+#include "core/hand/keypoint_reach.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "tests/test_util.h"
@@ -44,6 +45,40 @@ TEST(Keypoints, SaveLoadRoundTripAndMoveWithTheJoints) {
       hand, back, LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), bent)));
   EXPECT_GT((moved.row(0) - rest.row(0)).norm(), 0.005);   // on a_distal
   EXPECT_LT((moved.row(1) - rest.row(1)).norm(), 1e-12);   // on b_distal
+}
+
+// The reach table bounds every configuration of the hand, not only the ones it was drawn from.
+TEST(Keypoints, ReachBoundsTheDistancesOfEveryJointConfiguration) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet set = SixOnGripper();
+  const KeypointReach reach = ComputeKeypointReach(hand, set);
+  EXPECT_EQ(reach.min_m, reach.min_m.transpose());
+  EXPECT_EQ(reach.max_m, reach.max_m.transpose());
+  // Fresh configurations (another seed, including the joint limits themselves).
+  const Eigen::VectorXd lower = hand.LowerLimits(), upper = hand.UpperLimits();
+  std::vector<Eigen::VectorXd> configs = {lower, upper, hand.RestJoints()};
+  for (int s = 0; s < 200; ++s) {
+    Eigen::VectorXd j = lower;
+    for (int d = 0; d < hand.NumDof(); ++d) j[d] += (0.5 + 0.5 * std::sin(7.3 * s + d)) * (upper[d] - lower[d]);
+    configs.push_back(j);
+  }
+  for (const Eigen::VectorXd& j : configs) {
+    const auto p = KeypointPositions(hand, set, LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), j)));
+    for (int a = 0; a < kNumKeypoints; ++a) {
+      for (int b = 0; b < kNumKeypoints; ++b) {
+        if (a == b) continue;
+        EXPECT_TRUE(reach.Admits(a, b, (p.row(a) - p.row(b)).norm(), 0.002)) << a << "-" << b;
+      }
+    }
+  }
+  // Fingertips a and b (keypoints 0 and 1) move relative to each other: a real range, with
+  // nothing admitted well beyond it.
+  EXPECT_GT(reach.max_m(0, 1) - reach.min_m(0, 1), 0.02);
+  EXPECT_FALSE(reach.Admits(0, 1, reach.max_m(0, 1) + 0.05, 0.01));
+  EXPECT_TRUE(reach.Admits(0, 1, 0.5 * (reach.min_m(0, 1) + reach.max_m(0, 1)), 0));
+  KeypointSet five = set;
+  five.keypoints.pop_back();
+  EXPECT_THROW(ComputeKeypointReach(hand, five), Error);
 }
 
 TEST(Keypoints, ValidationNamesTheProblem) {

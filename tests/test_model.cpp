@@ -16,6 +16,7 @@
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/ik_solver.h"
+#include "core/model/predict.h"
 #include "core/model/training.h"
 #include "tests/test_util.h"
 
@@ -129,6 +130,55 @@ TEST(GeoMatchNet, ShapesOfEveryOutput) {
   ASSERT_EQ(out.ar.size(), 5u);
   for (const auto& a : out.ar) EXPECT_EQ(a.sizes(), (std::vector<int64_t>{3, 128}));
   EXPECT_THROW(net->ArLogits(e, batch.object_x, 0, torch::zeros({3, 0, 3})), Error);
+}
+
+// The reach test changes only which vertex an AR step takes: with a reach of 3 cm every contact
+// lies within it of every earlier one; with a band nothing meets, each step falls back to the plain
+// arg-max, which is what decoding without a reach table gives.
+TEST(GeoMatchNet, PredictionKeepsContactsWithinTheHandsReach) {
+  const TrainingSet& set = SharedSet();
+  torch::manual_seed(3);
+  GeoMatchNet net(Tiny());
+  const NetHand& hand = set.hands()[1];
+  const NetObject& object = set.objects()[0];
+  const std::vector<int> ranks = {0, 5, 40};
+  const Prediction plain = PredictContacts(net, hand, object, ranks);
+  KeypointReach band;
+  band.min_m.setZero();  // a contact can always join an earlier one: never an empty choice
+  band.max_m.setConstant(0.03);
+  PredictOptions options;
+  options.reach = &band;
+  options.reach_slack = 0.001;
+  options.reach_from_probability = 0;  // an untrained net is sure of nothing: every contact counts
+  const Prediction kept = PredictContacts(net, hand, object, ranks, options);
+  ASSERT_EQ(kept.grasps.size(), ranks.size());
+  int moved = 0;
+  for (size_t g = 0; g < ranks.size(); ++g) {
+    const PredictedGrasp& p = kept.grasps[g];
+    EXPECT_EQ(p.vertex[0], plain.grasps[g].vertex[0]);
+    EXPECT_EQ(p.reach_fallbacks, 0);
+    for (int k = 1; k < kNumKeypoints; ++k) {
+      moved += p.vertex[k] != plain.grasps[g].vertex[k];
+      for (int j = 0; j < k; ++j) {
+        const double d = (p.contacts.row(k) - p.contacts.row(j)).norm();
+        EXPECT_TRUE(band.Admits(j, k, d, 0.001)) << "grasp " << g << ": contacts " << j << ", " << k << " " << d << " m apart";
+      }
+      EXPECT_FLOAT_EQ(p.probability[k], p.marginals[k - 1][p.vertex[k]]);
+    }
+  }
+  EXPECT_GT(moved, 0) << "the band never changed a contact: the test shows nothing";
+  // Contacts below the probability asked for constrain nothing.
+  options.reach_from_probability = 1.01;
+  const Prediction unconstrained = PredictContacts(net, hand, object, ranks, options);
+  for (size_t g = 0; g < ranks.size(); ++g) EXPECT_EQ(unconstrained.grasps[g].vertex, plain.grasps[g].vertex);
+  options.reach_from_probability = 0;
+  band.min_m.setConstant(5.0);
+  band.max_m.setConstant(6.0);
+  const Prediction fallback = PredictContacts(net, hand, object, ranks, options);
+  for (size_t g = 0; g < ranks.size(); ++g) {
+    EXPECT_EQ(fallback.grasps[g].reach_fallbacks, kNumKeypoints - 1);
+    EXPECT_EQ(fallback.grasps[g].vertex, plain.grasps[g].vertex);
+  }
 }
 
 // ArLogits never builds the module's input; its result must be the module applied to the

@@ -1,12 +1,39 @@
 #include "core/model/predict.h"
 
 #include <chrono>
+#include <limits>
 
 #include "core/common/error.h"
 
 namespace geomatch {
 
-Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks) {
+namespace {
+
+// Logits of vertices out of the hand's reach from the contacts chosen so far (those flagged as
+// contacts: the nearest object point of a keypoint that does not touch says nothing about where
+// the hand is) go to -inf, unless that would leave none.
+bool MaskUnreachable(const PredictOptions& o, const Points& points, int k, const PredictedGrasp& g, float* logits) {
+  const int64_t n = points.rows();
+  int64_t kept = 0;
+  std::vector<char> ok(n, 1);
+  for (int64_t v = 0; v < n; ++v) {
+    for (int j = 0; j < k && ok[v]; ++j) {
+      if (g.probability[j] < o.reach_from_probability) continue;  // not a contact: the hand need not be there
+      ok[v] = o.reach->Admits(j, k, (points.row(v) - points.row(g.vertex[j])).norm(), o.reach_slack);
+    }
+    kept += ok[v];
+  }
+  if (kept == 0) return false;
+  for (int64_t v = 0; v < n; ++v) {
+    if (!ok[v]) logits[v] = -std::numeric_limits<float>::infinity();
+  }
+  return true;
+}
+
+}  // namespace
+
+Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,
+                           const PredictOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   torch::NoGradGuard no_grad;
   net->eval();
@@ -42,17 +69,23 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   }
   for (int k = 1; k < kNumKeypoints && g_count > 0; ++k) {
     const torch::Tensor previous = x.index_select(0, chosen.reshape({-1})).reshape({g_count, k, 3});
-    const torch::Tensor logits = net->ArLogits(e, batch.object_x, k, previous);  // [G, N]
-    const torch::Tensor best = logits.argmax(1);
-    const torch::Tensor marginal = torch::sigmoid(logits).cpu().contiguous();
-    const torch::Tensor best_cpu = best.cpu();
+    const torch::Tensor logits = net->ArLogits(e, batch.object_x, k, previous).cpu().contiguous();  // [G, N]
+    const torch::Tensor marginal = torch::sigmoid(logits);
+    torch::Tensor masked = options.reach ? logits.clone() : logits;
+    for (int64_t i = 0; i < g_count && options.reach; ++i) {
+      PredictedGrasp& g = p.grasps[i];
+      if (!MaskUnreachable(options, object.points, k, g, masked[i].data_ptr<float>())) {
+        ++g.reach_fallbacks;
+      }
+    }
+    const torch::Tensor best = masked.argmax(1);
     for (int64_t i = 0; i < g_count; ++i) {
       PredictedGrasp& g = p.grasps[i];
       g.marginals.push_back(Eigen::Map<const Eigen::VectorXf>(marginal[i].data_ptr<float>(), n));
-      g.vertex[k] = static_cast<int>(best_cpu[i].item<int64_t>());
+      g.vertex[k] = static_cast<int>(best[i].item<int64_t>());
       g.probability[k] = g.marginals.back()[g.vertex[k]];
     }
-    chosen = torch::cat({chosen, best.unsqueeze(1)}, 1);
+    chosen = torch::cat({chosen, best.unsqueeze(1).to(x.device())}, 1);
   }
   for (PredictedGrasp& g : p.grasps) {
     for (int i = 0; i < kNumKeypoints; ++i) {

@@ -3,10 +3,16 @@
 // vertex of rank k by P_F(., 0) for each k asked for; keypoints 1..5 take the arg-max of their
 // AR module given the contacts chosen before; a contact is flagged when its probability is at
 // least 0.5. Also returns the likelihood maps the inspector draws.
+//
+// With a KeypointReach, each AR step takes the arg-max over the vertices the hand can reach
+// given the contacts already chosen (every distance to a contact j at least `reach_from_probability` likely within keypoint
+// reach of j, give or take `reach_slack`); a step where no vertex qualifies falls back to the plain
+// arg-max. The probabilities and marginals stay the network's own.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
 
+#include "core/hand/keypoint_reach.h"
 #include "core/model/training.h"
 
 namespace geomatch {
@@ -18,6 +24,7 @@ struct PredictedGrasp {
   std::array<bool, kNumKeypoints> flag{};             // probability >= 0.5
   Eigen::Matrix<double, kNumKeypoints, 3> contacts, normals;  // object frame
   std::vector<Eigen::VectorXf> marginals;             // 5 x N: sigmoid of M_1..M_5 at this grasp's steps
+  int reach_fallbacks = 0;                            // AR steps where no vertex was within reach
 };
 
 struct Prediction {
@@ -26,6 +33,13 @@ struct Prediction {
   double seconds = 0;          // network time
 };
 
-Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks);
+struct PredictOptions {
+  const KeypointReach* reach = nullptr;  // none: the paper's plain arg-max
+  double reach_slack = 0.01;             // metres
+  double reach_from_probability = 0.5;   // earlier contacts at least this likely constrain the next
+};
+
+Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,
+                           const PredictOptions& options = {});
 
 }  // namespace geomatch
