@@ -53,13 +53,31 @@ void Line(Image& im, double x0, double y0, double x1, double y1, const Eigen::Ve
   }
 }
 
-std::string Number(double v) {
+std::string Number(double v, int decimals) {
   char text[32];
-  std::snprintf(text, sizeof text, std::abs(v) >= 100 || (std::abs(v) < 0.01 && v != 0) ? "%.3g" : "%.2f", v);
+  if (std::abs(v) >= 1e5 || decimals > 4) {
+    std::snprintf(text, sizeof text, "%.3g", v);
+  } else {
+    std::snprintf(text, sizeof text, "%.*f", decimals, std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v);
+  }
   return text;
 }
 
 }  // namespace
+
+std::vector<double> PlotTicks(double lo, double hi, int count, int* decimals) {
+  *decimals = 0;
+  if (!(hi > lo) || count < 1 || !std::isfinite(lo) || !std::isfinite(hi)) return {lo};
+  const double raw = (hi - lo) / count, magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;  // the round step whose interval count is nearest `count`
+  for (double m : {2.0, 5.0, 10.0}) {
+    if (std::abs((hi - lo) / (m * magnitude) - count) < std::abs((hi - lo) / step - count)) step = m * magnitude;
+  }
+  *decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  std::vector<double> out;
+  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; ++k) out.push_back(k * step);
+  return out;
+}
 
 Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, const std::string& x_label,
                int width, int height) {
@@ -84,12 +102,19 @@ Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, 
   auto px = [&](double x) { return left + (x - xmin) / (xmax - xmin) * (right - left); };
   auto py = [&](double y) { return bottom - (y - ymin) / (ymax - ymin) * (bottom - top); };
   const Eigen::Vector4f axis(0.2f, 0.2f, 0.2f, 1), grid(0.85f, 0.85f, 0.85f, 1);
-  for (int k = 0; k <= 5; ++k) {
-    const double y = ymin + k * (ymax - ymin) / 5, x = xmin + k * (xmax - xmin) / 5;
+  int y_decimals = 0, x_decimals = 0;
+  for (double y : PlotTicks(ymin, ymax, 5, &y_decimals)) {
     Line(im, left, py(y), right, py(y), grid, 1);
+    const std::string label = Number(y, y_decimals);
+    Text(im, label, left - 8 - TextWidth(label, 1.5f), static_cast<float>(py(y) - 6), 1.5f, axis);
+  }
+  for (double x : PlotTicks(xmin, xmax, 6, &x_decimals)) {
     Line(im, px(x), top, px(x), bottom, grid, 1);
-    Text(im, Number(y), 6, static_cast<float>(py(y) - 6), 1.5f, axis);
-    Text(im, Number(x), static_cast<float>(px(x) - 10), static_cast<float>(bottom + 8), 1.5f, axis);
+    const std::string label = Number(x, x_decimals);
+    // Centred under the tick, kept inside the image.
+    const float w = TextWidth(label, 1.5f);
+    const float at = std::clamp(static_cast<float>(px(x)) - w / 2, 2.0f, width - 2 - w);
+    Text(im, label, at, static_cast<float>(bottom + 8), 1.5f, axis);
   }
   Line(im, left, bottom, right, bottom, axis);
   Line(im, left, top, left, bottom, axis);

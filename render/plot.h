@@ -14,6 +14,11 @@ struct PlotSeries {
   Eigen::Vector4f color{0.2f, 0.4f, 0.8f, 1.0f};
 };
 
+// Tick positions at the round step (1, 2 or 5 times a power of ten) giving the interval count
+// nearest `count` over [lo, hi]; `decimals` gets the digits after the point that step needs. Epochs
+// 1..30 get 5, 10, ..., 30.
+std::vector<double> PlotTicks(double lo, double hi, int count, int* decimals);
+
 // Axes with ticks, a legend, a title; series with non-finite values skip those points.
 Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, const std::string& x_label,
                int width = 800, int height = 500);

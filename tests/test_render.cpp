@@ -14,6 +14,7 @@
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "render/camera.h"
+#include "render/plot.h"
 #include "render/renderer.h"
 #include "tests/test_util.h"
 
@@ -188,6 +189,23 @@ TEST_F(RenderTest, EveryDataHandRendersAtRest) {
     EXPECT_GT(coverage, 0.08) << info.name;
     EXPECT_LT(coverage, 0.9) << info.name;
   }
+}
+
+TEST(Plot, TicksFallOnRoundNumbersWithinTheRange) {
+  int decimals = -1;
+  EXPECT_EQ(render::PlotTicks(1, 30, 6, &decimals), (std::vector<double>{5, 10, 15, 20, 25, 30}));  // epochs
+  EXPECT_EQ(decimals, 0);
+  const std::vector<double> loss = render::PlotTicks(0.93, 1.19, 5, &decimals);
+  ASSERT_EQ(loss.size(), 5u);
+  EXPECT_NEAR(loss.front(), 0.95, 1e-12);
+  EXPECT_NEAR(loss[1] - loss[0], 0.05, 1e-12);
+  EXPECT_NEAR(loss.back(), 1.15, 1e-12);
+  EXPECT_EQ(decimals, 2);
+  const std::vector<double> small = render::PlotTicks(0, 1e-3, 4, &decimals);  // 5 intervals of 2e-4
+  ASSERT_EQ(small.size(), 6u);
+  EXPECT_NEAR(small[1], 2e-4, 1e-15);
+  EXPECT_EQ(decimals, 4);
+  EXPECT_EQ(render::PlotTicks(2, 2, 5, &decimals), (std::vector<double>{2}));  // an empty range: one tick
 }
 
 TEST(RenderBackends, UnknownNamesListTheValidOnes) {
