@@ -1,4 +1,5 @@
-// geomatch hand-info: what a hand is made of (links, joints, limits, rest pose).
+// geomatch hand-info: what a hand is made of (links, joints, limits, rest pose) and how far apart
+// its keypoints can get.
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -6,8 +7,8 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "core/geometry/tri_mesh.h"
 #include "core/data/catalog.h"
+#include "core/geometry/tri_mesh.h"
 #include "core/hand/keypoint_reach.h"
 #include "core/hand/kinematics.h"
 
