@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 #include <thread>
 
@@ -12,6 +13,12 @@
 #include "core/common/data_paths.h"
 
 namespace geomatch::app {
+
+int ReportParseError(const CLI::App& app, const CLI::ParseError& e, const char* program) {
+  if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+  std::cerr << program << ": error: " << e.what() << " (see --help)\n";
+  return 1;
+}
 
 std::string* AddDataOption(CLI::App* command) {
   static std::deque<std::string> storage;  // one slot per subcommand, alive for the process

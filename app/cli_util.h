@@ -10,6 +10,10 @@ namespace geomatch::app {
 
 // Adds --data DIR (default: $GEOMATCH_DATA) to a subcommand; returns the storage.
 std::string* AddDataOption(CLI::App* command);
+// What a command-line parse error returns: --help and --version print as CLI11 does (exit 0);
+// any other error is one line, "<program>: error: <what> (see --help)", and exit 1, like the
+// project's other errors.
+int ReportParseError(const CLI::App& app, const CLI::ParseError& e, const char* program);
 // The data-set root named by --data or GEOMATCH_DATA (throws if it does not exist).
 DataRoot ResolveDataRoot(const std::string& flag);
 // "i/N" of --shard: this is part i (0-based) of N.

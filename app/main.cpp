@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return geomatch::app::ReportParseError(app, e, "geomatch");
   } catch (const geomatch::Error& e) {
     std::cerr << "geomatch: error: " << e.what() << "\n";
     return 1;
