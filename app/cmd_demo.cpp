@@ -48,7 +48,7 @@ struct DemoArgs {
   std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset, ranks = "0,10,20,30,50,75,100,150",
               new_hand;
   int per_object = 0, epochs = 0, jobs = 0;
-  bool real = false, quick = false, robustness = false, single = false, plain_argmax = false;
+  bool real = false, quick = false, robustness = false, single = false, ablations = false;
 };
 
 struct Plan {
@@ -347,10 +347,12 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
     variants.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)", out / "model" / "best.pt",
                         c.predict_flags, ""});
   }
-  if (a.plain_argmax) {
-    variants.push_back({"geomatch-plain", "GeoMatch, arg-max over all vertices (the paper's decoding)",
-                        "AR decoding: within the hand's keypoint reach or not", out / "model" / "best.pt",
-                        {"--plain-argmax"}, ""});
+  if (a.ablations) {
+    const std::string group = "Ablations of decoding and IK";
+    variants.push_back({"geomatch-reach", "GeoMatch, AR contacts within the hand's keypoint reach", group,
+                        out / "model" / "best.pt", {"--reach"}, ""});
+    variants.push_back({"geomatch-weight1", "GeoMatch, unflagged keypoints weighted 1 in IK", group,
+                        out / "model" / "best.pt", {"--unflagged-weight", "1"}, ""});
   }
   const fs::path new_hand_base = out / ("model-without-" + a.new_hand);
   const std::vector<int> new_hand_sizes = a.new_hand.empty() ? std::vector<int>{} : NewHandDataSizes(plan.per_object);
@@ -534,8 +536,9 @@ void AddDemoCommand(CLI::App& app) {
                 "also train one model per hand on its grasps alone and compare it (single- vs multi-embodiment, Table 2)");
   cmd->add_flag("--robustness", a.robustness,
                 "also predict from noisy (1 mm), partial (table-top cut) and noisy partial clouds (Table 3)");
-  cmd->add_flag("--plain-argmax", a.plain_argmax,
-                "also predict with the paper's plain AR arg-max (no keypoint-reach test) and report it beside");
+  cmd->add_flag("--ablations", a.ablations,
+                "also predict with AR contacts kept within the hand's keypoint reach (predict --reach) and with "
+                "every keypoint weighted 1 in IK (--unflagged-weight 1), and report them beside");
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

@@ -102,8 +102,8 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
 
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
-  double noise = 0, reach_slack = 0.01;
-  bool partial = false, eval = false, unseen_hand = false, plain_argmax = false;
+  double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
+  bool partial = false, eval = false, unseen_hand = false, reach = false;
   uint64_t seed = 0;
 };
 
@@ -184,7 +184,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
   PredictOptions options;
   const KeypointReach reach = ComputeKeypointReach(hand, keypoints);
-  if (!a.plain_argmax) options.reach = &reach;
+  if (a.reach) options.reach = &reach;
   options.reach_slack = a.reach_slack;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
@@ -200,7 +200,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   for (const PredictedGrasp& g : p.grasps) {
     IkProblem problem;
     problem.targets = ContactTargets(g.contacts, g.normals);
-    for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : kNoContactWeight;
+    for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
     problem.object_centre = object_centre;
     problem.object_surface = &surface;
     const IkResult r = solver.Solve(problem);
@@ -460,9 +460,13 @@ int main(int argc, char** argv) {
   predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
   predict->add_option("--seed", p.seed, "cloud sampling seed")->capture_default_str();
   predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
-  predict->add_flag("--plain-argmax", p.plain_argmax,
-                    "the paper's AR decoding: arg-max over all vertices, also those out of the hand's reach");
-  predict->add_option("--reach-slack", p.reach_slack, "give on the keypoint-distance reach test (m)")
+  predict->add_flag("--reach", p.reach,
+                    "each AR step's arg-max only over vertices within the hand's keypoint reach of the earlier contacts");
+  predict->add_option("--reach-slack", p.reach_slack, "give on the --reach test (m)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  predict->add_option("--unflagged-weight", p.unflagged_weight,
+                      "IK weight of keypoints whose contact probability is below 0.5 (flagged ones weigh 1)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
@@ -484,7 +488,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return geomatch::app::ReportParseError(app, e, "geomatch-learn");
   } catch (const geomatch::Error& e) {
     std::cerr << "geomatch-learn: error: " << e.what() << "\n";
     return 1;
