@@ -338,21 +338,22 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   const int synth_steps = a.dataset.empty() ? static_cast<int>(plan.hands.size()) : 0;
   // The experiments' GeoMatch columns (Tables 2 and 3, the new hand), each trained model's folder.
   const bool single = a.single && plan.hands.size() > 1;
+  const fs::path main_model = out / "model" / "best.pt";
   std::vector<Variant> variants;
   if (single) {
     variants.push_back(
         {"geomatch-single", "GeoMatch, trained on the hand alone", "Single- vs multi-embodiment (Table 2)", {}, {}, ""});
   }
   for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
-    variants.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)", out / "model" / "best.pt",
+    variants.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)", main_model,
                         c.predict_flags, ""});
   }
   if (a.ablations) {
     const std::string group = "Ablations of decoding and IK";
     variants.push_back({"geomatch-reach", "GeoMatch, AR contacts within the hand's keypoint reach", group,
-                        out / "model" / "best.pt", {"--reach"}, ""});
+                        main_model, {"--reach"}, ""});
     variants.push_back({"geomatch-weight1", "GeoMatch, unflagged keypoints weighted 1 in IK", group,
-                        out / "model" / "best.pt", {"--unflagged-weight", "1"}, ""});
+                        main_model, {"--unflagged-weight", "1"}, ""});
   }
   const fs::path new_hand_base = out / ("model-without-" + a.new_hand);
   const std::vector<int> new_hand_sizes = a.new_hand.empty() ? std::vector<int>{} : NewHandDataSizes(plan.per_object);
@@ -438,7 +439,7 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
         args.insert(args.end(), {"-o", grasps.string()});
         return with_data(args);
       };
-      run.Run("", "predict-" + stem, predict(out / "model" / "best.pt", {"--maps", maps.string()}, pred));
+      run.Run("", "predict-" + stem, predict(main_model, {"--maps", maps.string()}, pred));
       files["geomatch"].push_back(pred);
       for (const Variant& v : variants) {
         if (!v.only_hand.empty() && v.only_hand != h) continue;

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 #include <tuple>
 #include <torch/csrc/autograd/profiler_legacy.h>
@@ -183,8 +184,9 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   const NetHand net_hand = MakeNetHand(hand, keypoints, hash, header.config);
   const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
   PredictOptions options;
-  const KeypointReach reach = ComputeKeypointReach(hand, keypoints);
-  if (a.reach) options.reach = &reach;
+  const std::optional<KeypointReach> reach =
+      a.reach ? std::optional<KeypointReach>(ComputeKeypointReach(hand, keypoints)) : std::nullopt;
+  if (reach) options.reach = &*reach;
   options.reach_slack = a.reach_slack;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 

@@ -89,7 +89,7 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   }
   for (PredictedGrasp& g : p.grasps) {
     for (int i = 0; i < kNumKeypoints; ++i) {
-      g.flag[i] = g.probability[i] >= 0.5;
+      g.flag[i] = g.probability[i] >= kContactProbability;
       g.contacts.row(i) = object.points.row(g.vertex[i]);
       g.normals.row(i) = object.normals.row(g.vertex[i]);
     }

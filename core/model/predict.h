@@ -5,9 +5,10 @@
 // least 0.5. Also returns the likelihood maps the inspector draws.
 //
 // With a KeypointReach, each AR step takes the arg-max over the vertices the hand can reach
-// given the contacts already chosen (every distance to a contact j at least `reach_from_probability` likely within keypoint
-// reach of j, give or take `reach_slack`); a step where no vertex qualifies falls back to the plain
-// arg-max. The probabilities and marginals stay the network's own.
+// given the contacts already chosen (within keypoint reach of every earlier contact at least
+// `reach_from_probability` likely, give or take `reach_slack`); a step where no vertex
+// qualifies falls back to the plain arg-max. The probabilities and marginals stay the
+// network's own.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
@@ -21,7 +22,7 @@ struct PredictedGrasp {
   int rank = 0;                                       // of keypoint 0's vertex by P_F(., 0)
   std::array<int, kNumKeypoints> vertex{};            // chosen object vertex per keypoint
   std::array<double, kNumKeypoints> probability{};    // sigmoid of the chosen vertex's logit
-  std::array<bool, kNumKeypoints> flag{};             // probability >= 0.5
+  std::array<bool, kNumKeypoints> flag{};             // probability >= kContactProbability
   Eigen::Matrix<double, kNumKeypoints, 3> contacts, normals;  // object frame
   std::vector<Eigen::VectorXf> marginals;             // 5 x N: sigmoid of M_1..M_5 at this grasp's steps
   int reach_fallbacks = 0;                            // AR steps where no vertex was within reach
@@ -33,10 +34,13 @@ struct Prediction {
   double seconds = 0;          // network time
 };
 
+// A chosen vertex is flagged as a contact at this probability or above (PROTOCOL "Inference" 3).
+constexpr double kContactProbability = 0.5;
+
 struct PredictOptions {
   const KeypointReach* reach = nullptr;  // none: the paper's plain arg-max
   double reach_slack = 0.01;             // metres
-  double reach_from_probability = 0.5;   // earlier contacts at least this likely constrain the next
+  double reach_from_probability = kContactProbability;  // earlier contacts this likely constrain the next
 };
 
 Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,
