@@ -16,7 +16,7 @@ namespace {
 
 struct BaselineArgs {
   std::string method = "approach", hand, object, keypoints, out;
-  int count = 4;
+  int count = 4, candidates = 1;
   uint64_t seed = 0;
   bool eval = false;
 };
@@ -36,7 +36,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   object.surface = &surface;
   object.cloud = &cloud;
   object.centre = Bounds(mesh).center();
-  const std::vector<BaselineGrasp> grasps = BaselineGrasps(method, hand, keypoints, object, a.count, a.seed);
+  const std::vector<BaselineGrasp> grasps = BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, a.candidates);
   nlohmann::json out = nlohmann::json::array();
   std::vector<Eigen::VectorXd> poses;
   std::vector<std::string> labels;
@@ -51,6 +51,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
                    {"object", a.object},
                    {"method", BaselineMethodName(method)},
                    {"index", g},
+                   {"candidate", grasps[g].candidate},
                    {"q", std::vector<double>(q.data(), q.data() + q.size())},
                    {"contacts", contacts},
                    {"seconds", grasps[g].seconds}});
@@ -74,6 +75,10 @@ void AddBaselineCommand(CLI::App& app) {
   cmd->add_option("--object", a.object, "object name or mesh")->required();
   cmd->add_option("--count", a.count, "grasps")->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed (grasp g uses seed and g)")->capture_default_str();
+  cmd->add_option("--candidates", a.candidates,
+                  "tries per grasp; keep the one that touches the object best (as predict --candidates)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
   cmd->add_flag("--eval", a.eval, "run the shake test on every grasp");
   cmd->add_option("-o,--out", a.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

@@ -47,7 +47,7 @@ namespace fs = std::filesystem;
 struct DemoArgs {
   std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset, ranks = "0,10,20,30,50,75,100,150",
               new_hand;
-  int per_object = 0, epochs = 0, jobs = 0;
+  int per_object = 0, epochs = 0, jobs = 0, candidates = 1;
   bool real = false, quick = false, robustness = false, single = false, ablations = false;
 };
 
@@ -81,12 +81,14 @@ const std::vector<Condition>& RobustnessConditions() {
   return c;
 }
 
-// A GeoMatch column beside the main one: another model, or other predict flags, or both.
+// A column beside the main three: GeoMatch with another model, or other predict flags, or both;
+// or a baseline with other flags.
 struct Variant {
-  std::string key, label, group;     // grasps/eval file key ("geomatch-..."), column, report section
+  std::string key, label, group;     // grasps/eval file key ("geomatch-...", "random-..."), column, report section
   fs::path model;                    // checkpoint; empty: the hand's own single-hand model (model-<hand>/)
-  std::vector<std::string> flags;    // extra predict flags
+  std::vector<std::string> flags;    // extra predict (or baseline) flags
   std::string only_hand;             // if set, predicted for this hand only
+  std::string baseline;              // if set, this baseline method instead of GeoMatch
 };
 
 // The built-in objects: generated primitives (metres), written once into <out>/objects.
@@ -342,18 +344,27 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   std::vector<Variant> variants;
   if (single) {
     variants.push_back(
-        {"geomatch-single", "GeoMatch, trained on the hand alone", "Single- vs multi-embodiment (Table 2)", {}, {}, ""});
+        {"geomatch-single", "GeoMatch, trained on the hand alone", "Single- vs multi-embodiment (Table 2)", {}, {}, "", ""});
   }
   for (const Condition& c : a.robustness ? RobustnessConditions() : std::vector<Condition>{}) {
     variants.push_back({"geomatch-" + c.key, c.label, "Robustness to the input cloud (Table 3)", main_model,
-                        c.predict_flags, ""});
+                        c.predict_flags, "", ""});
   }
   if (a.ablations) {
     const std::string group = "Ablations of decoding and IK";
     variants.push_back({"geomatch-reach", "GeoMatch, AR contacts within the hand's keypoint reach", group,
-                        main_model, {"--reach"}, ""});
+                        main_model, {"--reach"}, "", ""});
     variants.push_back({"geomatch-weight1", "GeoMatch, unflagged keypoints weighted 1 in IK", group,
-                        main_model, {"--unflagged-weight", "1"}, ""});
+                        main_model, {"--unflagged-weight", "1"}, "", ""});
+  }
+  if (a.candidates > 1) {
+    const std::string n = std::to_string(a.candidates);
+    const std::string group = "Best of " + n + " tries by touch (predict/baseline --candidates " + n + ")";
+    variants.push_back({"geomatch-best" + n, "GeoMatch, best of " + n + " AR chains", group, main_model,
+                        {"--candidates", n}, "", ""});
+    variants.push_back({"random-best" + n, "random contacts + IK, best of " + n, group, {}, {"--candidates", n}, "", "random"});
+    variants.push_back(
+        {"approach-best" + n, "approach and close, best of " + n, group, {}, {"--candidates", n}, "", "approach"});
   }
   const fs::path new_hand_base = out / ("model-without-" + a.new_hand);
   const std::vector<int> new_hand_sizes = a.new_hand.empty() ? std::vector<int>{} : NewHandDataSizes(plan.per_object);
@@ -361,10 +372,10 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   if (!a.new_hand.empty()) {
     const std::string group = "New hand " + a.new_hand + ": a model of the other hands, then fine-tuned on a few of its grasps";
     variants.push_back({"geomatch-new-0", "without it (zero-shot)", group, new_hand_base / "best.pt", {"--unseen-hand"},
-                        a.new_hand});
+                        a.new_hand, ""});
     for (int n : new_hand_sizes) {
       variants.push_back({"geomatch-new-" + std::to_string(n), "fine-tuned on " + std::to_string(n) + " per object", group,
-                          tuned_model(n) / "best.pt", {}, a.new_hand});
+                          tuned_model(n) / "best.pt", {}, a.new_hand, ""});
     }
   }
   const int trainings = 1 + (single ? static_cast<int>(plan.hands.size()) : 0) +
@@ -444,6 +455,14 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
       for (const Variant& v : variants) {
         if (!v.only_hand.empty() && v.only_hand != h) continue;
         const fs::path grasps = out / "grasps" / (stem + "." + v.key + ".json");
+        if (!v.baseline.empty()) {
+          std::vector<std::string> args = {"baseline", "--method", v.baseline, "--hand", h, "--object", o, "--count",
+                                           std::to_string(plan.grasps), "-o", grasps.string()};
+          args.insert(args.end(), v.flags.begin(), v.flags.end());
+          run.Run("", v.key + "-" + stem, with_data(args));
+          files[v.key].push_back(grasps);
+          continue;
+        }
         const fs::path model = v.model.empty() ? out / ("model-" + h) / "best.pt" : v.model;
         run.Run("", "predict-" + v.key.substr(std::string("geomatch-").size()) + "-" + stem, predict(model, v.flags, grasps));
         files[v.key].push_back(grasps);
@@ -540,6 +559,11 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_flag("--ablations", a.ablations,
                 "also predict with AR contacts kept within the hand's keypoint reach (predict --reach) and with "
                 "every keypoint weighted 1 in IK (--unflagged-weight 1), and report them beside");
+  cmd->add_option("--candidates", a.candidates,
+                  "also report every method with each grasp the best-touching of N tries (N AR chains for GeoMatch, "
+                  "N draws for the baselines)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

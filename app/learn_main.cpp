@@ -33,6 +33,7 @@
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/contacts_io.h"
+#include "core/ik/grasp_touch.h"
 #include "core/ik/ik_solver.h"
 #include "core/model/predict.h"
 #include "render/plot.h"
@@ -105,6 +106,7 @@ struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false;
+  int candidates = 1;
   uint64_t seed = 0;
 };
 
@@ -188,25 +190,45 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       a.reach ? std::optional<KeypointReach>(ComputeKeypointReach(hand, keypoints)) : std::nullopt;
   if (reach) options.reach = &*reach;
   options.reach_slack = a.reach_slack;
+  options.candidates = a.candidates;
+  options.seed = a.seed;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
-  // IK for every grasp (PROTOCOL: targets 5 mm out along the normals; unflagged contacts weigh less).
+  // IK for every chain (PROTOCOL: targets 5 mm out along the normals; unflagged contacts weigh
+  // less); with several chains per rank, the grasp is the pose that touches the object best.
   const SurfaceDistance surface(mesh);
   const Eigen::Vector3d object_centre = Bounds(mesh).center();
   IkOptions ik_options;
   ik_options.penetration = true;
   const IkSolver solver(hand, keypoints, ik_options);
+  const HandCloud touch_cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
   nlohmann::json grasps = nlohmann::json::array();
   std::vector<GraspSpec> specs;
+  std::vector<const PredictedGrasp*> picked;
   double ik_seconds = 0;
-  for (const PredictedGrasp& g : p.grasps) {
-    IkProblem problem;
-    problem.targets = ContactTargets(g.contacts, g.normals);
-    for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
-    problem.object_centre = object_centre;
-    problem.object_surface = &surface;
-    const IkResult r = solver.Solve(problem);
-    ik_seconds += r.seconds;
+  for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(a.candidates)) {
+    const PredictedGrasp* best = nullptr;
+    IkResult best_ik;
+    GraspTouch best_touch;
+    for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
+      const PredictedGrasp& g = p.grasps[c];
+      IkProblem problem;
+      problem.targets = ContactTargets(g.contacts, g.normals);
+      for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
+      problem.object_centre = object_centre;
+      problem.object_surface = &surface;
+      const IkResult r = solver.Solve(problem);
+      ik_seconds += r.seconds;
+      const GraspTouch touch = MeasureTouch(hand, touch_cloud, surface, r.q);
+      if (!best || TouchesBetter(touch, best_touch)) {
+        best = &g;
+        best_ik = r;
+        best_touch = touch;
+      }
+    }
+    const PredictedGrasp& g = *best;
+    const IkResult& r = best_ik;
+    picked.push_back(best);
     nlohmann::json contacts = nlohmann::json::array(), normals = nlohmann::json::array();
     for (int i = 0; i < kNumKeypoints; ++i) {
       contacts.push_back({g.contacts(i, 0), g.contacts(i, 1), g.contacts(i, 2)});
@@ -215,6 +237,10 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
     grasps.push_back({{"hand", hand.name()},
                       {"object", a.object},
                       {"rank", g.rank},
+                      {"candidate", g.candidate},
+                      {"touch", {{"points", best_touch.points},
+                                 {"directions", best_touch.directions},
+                                 {"max_penetration_m", best_touch.max_penetration}}},
                       {"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
                       {"contacts", contacts},
                       {"normals", normals},
@@ -243,10 +269,10 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       maps["likelihood"].push_back(std::vector<float>(col.data(), col.data() + col.size()));
     }
     maps["grasps"] = nlohmann::json::array();
-    for (size_t g = 0; g < p.grasps.size(); ++g) {
+    for (size_t g = 0; g < picked.size(); ++g) {
       nlohmann::json marginals = nlohmann::json::array();
-      for (const auto& m : p.grasps[g].marginals) marginals.push_back(std::vector<float>(m.data(), m.data() + m.size()));
-      maps["grasps"].push_back({{"rank", p.grasps[g].rank}, {"vertices", p.grasps[g].vertex}, {"marginals", marginals},
+      for (const auto& m : picked[g]->marginals) marginals.push_back(std::vector<float>(m.data(), m.data() + m.size()));
+      maps["grasps"].push_back({{"rank", picked[g]->rank}, {"vertices", picked[g]->vertex}, {"marginals", marginals},
                                 {"q", grasps[g]["q"]}});
     }
     WriteJsonFileAtomically(a.maps, maps, -1);
@@ -257,7 +283,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
     std::vector<std::string> labels;
     for (size_t g = 0; g < specs.size(); ++g) {
       poses.push_back(specs[g].q);
-      labels.push_back("rank " + std::to_string(p.grasps[g].rank));
+      labels.push_back("rank " + std::to_string(picked[g]->rank));
     }
     ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);
   }
@@ -460,7 +486,8 @@ int main(int argc, char** argv) {
   predict->add_option("--keypoints", p.keypoints, "keypoint JSON (default: the hand's own)");
   predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)");
   predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
-  predict->add_option("--seed", p.seed, "cloud sampling seed")->capture_default_str();
+  predict->add_option("--seed", p.seed, "seed of the cloud sampling and of --candidates' sampled chains")
+      ->capture_default_str();
   predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
   predict->add_flag("--reach", p.reach,
                     "each AR step's arg-max only over vertices within the hand's keypoint reach of the earlier contacts");
@@ -471,6 +498,11 @@ int main(int argc, char** argv) {
                       "IK weight of keypoints whose contact probability is below 0.5 (flagged ones weigh 1)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  predict->add_option("--candidates", p.candidates,
+                      "contact chains per rank: the arg-max one and C-1 drawn from each AR step's 8 most likely "
+                      "vertices; the grasp is the IK pose that touches the object best (see README)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

@@ -50,7 +50,8 @@ target_link_libraries(geomatch_data PUBLIC geomatch_hand)
 find_package(Ceres REQUIRED)
 add_library(geomatch_ik
   ik/ik_solver.cpp
-  ik/contacts_io.cpp)
+  ik/contacts_io.cpp
+  ik/grasp_touch.cpp)
 target_link_libraries(geomatch_ik PUBLIC geomatch_hand PRIVATE Ceres::ceres)
 
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

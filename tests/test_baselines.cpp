@@ -8,6 +8,7 @@
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
+#include "core/ik/grasp_touch.h"
 #include "core/sim/shake_test.h"
 #include "tests/test_util.h"
 
@@ -93,6 +94,65 @@ TEST(Baselines, RandomContactsGoThroughIkAndAreSeeded) {
   BaselineObject no_cloud = f.Object();
   no_cloud.cloud = nullptr;
   EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, no_cloud, 1, 0), Error);
+}
+
+// Choosing among tries keeps the best-touching one, and the first try is the single-try grasp.
+TEST(Baselines, CandidatesKeepTheBestTouchingTry) {
+  const Fixture f;
+  const HandCloud cloud = SampleHandCloud(f.hand, RestPose(f.hand), kHandCloudSize, kHandCloudSeed);
+  const int count = 4, tries = 4;
+  const auto single = BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5);
+  const auto best = BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5, tries);
+  ASSERT_EQ(best.size(), single.size());
+  int moved = 0;
+  for (int g = 0; g < count; ++g) {
+    EXPECT_GE(best[g].candidate, 0);
+    EXPECT_LT(best[g].candidate, tries);
+    const GraspTouch first = MeasureTouch(f.hand, cloud, f.surface, single[g].q);
+    const GraspTouch kept = MeasureTouch(f.hand, cloud, f.surface, best[g].q);
+    EXPECT_FALSE(TouchesBetter(first, kept)) << "grasp " << g << " kept a try that touches worse than its first";
+    if (best[g].candidate == 0) {
+      EXPECT_TRUE(best[g].q.isApprox(single[g].q));
+    }
+    moved += best[g].candidate != 0;
+  }
+  EXPECT_GT(moved, 0) << "every first try was kept: the test shows nothing";
+  EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), 1, 0, 0), Error);
+}
+
+// The touch measure: nothing away from the object; a closed grasp touches it from opposite sides;
+// a hand inside it is rejected before any count.
+TEST(GraspTouch, CountsTouchingPointsAndTheSidesTheyStop) {
+  const Fixture f;
+  const HandCloud cloud = SampleHandCloud(f.hand, RestPose(f.hand), kHandCloudSize, kHandCloudSeed);
+  Eigen::VectorXd away = RestPose(f.hand);
+  away.head<3>() += Eigen::Vector3d(1.0, 0, 0);
+  const GraspTouch none = MeasureTouch(f.hand, cloud, f.surface, away);
+  EXPECT_EQ(none.points, 0);
+  EXPECT_EQ(none.directions, 0);
+  EXPECT_EQ(none.max_penetration, 0);
+  // Approach-and-close grasps end touching: the best of them is held from at least two sides.
+  GraspTouch closed;
+  for (const BaselineGrasp& g : BaselineGrasps(BaselineMethod::kApproachAndClose, f.hand, f.keypoints, f.Object(), 4, 11)) {
+    const GraspTouch t = MeasureTouch(f.hand, cloud, f.surface, g.q);
+    EXPECT_LE(t.max_penetration, 0.006);
+    if (TouchesBetter(t, closed)) closed = t;
+  }
+  EXPECT_GT(closed.points, 0);
+  EXPECT_GE(closed.directions, 2);
+  EXPECT_LE(closed.directions, 6);
+  // The hand's origin at the box's centre: deep inside, worse than not touching at all.
+  Eigen::VectorXd inside = RestPose(f.hand);
+  inside.head<3>() = Bounds(f.mesh).center();
+  const GraspTouch deep = MeasureTouch(f.hand, cloud, f.surface, inside);
+  EXPECT_GT(deep.max_penetration, kTouchMaxPenetration);
+  EXPECT_TRUE(TouchesBetter(none, deep));
+  // Order: penetration limit first, then directions, then points; ties are not better.
+  const GraspTouch a{10, 6, 0.002}, b{50, 5, 0.0}, c{20, 6, 0.002}, d{99, 6, 0.02};
+  EXPECT_TRUE(TouchesBetter(a, b));
+  EXPECT_TRUE(TouchesBetter(c, a));
+  EXPECT_TRUE(TouchesBetter(b, d));
+  EXPECT_FALSE(TouchesBetter(a, a));
 }
 
 }  // namespace

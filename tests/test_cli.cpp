@@ -147,11 +147,13 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   const auto out = dir / "demo";
   // With the experiments' options: Table 2 (--single), Table 3 (--robustness), the new hand and
   // the ablations.
-  const CliRun run = Geomatch("demo --quick --single --robustness --new-hand gripper3 --ablations -o " + out.string());
+  const CliRun run =
+      Geomatch("demo --quick --single --robustness --new-hand gripper3 --ablations --candidates 2 -o " + out.string());
   ASSERT_EQ(run.code, 0) << run.output;
   for (const char* line : {"GeoMatch", "random contacts + IK", "approach and close", "GeoMatch, noisy partial",
                            "GeoMatch, trained on the hand alone", "without it (zero-shot)",
-                           "fine-tuned on 2 per object", "within the hand's keypoint reach", "weighted 1 in IK", "report: "}) {
+                           "fine-tuned on 2 per object", "within the hand's keypoint reach", "weighted 1 in IK", "GeoMatch, best of 2 AR chains",
+                           "random contacts + IK, best of 2", "approach and close, best of 2", "report: "}) {
     EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
   }
   for (const char* f : {"report.md", "index.html", "model/loss.png", "eval-geomatch.json", "eval-random.json",
@@ -166,14 +168,14 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   EXPECT_NE(md.find("![loss curve](model/loss.png)"), std::string::npos) << md;
   for (const char* section : {"## Success on held-out objects", "## Single- vs multi-embodiment (Table 2)",
                               "## Robustness to the input cloud (Table 3)", "## New hand gripper3",
-                              "## Ablations of decoding and IK"}) {
+                              "## Ablations of decoding and IK", "## Best of 2 tries by touch"}) {
     EXPECT_NE(md.find(section), std::string::npos) << section << "\n" << md;
   }
   // Every method was shake-tested on 2 grasps (--quick: ranks 0 and 20) per hand and held-out
   // object (2 hands x 1 object); the new-hand models on gripper3 only.
   for (const char* method : {"geomatch", "random", "approach", "geomatch-single", "geomatch-noisy",
                              "geomatch-partial", "geomatch-noisy-partial", "geomatch-reach",
-                             "geomatch-weight1"}) {
+                             "geomatch-weight1", "geomatch-best2", "random-best2", "approach-best2"}) {
     std::ifstream r(out / (std::string("eval-") + method + ".json"));
     EXPECT_EQ(nlohmann::json::parse(r)["grasps"].size(), 4u) << method;
   }
@@ -443,11 +445,14 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
                               " --hand gripper2 --object box --unflagged-weight 2 -o " + (dir / "x.json").string()),
                      "--unflagged-weight");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
+                              " --hand gripper2 --object box --candidates 0 -o " + (dir / "x.json").string()),
+                     "--candidates");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
   // The reach decoding and the IK weights change the grasps, not their number or form.
   const auto reached = dir / "reach.json";
   ASSERT_EQ(Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box --topk 0,20 " +
-                     "--reach --unflagged-weight 1 -o " + reached.string())
+                     "--reach --unflagged-weight 1 --candidates 3 -o " + reached.string())
                 .code,
             0);
   std::ifstream rin(reached);
@@ -455,6 +460,11 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ASSERT_EQ(r["grasps"].size(), 2u);
   EXPECT_EQ(r["grasps"][0]["vertices"][0], j["grasps"][0]["vertices"][0]);  // keypoint 0: the same rank
   EXPECT_EQ(r["grasps"][1]["q"].size(), 11u);
+  for (const auto& g : r["grasps"]) {
+    EXPECT_GE(g["candidate"].get<int>(), 0);
+    EXPECT_LT(g["candidate"].get<int>(), 3);
+    EXPECT_LE(g["touch"]["directions"].get<int>(), 6);
+  }
 }
 
 TEST(Cli, MultiDexPicklesImportAndExportThroughGeomatchLearn) {

@@ -181,6 +181,49 @@ TEST(GeoMatchNet, PredictionKeepsContactsWithinTheHandsReach) {
   }
 }
 
+// Candidate chains: per rank, chain 0 is the arg-max chain; the others share keypoint 0 and take
+// each AR step from that step's `sample_top` most likely vertices; a seed repeats them.
+TEST(GeoMatchNet, CandidateChainsStartWithTheArgMaxAndSampleAmongTheLikeliest) {
+  const TrainingSet& set = SharedSet();
+  torch::manual_seed(3);
+  GeoMatchNet net(Tiny());
+  const NetHand& hand = set.hands()[1];
+  const NetObject& object = set.objects()[0];
+  const std::vector<int> ranks = {0, 5, 40};
+  const Prediction plain = PredictContacts(net, hand, object, ranks);
+  PredictOptions options;
+  options.candidates = 6;
+  options.sample_top = 4;
+  options.seed = 9;
+  const Prediction p = PredictContacts(net, hand, object, ranks, options);
+  ASSERT_EQ(p.grasps.size(), ranks.size() * 6);
+  int differ = 0;
+  for (size_t i = 0; i < p.grasps.size(); ++i) {
+    const PredictedGrasp& g = p.grasps[i];
+    const PredictedGrasp& argmax = plain.grasps[i / 6];
+    EXPECT_EQ(g.rank, ranks[i / 6]);
+    EXPECT_EQ(g.candidate, static_cast<int>(i % 6));
+    EXPECT_EQ(g.vertex[0], argmax.vertex[0]);
+    if (g.candidate == 0) {
+      EXPECT_EQ(g.vertex, argmax.vertex);
+      continue;
+    }
+    differ += g.vertex != argmax.vertex;
+    for (int k = 1; k < kNumKeypoints; ++k) {
+      // The chosen vertex is among the 4 most likely of its step (ties aside).
+      const Eigen::VectorXf& m = g.marginals[k - 1];
+      const int above = static_cast<int>((m.array() > m[g.vertex[k]]).count());
+      EXPECT_LT(above, 4) << "chain " << i << " step " << k;
+      EXPECT_FLOAT_EQ(g.probability[k], m[g.vertex[k]]);
+    }
+  }
+  EXPECT_GT(differ, 0) << "no sampled chain left the arg-max: the test shows nothing";
+  const Prediction again = PredictContacts(net, hand, object, ranks, options);
+  for (size_t i = 0; i < p.grasps.size(); ++i) EXPECT_EQ(again.grasps[i].vertex, p.grasps[i].vertex);
+  options.candidates = 0;
+  EXPECT_THROW(PredictContacts(net, hand, object, ranks, options), Error);
+}
+
 // ArLogits never builds the module's input; its result must be the module applied to the
 // concatenation the paper describes, for batched samples and for several contact sets against
 // one encoded object (inference).

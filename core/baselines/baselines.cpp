@@ -7,6 +7,7 @@
 #include "core/common/error.h"
 #include "core/common/rng.h"
 #include "core/hand/kinematics.h"
+#include "core/ik/grasp_touch.h"
 #include "core/ik/ik_solver.h"
 
 namespace geomatch {
@@ -138,23 +139,40 @@ const char* BaselineMethodName(BaselineMethod method) {
 }
 
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
-                                          const BaselineObject& object, int count, uint64_t seed) {
+                                          const BaselineObject& object, int count, uint64_t seed, int candidates) {
   if (!object.surface) throw Error("baseline grasps need the object's surface");
   if (method == BaselineMethod::kRandomContacts && (!object.cloud || !object.cloud->HasNormals() || object.cloud->Size() == 0)) {
     throw Error("random-contact grasps need the object's cloud with normals");
   }
   if (count < 1) throw Error("baseline grasp count must be at least 1");
+  if (candidates < 1) throw Error("baseline candidates must be at least 1");
   IkOptions options;
   options.penetration = true;
   const IkSolver solver(hand, keypoints, options);
   const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), 400, kHandCloudSeed);
+  const HandCloud touch_cloud =
+      candidates > 1 ? SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed) : HandCloud{};
   std::vector<BaselineGrasp> out;
   for (int g = 0; g < count; ++g) {
     const auto t0 = std::chrono::steady_clock::now();
-    Rng rng(GraspSeed(seed, g));
-    BaselineGrasp grasp = method == BaselineMethod::kRandomContacts
-                              ? RandomContacts(solver, object, rng)
-                              : ApproachAndClose(hand, keypoints, solver, cloud, object, rng);
+    BaselineGrasp grasp;
+    GraspTouch best_touch;
+    for (int c = 0; c < candidates; ++c) {
+      Rng rng(c == 0 ? GraspSeed(seed, g) : GraspSeed(GraspSeed(seed, g), c));
+      BaselineGrasp tried = method == BaselineMethod::kRandomContacts
+                                ? RandomContacts(solver, object, rng)
+                                : ApproachAndClose(hand, keypoints, solver, cloud, object, rng);
+      tried.candidate = c;
+      if (candidates == 1) {
+        grasp = std::move(tried);
+        break;
+      }
+      const GraspTouch touch = MeasureTouch(hand, touch_cloud, *object.surface, tried.q);
+      if (c == 0 || TouchesBetter(touch, best_touch)) {
+        grasp = std::move(tried);
+        best_touch = touch;
+      }
+    }
     grasp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.push_back(std::move(grasp));
   }

@@ -28,6 +28,7 @@ struct BaselineObject {
 struct BaselineGrasp {
   Eigen::VectorXd q;                                   // MultiDex layout
   Eigen::Matrix<double, kNumKeypoints, 3> contacts;    // the points aimed at (random) or reached
+  int candidate = 0;                                   // which of the tries was kept
   double seconds = 0;
 };
 
@@ -37,7 +38,9 @@ BaselineMethod BaselineMethodFromName(const std::string& name);
 const char* BaselineMethodName(BaselineMethod method);
 
 // `count` grasps, seeded: grasp g uses seed (seed, g), so any one can be reproduced alone.
+// With `candidates` C > 1, each grasp is the best-touching (TouchesBetter) of C tries, the
+// first of which is the C = 1 grasp: the selection GeoMatch's predict --candidates applies.
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
-                                          const BaselineObject& object, int count, uint64_t seed);
+                                          const BaselineObject& object, int count, uint64_t seed, int candidates = 1);
 
 }  // namespace geomatch

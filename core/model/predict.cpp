@@ -1,9 +1,12 @@
 #include "core/model/predict.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "core/common/error.h"
+#include "core/common/rng.h"
 
 namespace geomatch {
 
@@ -30,6 +33,29 @@ bool MaskUnreachable(const PredictOptions& o, const Points& points, int k, const
   return true;
 }
 
+// A vertex drawn from the `top` highest of `logits` (n values), in proportion to sigmoid(logit);
+// masked (-inf) vertices are never drawn.
+int64_t SampleTop(const float* logits, int64_t n, int top, Rng& rng) {
+  std::vector<int64_t> order(n);
+  for (int64_t v = 0; v < n; ++v) order[v] = v;
+  const int64_t m = std::min<int64_t>(std::max(top, 1), n);
+  std::partial_sort(order.begin(), order.begin() + m, order.end(),
+                    [&](int64_t a, int64_t b) { return logits[a] > logits[b]; });
+  std::vector<double> weight(m);
+  double total = 0;
+  for (int64_t j = 0; j < m; ++j) {
+    weight[j] = std::isinf(logits[order[j]]) ? 0.0 : 1.0 / (1.0 + std::exp(-static_cast<double>(logits[order[j]])));
+    total += weight[j];
+  }
+  if (!(total > 0)) return order[0];
+  double u = rng.Uniform() * total;
+  for (int64_t j = 0; j < m; ++j) {
+    u -= weight[j];
+    if (u < 0 && weight[j] > 0) return order[j];
+  }
+  return order[0];
+}
+
 }  // namespace
 
 Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,
@@ -41,6 +67,8 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   for (int r : ranks) {
     if (r < 0 || r >= n) throw Error("--topk rank " + std::to_string(r) + " is outside 0.." + std::to_string(n - 1));
   }
+  if (options.candidates < 1) throw Error("--candidates must be at least 1");
+  const int c_count = options.candidates;
   GraphBatch batch;
   batch.object_x = object.x.unsqueeze(0);
   batch.hand_x = hand.x.unsqueeze(0);
@@ -54,19 +82,21 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   p.likelihood = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, kNumKeypoints, Eigen::RowMajor>>(
       prob.data_ptr<float>(), n, kNumKeypoints);
   const torch::Tensor order = std::get<1>(e.likelihood[0].select(1, 0).sort(0, /*descending=*/true)).cpu();
-  // Every rank's grasp walks the five AR steps together: one batch of G contact sets against
+  // Every rank's chains walk the five AR steps together: one batch of G contact sets against
   // the object encoded once.
-  const int64_t g_count = static_cast<int64_t>(ranks.size());
+  const int64_t g_count = static_cast<int64_t>(ranks.size()) * c_count;
   const torch::Tensor x = batch.object_x[0];
-  std::vector<int64_t> first(ranks.size());
-  for (size_t i = 0; i < ranks.size(); ++i) first[i] = order[ranks[i]].item<int64_t>();
-  torch::Tensor chosen = torch::tensor(first, torch::kLong).to(x.device()).unsqueeze(1);  // [G, k]
-  p.grasps.resize(ranks.size());
-  for (size_t i = 0; i < ranks.size(); ++i) {
-    p.grasps[i].rank = ranks[i];
+  std::vector<int64_t> first(g_count);
+  p.grasps.resize(g_count);
+  for (int64_t i = 0; i < g_count; ++i) {
+    first[i] = order[ranks[i / c_count]].item<int64_t>();
+    p.grasps[i].rank = ranks[i / c_count];
+    p.grasps[i].candidate = static_cast<int>(i % c_count);
     p.grasps[i].vertex[0] = static_cast<int>(first[i]);
     p.grasps[i].probability[0] = p.likelihood(p.grasps[i].vertex[0], 0);
   }
+  torch::Tensor chosen = torch::tensor(first, torch::kLong).to(x.device()).unsqueeze(1);  // [G, k]
+  Rng rng(options.seed);
   for (int k = 1; k < kNumKeypoints && g_count > 0; ++k) {
     const torch::Tensor previous = x.index_select(0, chosen.reshape({-1})).reshape({g_count, k, 3});
     const torch::Tensor logits = net->ArLogits(e, batch.object_x, k, previous).cpu().contiguous();  // [G, N]
@@ -78,7 +108,10 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
         ++g.reach_fallbacks;
       }
     }
-    const torch::Tensor best = masked.argmax(1);
+    torch::Tensor best = masked.argmax(1);
+    for (int64_t i = 0; i < g_count; ++i) {
+      if (p.grasps[i].candidate > 0) best[i].fill_(SampleTop(masked[i].data_ptr<float>(), n, options.sample_top, rng));
+    }
     for (int64_t i = 0; i < g_count; ++i) {
       PredictedGrasp& g = p.grasps[i];
       g.marginals.push_back(Eigen::Map<const Eigen::VectorXf>(marginal[i].data_ptr<float>(), n));

@@ -9,8 +9,14 @@
 // `reach_from_probability` likely, give or take `reach_slack`); a step where no vertex
 // qualifies falls back to the plain arg-max. The probabilities and marginals stay the
 // network's own.
+//
+// With `candidates` C > 1, each rank gets C contact chains that share keypoint 0: the first is
+// the arg-max chain above, the others draw each AR step from the step's `sample_top` most likely
+// vertices in proportion to their probability (seeded). The caller picks one, e.g. the chain the
+// hand can reach best (predict --candidates).
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/hand/keypoint_reach.h"
@@ -20,6 +26,7 @@ namespace geomatch {
 
 struct PredictedGrasp {
   int rank = 0;                                       // of keypoint 0's vertex by P_F(., 0)
+  int candidate = 0;                                  // 0: the arg-max chain; >0: a sampled one
   std::array<int, kNumKeypoints> vertex{};            // chosen object vertex per keypoint
   std::array<double, kNumKeypoints> probability{};    // sigmoid of the chosen vertex's logit
   std::array<bool, kNumKeypoints> flag{};             // probability >= kContactProbability
@@ -30,7 +37,7 @@ struct PredictedGrasp {
 
 struct Prediction {
   Eigen::MatrixXf likelihood;  // N x 6: sigmoid(P_F)
-  std::vector<PredictedGrasp> grasps;
+  std::vector<PredictedGrasp> grasps;  // rank-major: ranks x candidates
   double seconds = 0;          // network time
 };
 
@@ -41,6 +48,9 @@ struct PredictOptions {
   const KeypointReach* reach = nullptr;  // none: the paper's plain arg-max
   double reach_slack = 0.01;             // metres
   double reach_from_probability = kContactProbability;  // earlier contacts this likely constrain the next
+  int candidates = 1;                    // contact chains per rank (>= 1)
+  int sample_top = 8;                    // sampled chains draw among this many vertices per step
+  uint64_t seed = 0;                     // of the sampled chains
 };
 
 Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,

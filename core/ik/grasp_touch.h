@@ -1,0 +1,31 @@
+#pragma once
+// How a hand pose touches an object, from geometry alone (no physics): for choosing among
+// candidate grasps before the shake test. A grasp holds when the hand touches the object on
+// every side it can be pushed to. Measured on the real hands (160 predicted grasps, held-out
+// objects): poses whose touching points face all six push directions of the shake test
+// (+-x, +-y, +-z) held 79% of the time, five 33%, four or fewer 17%, over 1 cm deep 0%.
+#include <Eigen/Core>
+
+#include "core/geometry/surface_distance.h"
+#include "core/hand/hand_cloud.h"
+
+namespace geomatch {
+
+struct GraspTouch {
+  int points = 0;                // hand cloud points within `touch_distance` of the surface (either side)
+  int directions = 0;            // of +-x, +-y, +-z: those some touching point's outward object normal
+                                 // leans into (cosine > 0.5), i.e. sides the hand would stop the object
+  double max_penetration = 0;    // metres, deepest hand cloud point inside the object
+};
+
+constexpr double kTouchDistance = 0.005;  // the shake test's refinement radius (PROTOCOL)
+constexpr double kTouchMaxPenetration = 0.01;  // deeper starts fail the shake test outright
+
+GraspTouch MeasureTouch(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
+                        const Eigen::VectorXd& q, double touch_distance = kTouchDistance);
+
+// Whether `a` is the better grasp: not deeper than `max_penetration` in the object first, then
+// more push directions stopped, then more touching points. Ties are not better.
+bool TouchesBetter(const GraspTouch& a, const GraspTouch& b, double max_penetration = kTouchMaxPenetration);
+
+}  // namespace geomatch
