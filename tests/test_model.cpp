@@ -132,17 +132,23 @@ TEST(GeoMatchNet, ShapesOfEveryOutput) {
   EXPECT_THROW(net->ArLogits(e, batch.object_x, 0, torch::zeros({3, 0, 3})), Error);
 }
 
+// An untrained tiny net, a hand and an object of the shared set, three ranks and their plain
+// (paper) decoding: what the decoding options are compared against.
+struct Decoding {
+  Decoding() : net((torch::manual_seed(3), Tiny())), plain(PredictContacts(net, hand, object, ranks)) {}
+  GeoMatchNet net;
+  const NetHand& hand = SharedSet().hands()[1];
+  const NetObject& object = SharedSet().objects()[0];
+  const std::vector<int> ranks = {0, 5, 40};
+  Prediction plain;
+};
+
 // The reach test changes only which vertex an AR step takes: with a reach of 3 cm every contact
 // lies within it of every earlier one; with a band nothing meets, each step falls back to the plain
 // arg-max, which is what decoding without a reach table gives.
 TEST(GeoMatchNet, PredictionKeepsContactsWithinTheHandsReach) {
-  const TrainingSet& set = SharedSet();
-  torch::manual_seed(3);
-  GeoMatchNet net(Tiny());
-  const NetHand& hand = set.hands()[1];
-  const NetObject& object = set.objects()[0];
-  const std::vector<int> ranks = {0, 5, 40};
-  const Prediction plain = PredictContacts(net, hand, object, ranks);
+  Decoding d;
+  auto& [net, hand, object, ranks, plain] = d;
   KeypointReach band;
   band.min_m.setZero();  // a contact can always join an earlier one: never an empty choice
   band.max_m.setConstant(0.03);
@@ -184,13 +190,8 @@ TEST(GeoMatchNet, PredictionKeepsContactsWithinTheHandsReach) {
 // Candidate chains: per rank, chain 0 is the arg-max chain; the others share keypoint 0 and take
 // each AR step from that step's `sample_top` most likely vertices; a seed repeats them.
 TEST(GeoMatchNet, CandidateChainsStartWithTheArgMaxAndSampleAmongTheLikeliest) {
-  const TrainingSet& set = SharedSet();
-  torch::manual_seed(3);
-  GeoMatchNet net(Tiny());
-  const NetHand& hand = set.hands()[1];
-  const NetObject& object = set.objects()[0];
-  const std::vector<int> ranks = {0, 5, 40};
-  const Prediction plain = PredictContacts(net, hand, object, ranks);
+  Decoding d;
+  auto& [net, hand, object, ranks, plain] = d;
   PredictOptions options;
   options.candidates = 6;
   options.sample_top = 4;
