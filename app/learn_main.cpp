@@ -201,15 +201,14 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   IkOptions ik_options;
   ik_options.penetration = true;
   const IkSolver solver(hand, keypoints, ik_options);
-  const HandCloud touch_cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  const TouchMeter touch_meter(hand, surface);
   nlohmann::json grasps = nlohmann::json::array();
   std::vector<GraspSpec> specs;
   std::vector<const PredictedGrasp*> picked;
   double ik_seconds = 0;
   for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(a.candidates)) {
-    const PredictedGrasp* best = nullptr;
-    IkResult best_ik;
-    GraspTouch best_touch;
+    std::vector<IkResult> solved;
+    std::vector<Eigen::VectorXd> poses;
     for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
       const PredictedGrasp& g = p.grasps[c];
       IkProblem problem;
@@ -217,18 +216,15 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
       problem.object_centre = object_centre;
       problem.object_surface = &surface;
-      const IkResult r = solver.Solve(problem);
-      ik_seconds += r.seconds;
-      const GraspTouch touch = MeasureTouch(hand, touch_cloud, surface, r.q);
-      if (!best || TouchesBetter(touch, best_touch)) {
-        best = &g;
-        best_ik = r;
-        best_touch = touch;
-      }
+      solved.push_back(solver.Solve(problem));
+      ik_seconds += solved.back().seconds;
+      poses.push_back(solved.back().q);
     }
-    const PredictedGrasp& g = *best;
-    const IkResult& r = best_ik;
-    picked.push_back(best);
+    GraspTouch best_touch;
+    const size_t chosen = touch_meter.Best(poses, &best_touch);
+    const PredictedGrasp& g = p.grasps[first + chosen];
+    const IkResult& r = solved[chosen];
+    picked.push_back(&g);
     nlohmann::json contacts = nlohmann::json::array(), normals = nlohmann::json::array();
     for (int i = 0; i < kNumKeypoints; ++i) {
       contacts.push_back({g.contacts(i, 0), g.contacts(i, 1), g.contacts(i, 2)});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
@@ -150,29 +151,22 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
   options.penetration = true;
   const IkSolver solver(hand, keypoints, options);
   const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), 400, kHandCloudSeed);
-  const HandCloud touch_cloud =
-      candidates > 1 ? SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed) : HandCloud{};
+  const std::optional<TouchMeter> touch_meter =
+      candidates > 1 ? std::optional<TouchMeter>(std::in_place, hand, *object.surface) : std::nullopt;
   std::vector<BaselineGrasp> out;
   for (int g = 0; g < count; ++g) {
     const auto t0 = std::chrono::steady_clock::now();
-    BaselineGrasp grasp;
-    GraspTouch best_touch;
+    std::vector<BaselineGrasp> tries;
+    std::vector<Eigen::VectorXd> poses;
     for (int c = 0; c < candidates; ++c) {
       Rng rng(c == 0 ? GraspSeed(seed, g) : GraspSeed(GraspSeed(seed, g), c));
-      BaselineGrasp tried = method == BaselineMethod::kRandomContacts
-                                ? RandomContacts(solver, object, rng)
-                                : ApproachAndClose(hand, keypoints, solver, cloud, object, rng);
-      tried.candidate = c;
-      if (candidates == 1) {
-        grasp = std::move(tried);
-        break;
-      }
-      const GraspTouch touch = MeasureTouch(hand, touch_cloud, *object.surface, tried.q);
-      if (c == 0 || TouchesBetter(touch, best_touch)) {
-        grasp = std::move(tried);
-        best_touch = touch;
-      }
+      tries.push_back(method == BaselineMethod::kRandomContacts
+                          ? RandomContacts(solver, object, rng)
+                          : ApproachAndClose(hand, keypoints, solver, cloud, object, rng));
+      tries.back().candidate = c;
+      poses.push_back(tries.back().q);
     }
+    BaselineGrasp grasp = std::move(tries[touch_meter ? touch_meter->Best(poses) : 0]);
     grasp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.push_back(std::move(grasp));
   }

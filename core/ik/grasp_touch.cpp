@@ -5,6 +5,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "core/common/error.h"
 #include "core/hand/kinematics.h"
 
 namespace geomatch {
@@ -32,6 +33,26 @@ GraspTouch MeasureTouch(const HandModel& hand, const HandCloud& cloud, const Sur
 bool TouchesBetter(const GraspTouch& a, const GraspTouch& b, double max_penetration) {
   return std::make_tuple(a.max_penetration <= max_penetration, a.directions, a.points) >
          std::make_tuple(b.max_penetration <= max_penetration, b.directions, b.points);
+}
+
+TouchMeter::TouchMeter(const HandModel& hand, const SurfaceDistance& object)
+    : hand_(hand), object_(object), cloud_(SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed)) {}
+
+GraspTouch TouchMeter::Measure(const Eigen::VectorXd& q) const { return MeasureTouch(hand_, cloud_, object_, q); }
+
+size_t TouchMeter::Best(const std::vector<Eigen::VectorXd>& poses, GraspTouch* touch) const {
+  if (poses.empty()) throw Error("TouchMeter::Best needs at least one pose");
+  size_t best = 0;
+  GraspTouch best_touch = Measure(poses[0]);
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const GraspTouch t = Measure(poses[i]);
+    if (TouchesBetter(t, best_touch)) {
+      best = i;
+      best_touch = t;
+    }
+  }
+  if (touch) *touch = best_touch;
+  return best;
 }
 
 }  // namespace geomatch

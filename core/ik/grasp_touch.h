@@ -5,6 +5,8 @@
 // objects): poses whose touching points face all six push directions of the shake test
 // (+-x, +-y, +-z) held 79% of the time, five 33%, four or fewer 17%, over 1 cm deep 0%.
 #include <Eigen/Core>
+#include <cstddef>
+#include <vector>
 
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
@@ -27,5 +29,21 @@ GraspTouch MeasureTouch(const HandModel& hand, const HandCloud& cloud, const Sur
 // Whether `a` is the better grasp: not deeper than `max_penetration` in the object first, then
 // more push directions stopped, then more touching points. Ties are not better.
 bool TouchesBetter(const GraspTouch& a, const GraspTouch& b, double max_penetration = kTouchMaxPenetration);
+
+// One hand against one object, with the hand cloud the network uses (kHandCloudSize points,
+// kHandCloudSeed) sampled once: what predict --candidates and baseline --candidates choose by.
+class TouchMeter {
+ public:
+  TouchMeter(const HandModel& hand, const SurfaceDistance& object);
+  GraspTouch Measure(const Eigen::VectorXd& q) const;
+  // The index of the best-touching pose (the first of equals; `poses` must not be empty);
+  // `touch`, if given, gets its measure.
+  size_t Best(const std::vector<Eigen::VectorXd>& poses, GraspTouch* touch = nullptr) const;
+
+ private:
+  const HandModel& hand_;
+  const SurfaceDistance& object_;
+  HandCloud cloud_;
+};
 
 }  // namespace geomatch
