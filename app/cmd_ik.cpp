@@ -122,10 +122,14 @@ void MakeContacts(const ContactsArgs& a, const DataRoot& root) {
   c.hand = hand.name();
   c.object = a.object;
   c.has_normals = true;
-  SnapToSurface(surface, KeypointPositions(hand, keypoints, LinkTransforms(hand, q)), &c.points, &c.normals);
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> at = KeypointPositions(hand, keypoints, LinkTransforms(hand, q));
+  SnapToSurface(surface, at, &c.points, &c.normals);
   WriteContacts(a.out, c);
   std::cout << "contacts for " << hand.name() << " on " << a.object << " (keypoints snapped to the surface) -> "
             << a.out << "\n";
+  std::cout << "keypoint distances to the surface, mm:" << std::fixed << std::setprecision(1);
+  for (int k = 0; k < kNumKeypoints; ++k) std::cout << ' ' << 1000 * (at.row(k) - c.points.row(k)).norm();
+  std::cout << "\n";
 }
 
 }  // namespace

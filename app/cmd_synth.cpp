@@ -41,6 +41,7 @@ struct SynthArgs {
   std::string hand, objects, out, keypoints, shard = "0/1";
   int per_object = 40, jobs = 0, max_attempts = 0;
   uint64_t seed = 0;
+  double keypoint_radius = 0;
 };
 
 // Object names from a list file (one per line, '#' comments) or a comma-separated list.
@@ -68,7 +69,7 @@ std::vector<std::string> ReadObjectList(const std::string& text) {
 
 // The key an object has in the data set: its catalogue name, or a mesh file's stem.
 nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uint64_t seed) {
-  return {{"method", "geomatch-synth-2"},
+  nlohmann::json j = {{"method", "geomatch-synth-2"},
           {"seed", seed},
           {"rounds", o.rounds},
           {"iterations", o.iterations},
@@ -78,6 +79,9 @@ nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uin
           {"gates_m", {o.max_contact_distance, o.max_penetration, o.max_self_penetration}},
           {"shake", {{"dt", s.step / s.substeps}, {"settle_steps", s.settle_steps}, {"push_steps", s.push_steps},
                      {"success_m", s.success_displacement}}}};
+  // Only when set, so data sets made before the setting existed keep their id.
+  if (o.keypoint_radius > 0) j["keypoint_radius_m"] = o.keypoint_radius;
+  return j;
 }
 
 nlohmann::json Metrics(const SynthCandidate& c) {
@@ -136,8 +140,9 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
     throw Error("hand '" + hand.name() + "' has no keypoint file: annotate one in the inspector and pass --keypoints");
   }
   const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
-  const SynthHand synth_hand(hand, keypoints);
-  const SynthOptions options;
+  SynthOptions options;
+  options.keypoint_radius = a.keypoint_radius;
+  const SynthHand synth_hand(hand, keypoints, options);
   const SimOptions sim;
 
   // This shard's objects, loaded (and checked) before anything is written.
@@ -345,6 +350,10 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--max-attempts", a.max_attempts, "attempts per object at most (default max(100, 20 x per-object))");
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
   cmd->add_option("--seed", a.seed, "base seed of all attempts")->capture_default_str();
+  cmd->add_option("--keypoint-radius", a.keypoint_radius,
+                  "m: contacts only this near a keypoint of the same finger or the palm (0: anywhere on it)")
+      ->check(CLI::Range(0.0, 0.2))
+      ->capture_default_str();
   cmd->add_option("-j,--jobs", a.jobs, "worker processes (default: all cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", a.shard, "objects i, i+N, ... of the list only (split across machines)")
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "core/geometry/point_cloud_io.h"
@@ -380,6 +381,40 @@ TEST(Cli, SynthResumesAfterAKillWithTheSameRecordsAndEvalConfirmsThem) {
   EXPECT_GT(render::DistinctColors(render::ReadPng(dir / "sheet.png")), 50);
   ExpectOneLineError(Geomatch("dataset sheet " + killed.string() + " --hand barrett -o " + (dir / "x.png").string()),
                      "has no hand 'barrett'");
+}
+
+TEST(Cli, ContactsSnapsTheKeypointsAndSaysHowFarEachWas) {
+  TempDir dir;
+  const auto out = dir / "c.json";
+  const CliRun run = Geomatch("contacts --hand gripper3 --object sphere --direction 0 0 1 -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  const std::string tag = "keypoint distances to the surface, mm:";
+  const size_t at = run.output.find(tag);
+  ASSERT_NE(at, std::string::npos) << run.output;
+  std::istringstream distances(run.output.substr(at + tag.size()));
+  std::vector<double> mm;
+  for (double d; mm.size() < 6 && distances >> d;) mm.push_back(d);
+  ASSERT_EQ(mm.size(), 6u) << run.output;
+  for (double d : mm) EXPECT_GE(d, 0.0);
+  // The start pose backs the hand off the object: its keypoints are not all on the surface.
+  EXPECT_GT(*std::max_element(mm.begin(), mm.end()), 1.0) << run.output;
+  std::ifstream in(out);
+  EXPECT_EQ(nlohmann::json::parse(in)["contacts"].size(), 6u);
+}
+
+TEST(Cli, SynthWithAKeypointRadiusRecordsItAndKeepsDataSetsApart) {
+  TempDir dir;
+  const auto out = dir / "ds";
+  const CliRun run =
+      Geomatch("synth --hand gripper3 --objects sphere --per-object 1 --keypoint-radius 0.012 -j 1 -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  std::ifstream in(out / "manifest.json");
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(in)["generator"]["keypoint_radius_m"].get<double>(), 0.012);
+  // Grasps made without the radius do not go into the same data set.
+  ExpectOneLineError(Geomatch("synth --hand gripper3 --objects sphere --per-object 1 -j 1 -o " + out.string()),
+                     "other generator settings");
+  ExpectOneLineError(Geomatch("synth --hand gripper3 --objects sphere --keypoint-radius -0.01 -o " + (dir / "x").string()),
+                     "--keypoint-radius");
 }
 
 TEST(Cli, SynthRejectsBadInputWithoutWritingAnything) {

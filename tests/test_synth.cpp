@@ -44,6 +44,52 @@ TEST(SynthHand, FindsTheFingersAndTheirInnerSurfaces) {
   EXPECT_FALSE(b.synth.sphere_pairs().empty());
 }
 
+// Distance from p to the nearest row of `points`.
+double Nearest(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points, const Eigen::Vector3d& p) {
+  return (points.rowwise() - p.transpose()).rowwise().norm().minCoeff();
+}
+
+TEST(SynthHand, AKeypointRadiusKeepsOnlyCandidatesNearTheGroupsKeypoints) {
+  const Bundled b("gripper3", "sphere");
+  SynthOptions options;
+  options.keypoint_radius = 0.015;
+  const SynthHand near(b.hand, b.keypoints, options);
+  const auto T = LinkTransforms(b.hand, RestPose(b.hand));
+  const auto keypoints = KeypointPositions(b.hand, b.keypoints, T);
+  // Every gripper3 finger and its palm carry a keypoint, so all four groups stay, each with
+  // candidates from the denser cloud near its keypoints only.
+  ASSERT_EQ(near.fingers().size(), 4u);
+  for (const auto& group : near.fingers()) {
+    EXPECT_GE(group.size(), 3u);
+    for (const auto& c : group) {
+      EXPECT_LE(Nearest(keypoints, T[c.link] * c.p_link), options.keypoint_radius + 1e-12);
+    }
+  }
+  // Without a radius some candidates lie farther from every keypoint (the whole inner surface).
+  double farthest = 0;
+  for (const auto& group : b.synth.fingers()) {
+    for (const auto& c : group) {
+      farthest = std::max(farthest, Nearest(keypoints, T[c.link] * c.p_link));
+    }
+  }
+  EXPECT_GT(farthest, options.keypoint_radius);
+  // A group with fewer than three inward-facing points that near its keypoints is dropped: at
+  // 12 mm, finger a (one keypoint, on its distal link).
+  SynthOptions tight;
+  tight.keypoint_radius = 0.012;
+  EXPECT_EQ(SynthHand(b.hand, b.keypoints, tight).fingers().size(), 3u);
+  // Kept grasps then touch with the keypoints' neighbourhoods: each contact is that near a keypoint.
+  int kept = 0;
+  for (int attempt = 0; attempt < 8 && kept < 2; ++attempt) {
+    const SynthCandidate c = SynthesizeGrasp(near, b.object, AttemptSeed(0, "gripper3", "sphere", attempt), options);
+    if (!c.kept) continue;
+    ++kept;
+    const auto at = KeypointPositions(b.hand, b.keypoints, LinkTransforms(b.hand, c.q));
+    for (const Eigen::Vector3d& contact : c.contacts) EXPECT_LE(Nearest(at, contact), options.keypoint_radius + 1e-9);
+  }
+  EXPECT_GE(kept, 1);
+}
+
 TEST(Synthesis, KeptGraspsHoldAndRespectTheGates) {
   const Bundled b("gripper2", "box");
   const SynthOptions options;

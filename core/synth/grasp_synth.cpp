@@ -186,7 +186,11 @@ uint64_t AttemptSeed(uint64_t seed, const std::string& hand, const std::string& 
   return h;
 }
 
-SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints)
+namespace {
+constexpr int kKeypointCloudSize = 20000;
+}  // namespace
+
+SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options)
     : hand_(hand), keypoints_(keypoints), solver_(std::make_unique<IkSolver>(hand, keypoints)) {
   cloud_ = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
   collision_ = MakeHandCollision(hand);
@@ -199,21 +203,37 @@ SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints)
   if (fingers < 1) throw Error("hand '" + hand.name() + "' has no movable finger to grasp with");
   // Inward-facing finger surface: the normal points towards the keypoints' centroid at rest.
   const auto T = LinkTransforms(hand, RestPose(hand));
-  const Eigen::Vector3d centre = KeypointPositions(hand, keypoints, T).colwise().mean().transpose();
+  const auto at_rest = KeypointPositions(hand, keypoints, T);
+  const Eigen::Vector3d centre = at_rest.colwise().mean().transpose();
   // The palm (its link and what is fixed to it) is one more contact group: power grasps press
   // the object into it.
   fingers_.assign(fingers + 1, {});
-  for (int i = 0; i < cloud_.Size(); ++i) {
-    const int l = cloud_.link[i];
-    const bool on_palm = finger[l] < 0 && (l == palm || IsDescendant(hand, l, palm));
-    if (finger[l] < 0 && !on_palm) continue;
-    const Eigen::Vector3d p = T[l] * cloud_.p_link.row(i).transpose();
-    const Eigen::Vector3d n = T[l].linear() * cloud_.n_link.row(i).transpose();
+  const auto group_of = [&](int l) {
+    if (finger[l] >= 0) return finger[l];
+    return l == palm || IsDescendant(hand, l, palm) ? fingers : -1;
+  };
+  std::vector<int> keypoint_group;
+  for (const LinkPoint& k : keypoints.keypoints) keypoint_group.push_back(group_of(hand.LinkIndex(k.link)));
+  const double radius = options.keypoint_radius;
+  // Near keypoints, a denser cloud: the 1000-point one has few points on a fingertip.
+  const HandCloud dense = radius > 0 ? SampleHandCloud(hand, RestPose(hand), kKeypointCloudSize, kHandCloudSeed) : HandCloud{};
+  const HandCloud& source = radius > 0 ? dense : cloud_;
+  for (int i = 0; i < source.Size(); ++i) {
+    const int l = source.link[i];
+    const int g = group_of(l);
+    if (g < 0) continue;
+    const Eigen::Vector3d p = T[l] * source.p_link.row(i).transpose();
+    const Eigen::Vector3d n = T[l].linear() * source.n_link.row(i).transpose();
     const Eigen::Vector3d to_centre = centre - p;
-    if (n.dot(to_centre) > 0.3 * to_centre.norm()) {
-      fingers_[on_palm ? fingers : finger[l]].push_back(
-          {l, cloud_.p_link.row(i).transpose(), cloud_.n_link.row(i).transpose()});
+    if (n.dot(to_centre) <= 0.3 * to_centre.norm()) continue;
+    if (radius > 0) {
+      bool near = false;
+      for (int k = 0; k < at_rest.rows(); ++k) {
+        near = near || (keypoint_group[k] == g && (at_rest.row(k).transpose() - p).norm() <= radius);
+      }
+      if (!near) continue;
     }
+    fingers_[g].push_back({l, source.p_link.row(i).transpose(), source.n_link.row(i).transpose()});
   }
   fingers_.erase(std::remove_if(fingers_.begin(), fingers_.end(), [](const auto& f) { return f.size() < 3; }),
                  fingers_.end());

@@ -45,6 +45,10 @@ struct SynthOptions {
   double w_self = 3.0;
   double stand_off_min = 0.005, stand_off_max = 0.03;  // m: start, keypoints' centroid outside the surface
   double joint_noise = 0.2;   // rad (or m x 0.1 for sliders): start joints around rest
+  // m: contact candidates only within this distance (at rest) of a keypoint on the same finger
+  // or the palm, so the keypoints are what touches and IK from predicted contacts can reproduce
+  // the grasp; 0 = anywhere on the inward-facing surface of a finger or the palm.
+  double keypoint_radius = 0;
   // Gates before the shake test (measured with the exact SurfaceDistance and all hand points).
   double max_contact_distance = 0.005;
   double max_penetration = 0.004;
@@ -55,8 +59,10 @@ struct SynthOptions {
 class SynthHand {
  public:
   // The palm centre of `keypoints` orients the start; its link defines the fingers (the subtrees
-  // of its child links). Throws geomatch::Error for a hand with no finger or no candidates.
-  SynthHand(const HandModel& hand, const KeypointSet& keypoints);
+  // of its child links). With options.keypoint_radius, a finger or the palm keeps only the
+  // candidates near its keypoints (none: the group is dropped). Throws geomatch::Error for a
+  // hand with no finger or no candidates.
+  SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options = {});
   ~SynthHand();
   struct Candidate {
     int link;
