@@ -22,6 +22,7 @@ struct IkArgs {
   int restarts = 4;
   int max_iterations = 60;
   bool penetration = false;
+  bool no_palm_starts = false;
 };
 
 nlohmann::json Rows(const Eigen::Matrix<double, Eigen::Dynamic, 3>& m) {
@@ -50,10 +51,12 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
   options.restarts = a.restarts;
   options.max_iterations = a.max_iterations;
   options.penetration = a.penetration;
+  options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, keypoints, options);
 
   IkProblem problem;
   problem.targets = contacts.has_normals ? ContactTargets(contacts.points, contacts.normals) : contacts.points;
+  if (contacts.has_normals) problem.normals = contacts.normals;
   problem.weights = contacts.weights;
   std::optional<SurfaceDistance> surface;
   if (!a.object.empty()) {
@@ -161,11 +164,13 @@ void AddIkCommand(CLI::App& app) {
                   "contacts JSON: {\"contacts\": [[x,y,z] x6], \"normals\"?, \"flags\"?, \"weights\"?}")
       ->required();
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's bundled file)");
-  cmd->add_option("--restarts", a.restarts, "starts rolled about the approach axis")
+  cmd->add_option("--restarts", a.restarts, "starts per approach, rolled about its axis")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   cmd->add_option("--max-iterations", a.max_iterations, "per start")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_flag("--penetration", a.penetration, "penalise hand surface points inside the object");
+  cmd->add_flag("--no-palm-starts", a.no_palm_starts,
+                "start only from the contacts' centroid approach, not also against the palm contact's normal");
   cmd->add_option("-o,--out", a.out, "output pose JSON (q in MultiDex order + diagnostics)")->required();
   cmd->callback([data] { RunIk(a, ResolveDataRoot(*data)); });
 }

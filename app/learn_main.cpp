@@ -105,7 +105,7 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
-  bool partial = false, eval = false, unseen_hand = false, reach = false;
+  bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1;
   uint64_t seed = 0;
 };
@@ -200,6 +200,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   const Eigen::Vector3d object_centre = Bounds(mesh).center();
   IkOptions ik_options;
   ik_options.penetration = true;
+  ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, keypoints, ik_options);
   const TouchMeter touch_meter(hand, surface);
   nlohmann::json grasps = nlohmann::json::array();
@@ -213,6 +214,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       const PredictedGrasp& g = p.grasps[c];
       IkProblem problem;
       problem.targets = ContactTargets(g.contacts, g.normals);
+      problem.normals = g.normals;
       for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
       problem.object_centre = object_centre;
       problem.object_surface = &surface;
@@ -494,6 +496,8 @@ int main(int argc, char** argv) {
                       "IK weight of keypoints whose contact probability is below 0.5 (flagged ones weigh 1)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  predict->add_flag("--no-palm-starts", p.no_palm_starts,
+                    "IK starts only from the contacts' centroid approach (as before the palm-contact starts)");
   predict->add_option("--candidates", p.candidates,
                       "contact chains per rank: the arg-max one and C-1 drawn from each AR step's 8 most likely "
                       "vertices; the grasp is the IK pose that touches the object best (see README)")

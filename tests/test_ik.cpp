@@ -31,6 +31,13 @@ Eigen::VectorXd RandomPose(const HandModel& hand, Rng& rng) {
   return MakePose(hand, base, joints);
 }
 
+// The hand's approach axis at rest (base frame): palm centre towards the keypoints' centroid.
+Eigen::Vector3d ApproachAxis(const HandModel& hand, const KeypointSet& keypoints) {
+  const auto T_rest = LinkTransforms(hand, RestPose(hand));
+  const Eigen::Vector3d palm_rest = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
+  return (KeypointPositions(hand, keypoints, T_rest).colwise().mean().transpose() - palm_rest).normalized();
+}
+
 struct RoundTrip {
   int solved = 0;
   int trials = 0;
@@ -43,10 +50,7 @@ RoundTrip RunRoundTrip(const HandModel& hand, const KeypointSet& keypoints, int 
   IkSolver solver(hand, keypoints);
   Rng rng(seed);
   RoundTrip out;
-  const auto T_rest = LinkTransforms(hand, RestPose(hand));
-  const Eigen::Vector3d palm_rest = T_rest[hand.LinkIndex(keypoints.palm_center->link)] * keypoints.palm_center->p_link;
-  const Eigen::Vector3d mean_rest = KeypointPositions(hand, keypoints, T_rest).colwise().mean().transpose();
-  const Eigen::Vector3d approach_hand = (mean_rest - palm_rest).normalized();
+  const Eigen::Vector3d approach_hand = ApproachAxis(hand, keypoints);
   const Eigen::VectorXd lo = hand.LowerLimits(), hi = hand.UpperLimits();
   for (int k = 0; k < trials; ++k) {
     const Eigen::VectorXd q_true = RandomPose(hand, rng);
@@ -86,6 +90,70 @@ TEST(Ik, RoundTripOnTheFiveDataHands) {
     EXPECT_EQ(rt.worst_bound_violation, 0.0) << info.name;
     std::printf("%-16s round trip %d/%d within 2 mm\n", info.name, rt.solved, rt.trials);
   }
+}
+
+// Round trips where the centroid approach says nothing: the object centre is the keypoints'
+// centroid (contacts all round it), and only the normal at the palm keypoint's contact shows
+// where the palm faces. Returns the trials solved to 2 mm.
+int SurroundedRoundTrip(const HandModel& hand, const KeypointSet& keypoints, bool palm_starts, int trials) {
+  IkOptions options;
+  options.palm_starts = palm_starts;
+  IkSolver solver(hand, keypoints, options);
+  Rng rng(5);
+  const Eigen::Vector3d approach_hand = ApproachAxis(hand, keypoints);
+  int solved = 0;
+  for (int k = 0; k < trials; ++k) {
+    const Eigen::VectorXd q_true = RandomPose(hand, rng);
+    IkProblem problem;
+    problem.targets = KeypointPositions(hand, keypoints, LinkTransforms(hand, q_true));
+    problem.object_centre = Eigen::Vector3d(problem.targets.colwise().mean().transpose());
+    Eigen::Matrix<double, kNumKeypoints, 3> normals;
+    normals.rowwise() = -(BaseTransform(q_true).linear() * approach_hand).transpose();
+    problem.normals = normals;
+    if (solver.Solve(problem).max_error < 0.002) ++solved;
+  }
+  return solved;
+}
+
+TEST(Ik, PalmStartsComeInAgainstThePalmContactsNormal) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  const IkSolver solver(hand, keypoints);
+  const auto T_rest = LinkTransforms(hand, RestPose(hand));
+  const Eigen::Vector3d approach_hand = ApproachAxis(hand, keypoints);
+  IkProblem problem;
+  problem.targets = KeypointPositions(hand, keypoints, T_rest);
+  problem.object_centre = Eigen::Vector3d(0.3, 0, 0);
+  Eigen::Matrix<double, kNumKeypoints, 3> normals = Eigen::Matrix<double, kNumKeypoints, 3>::Zero();
+  normals.rowwise() = Eigen::RowVector3d(1, 0, 0);
+  normals.row(3) = Eigen::RowVector3d(0, 1, 0);  // gripper3's keypoint 3 is on the palm
+  problem.normals = normals;
+  // The palm start's approach is minus that normal; the plain start's points at the centre.
+  const Eigen::Vector3d palm_axis = BaseTransform(solver.InitialPose(problem, 0.4, true)).linear() * approach_hand;
+  EXPECT_NEAR(palm_axis.y(), -1.0, 1e-9);
+  const Eigen::Vector3d centre_axis = BaseTransform(solver.InitialPose(problem, 0.4)).linear() * approach_hand;
+  const Eigen::Vector3d to_centre =
+      (*problem.object_centre - problem.targets.colwise().mean().transpose()).normalized();
+  EXPECT_NEAR(centre_axis.dot(to_centre), 1.0, 1e-9);
+  // Twice the starts when nothing stops the search early; the same without normals.
+  problem.targets.col(0).array() += 2.0;
+  EXPECT_EQ(solver.Solve(problem).starts, 8);
+  problem.normals.reset();
+  EXPECT_EQ(solver.Solve(problem).starts, 4);
+}
+
+TEST(Ik, PalmStartsSolveGraspsThatSurroundTheObjectCentre) {
+  // shadowhand, the most redundant hand: measured 40/40 with palm starts, 34/40 without.
+  GEOMATCH_REQUIRE_DATA(root);
+  const HandModel hand = LoadHand("shadowhand", root);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  const int trials = 40;
+  const int with = SurroundedRoundTrip(hand, keypoints, true, trials);
+  const int without = SurroundedRoundTrip(hand, keypoints, false, trials);
+  std::printf("shadowhand surrounded round trips within 2 mm: %d/%d with palm starts, %d/%d without\n", with,
+              trials, without, trials);
+  EXPECT_GT(with, without);
+  EXPECT_GE(with, 0.95 * trials);
 }
 
 TEST(Ik, UnreachableTargetsStayWithinBounds) {

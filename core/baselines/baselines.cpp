@@ -49,6 +49,7 @@ BaselineGrasp RandomContacts(const IkSolver& solver, const BaselineObject& objec
   }
   IkProblem problem;
   problem.targets = ContactTargets(g.contacts, normals);
+  problem.normals = normals;
   problem.object_centre = object.centre;
   problem.object_surface = object.surface;
   g.q = solver.Solve(problem).q;

@@ -93,7 +93,10 @@ IkSolver::IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOption
     throw Error("IK keypoints for '" + hand.name() + "' have no palm_center (the start needs one)");
   }
   if (options_.restarts < 1) throw Error("IK needs at least one start");
-  for (const auto& kp : keypoints_.keypoints) keypoint_links_.push_back(hand_.LinkIndex(kp.link));
+  for (const auto& kp : keypoints_.keypoints) {
+    if (kp.link == keypoints_.palm_center->link && palm_keypoint_ < 0) palm_keypoint_ = static_cast<int>(keypoint_links_.size());
+    keypoint_links_.push_back(hand_.LinkIndex(kp.link));
+  }
   const auto T = LinkTransforms(hand_, RestPose(hand_));
   palm_centre_rest_ = T[hand_.LinkIndex(keypoints_.palm_center->link)] * keypoints_.palm_center->p_link;
   keypoint_mean_rest_ = KeypointPositions(hand_, keypoints_, T).colwise().mean().transpose();
@@ -107,7 +110,7 @@ IkSolver::IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOption
 
 IkSolver::~IkSolver() = default;
 
-Eigen::VectorXd IkSolver::InitialPose(const IkProblem& problem, double roll) const {
+Eigen::VectorXd IkSolver::InitialPose(const IkProblem& problem, double roll, bool palm_side) const {
   Eigen::Vector3d approach_hand = keypoint_mean_rest_ - palm_centre_rest_;
   const double reach = approach_hand.norm();
   approach_hand = reach > 1e-6 ? Eigen::Vector3d(approach_hand / reach) : Eigen::Vector3d::UnitZ();
@@ -117,6 +120,10 @@ Eigen::VectorXd IkSolver::InitialPose(const IkProblem& problem, double roll) con
   Eigen::Vector3d approach_world = -Eigen::Vector3d::UnitZ();
   if (problem.object_centre && (*problem.object_centre - centroid).norm() > 1e-3) {
     approach_world = (*problem.object_centre - centroid).normalized();
+  }
+  if (palm_side && problem.normals && palm_keypoint_ >= 0) {
+    const Eigen::Vector3d n = problem.normals->row(palm_keypoint_).transpose();
+    if (n.norm() > 1e-9) approach_world = -n.normalized();
   }
   const Eigen::Quaterniond align = Eigen::Quaterniond::FromTwoVectors(approach_hand, approach_world);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(roll, approach_world).toRotationMatrix() * align.toRotationMatrix();
@@ -206,8 +213,14 @@ IkResult IkSolver::Solve(const IkProblem& problem) const {
               options_.penetration_weight, maps);
   IkResult best;
   double best_cost = std::numeric_limits<double>::infinity();
-  for (int s = 0; s < options_.restarts; ++s) {
-    const auto [q, final_cost, termination] = solve(cost, InitialPose(problem, 2 * M_PI * s / options_.restarts), &best);
+  // Starts: rolls about the centroid approach, then (with normals and a palm keypoint) the same
+  // rolls about the palm contact's approach.
+  const bool palm_starts = options_.palm_starts && problem.normals && palm_keypoint_ >= 0;
+  const int starts = options_.restarts * (palm_starts ? 2 : 1);
+  for (int s = 0; s < starts; ++s) {
+    const int k = s % options_.restarts;
+    const auto [q, final_cost, termination] =
+        solve(cost, InitialPose(problem, 2 * M_PI * k / options_.restarts, s >= options_.restarts), &best);
     best.starts = s + 1;
     if (final_cost < best_cost) {
       best_cost = final_cost;

@@ -7,8 +7,10 @@
 //              (x = mid + half sin u, see ik_solver.cpp), so no solver step can leave them;
 //   residuals  w_i (keypoint_i(q) - target_i), 6 x 3; optionally w_pen * max(0, -sdf(p)) for
 //              sampled hand surface points p, which pushes the hand out of the object.
-// A solve runs from a heuristic start (palm centre facing the object, joints at rest) and a few
-// restarts rolled about the approach axis, keeping the best.
+// A solve runs from heuristic starts (palm centre facing the object, joints at rest) rolled about
+// the approach axis, keeping the best: the approach from the contacts' centroid towards the
+// object centre and, when the contacts have normals and a keypoint is on the palm, the approach
+// against the normal at the palm keypoint's contact.
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,7 +23,12 @@
 namespace geomatch {
 
 struct IkOptions {
-  int restarts = 4;              // starts in all, rolled 360/restarts degrees apart
+  int restarts = 4;              // starts per approach, rolled 360/restarts degrees apart
+  // A second approach, when the problem has normals and a keypoint sits on the palm: against the
+  // normal at the palm keypoint's contact. The centroid approach is arbitrary when the contacts
+  // surround the object centre; measured on real hands (IK from the keypoint contacts of 64
+  // synthesised grasps that hold): 30 of 64 poses held with the centroid starts alone, 40 with both.
+  bool palm_starts = true;
   int max_iterations = 60;       // per start
   double min_damping = 1e-2;     // Ceres min_lm_diagonal: damping floor of every direction
   double translation_bound = 0.5;
@@ -45,6 +52,9 @@ struct IkProblem {
   // penetration penalty. Without one, the start faces the targets' centroid from `approach`.
   std::optional<Eigen::Vector3d> object_centre;
   const SurfaceDistance* object_surface = nullptr;
+  // Outward object normals at the contacts. With them, when a keypoint sits on the palm, the
+  // starts also come in against the normal at that keypoint's contact (the palm faces it there).
+  std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> normals;
 };
 
 struct IkResult {
@@ -68,8 +78,10 @@ class IkSolver {
 
   // Throws geomatch::Error on non-finite targets or weights, or a wrong weight count.
   IkResult Solve(const IkProblem& problem) const;
-  // The heuristic start with roll `roll` (radians) about the approach direction.
-  Eigen::VectorXd InitialPose(const IkProblem& problem, double roll) const;
+  // The heuristic start with roll `roll` (radians) about the approach direction: from the
+  // contacts' centroid towards the object centre, or with `palm_side`, against the normal at the
+  // palm keypoint's contact (needs normals and a palm keypoint, else the same as without).
+  Eigen::VectorXd InitialPose(const IkProblem& problem, double roll, bool palm_side = false) const;
 
   // The start pose facing `surface` (centred at `centre`) at the surface point nearest to
   // `viewpoint`: where a hand coming from that side would begin.
@@ -82,6 +94,7 @@ class IkSolver {
   KeypointSet keypoints_;
   IkOptions options_;
   std::vector<int> keypoint_links_;
+  int palm_keypoint_ = -1;  // the keypoint on the palm centre's link, if any
   HandCloud penalty_points_, dense_points_;
   Eigen::Vector3d palm_centre_rest_;    // base frame, rest pose
   Eigen::Vector3d keypoint_mean_rest_;  // base frame, rest pose
