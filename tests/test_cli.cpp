@@ -413,8 +413,8 @@ TEST(Cli, SynthWithAKeypointRadiusRecordsItAndKeepsDataSetsApart) {
   // Grasps made without the radius do not go into the same data set.
   ExpectOneLineError(Geomatch("synth --hand gripper3 --objects sphere --per-object 1 -j 1 -o " + out.string()),
                      "other generator settings");
-  ExpectOneLineError(Geomatch("synth --hand gripper3 --objects sphere --keypoint-radius -0.01 -o " + (dir / "x").string()),
-                     "--keypoint-radius");
+  const std::string negative = "synth --hand gripper3 --objects sphere --keypoint-radius -0.01 -o ";
+  ExpectOneLineError(Geomatch(negative + (dir / "x").string()), "--keypoint-radius");
 }
 
 TEST(Cli, SynthRejectsBadInputWithoutWritingAnything) {

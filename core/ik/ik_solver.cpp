@@ -94,7 +94,9 @@ IkSolver::IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOption
   }
   if (options_.restarts < 1) throw Error("IK needs at least one start");
   for (const auto& kp : keypoints_.keypoints) {
-    if (kp.link == keypoints_.palm_center->link && palm_keypoint_ < 0) palm_keypoint_ = static_cast<int>(keypoint_links_.size());
+    if (kp.link == keypoints_.palm_center->link && palm_keypoint_ < 0) {
+      palm_keypoint_ = static_cast<int>(keypoint_links_.size());
+    }
     keypoint_links_.push_back(hand_.LinkIndex(kp.link));
   }
   const auto T = LinkTransforms(hand_, RestPose(hand_));

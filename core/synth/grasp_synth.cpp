@@ -216,7 +216,8 @@ SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const 
   for (const LinkPoint& k : keypoints.keypoints) keypoint_group.push_back(group_of(hand.LinkIndex(k.link)));
   const double radius = options.keypoint_radius;
   // Near keypoints, a denser cloud: the 1000-point one has few points on a fingertip.
-  const HandCloud dense = radius > 0 ? SampleHandCloud(hand, RestPose(hand), kKeypointCloudSize, kHandCloudSeed) : HandCloud{};
+  const HandCloud dense =
+      radius > 0 ? SampleHandCloud(hand, RestPose(hand), kKeypointCloudSize, kHandCloudSeed) : HandCloud{};
   const HandCloud& source = radius > 0 ? dense : cloud_;
   for (int i = 0; i < source.Size(); ++i) {
     const int l = source.link[i];
