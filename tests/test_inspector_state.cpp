@@ -184,6 +184,17 @@ TEST(InspectorState, IkReachesTargetsTakenFromAPose) {
   EXPECT_THROW(s.OpenContacts(dir.Write("b.json", R"({"hand": "barrett", "contacts": []})")), Error);
   EXPECT_THROW(s.OpenContacts(dir.Write("f.json", R"({"contacts": [[0,0,0]]})")), Error);
   EXPECT_DOUBLE_EQ((*s.ik_targets())(3, 2), 0.1);  // a refused file leaves the targets alone
+
+  // With normals the solve also starts against the palm contact's normal, as `geomatch ik`
+  // does: out of reach, no start stops the search early, so twice the starts.
+  const std::string far = R"([[0,0,2],[0,0,2],[0,0,2],[0,0,2],[0,0,2],[0,0,2]])";
+  s.OpenContacts(dir.Write("n.json", R"({"hand": "gripper3", "contacts": )" + far + R"(, "normals": )" +
+                                         R"([[0,0,1],[0,0,1],[0,0,1],[0,0,1],[0,0,1],[0,0,1]]})"));
+  s.SolveIk();
+  EXPECT_EQ(s.ik_result()->starts, 2 * s.ik_restarts);
+  s.OpenContacts(dir.Write("m.json", R"({"hand": "gripper3", "contacts": )" + far + "}"));
+  s.SolveIk();
+  EXPECT_EQ(s.ik_result()->starts, s.ik_restarts);
 }
 
 TEST(InspectorState, ShakeTestRecordsAPlaybackOfTheCurrentGrasp) {

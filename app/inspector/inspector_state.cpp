@@ -111,6 +111,8 @@ void InspectorState::OpenContacts(const fs::path& path) {
   }
   if (!c.object.empty() && c.object != object_name_) LoadObject(c.object);
   ik_targets_ = c.has_normals ? ContactTargets(c.points, c.normals) : c.points;
+  ik_normals_.reset();
+  if (c.has_normals) ik_normals_ = c.normals;
   ik_weights_ = c.weights;
   ik_result_.reset();
   ++ik_version_;
@@ -121,6 +123,7 @@ void InspectorState::TargetsFromPose() {
   if (!hand_) throw Error("no hand loaded");
   const KeypointSet set = editor_.ToSet(hand_->name());
   ik_targets_ = KeypointPositions(*hand_, set, Transforms());
+  ik_normals_.reset();
   ik_weights_.assign(kNumKeypoints, 1.0);
   ik_result_.reset();
   ++ik_version_;
@@ -138,6 +141,7 @@ void InspectorState::SolveIk() {
   const IkSolver solver(*hand_, set, options);
   IkProblem problem;
   problem.targets = *ik_targets_;
+  problem.normals = ik_normals_;  // as `geomatch ik` does with the same file
   problem.weights = ik_weights_;
   if (object_mesh_) {
     problem.object_centre = Bounds(*object_mesh_).center();
@@ -327,6 +331,7 @@ void InspectorState::UpdateLabelHeatmap() {
 
 void InspectorState::ClearIk() {
   ik_targets_.reset();
+  ik_normals_.reset();
   ik_result_.reset();
   ++ik_version_;
 }

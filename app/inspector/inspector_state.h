@@ -148,6 +148,7 @@ class InspectorState {
   mutable std::shared_ptr<const SurfaceDistance> object_distance_;  // built on first use
   std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> ik_targets_;
   std::vector<double> ik_weights_ = std::vector<double>(kNumKeypoints, 1.0);
+  std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> ik_normals_;  // from a contacts file: palm starts
   std::optional<IkResult> ik_result_;
   int ik_version_ = 0;
   std::optional<HandCollision> collision_;  // built on first shake test of a hand
