@@ -55,8 +55,11 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
   const IkSolver solver(hand, keypoints, options);
 
   IkProblem problem;
-  problem.targets = contacts.has_normals ? ContactTargets(contacts.points, contacts.normals) : contacts.points;
-  if (contacts.has_normals) problem.normals = contacts.normals;
+  if (contacts.has_normals) {
+    problem = ContactProblem(contacts.points, contacts.normals);
+  } else {
+    problem.targets = contacts.points;
+  }
   problem.weights = contacts.weights;
   std::optional<SurfaceDistance> surface;
   if (!a.object.empty()) {

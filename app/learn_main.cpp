@@ -212,9 +212,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
     std::vector<Eigen::VectorXd> poses;
     for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
       const PredictedGrasp& g = p.grasps[c];
-      IkProblem problem;
-      problem.targets = ContactTargets(g.contacts, g.normals);
-      problem.normals = g.normals;
+      IkProblem problem = ContactProblem(g.contacts, g.normals);
       for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
       problem.object_centre = object_centre;
       problem.object_surface = &surface;

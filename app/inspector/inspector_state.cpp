@@ -110,9 +110,14 @@ void InspectorState::OpenContacts(const fs::path& path) {
     ThrowFileError(path, "contacts are for hand '" + c.hand + "', not '" + hand_->name() + "'");
   }
   if (!c.object.empty() && c.object != object_name_) LoadObject(c.object);
-  ik_targets_ = c.has_normals ? ContactTargets(c.points, c.normals) : c.points;
-  ik_normals_.reset();
-  if (c.has_normals) ik_normals_ = c.normals;
+  IkProblem problem;
+  if (c.has_normals) {
+    problem = ContactProblem(c.points, c.normals);
+  } else {
+    problem.targets = c.points;
+  }
+  ik_targets_ = problem.targets;
+  ik_normals_ = problem.normals;
   ik_weights_ = c.weights;
   ik_result_.reset();
   ++ik_version_;

@@ -47,9 +47,7 @@ BaselineGrasp RandomContacts(const IkSolver& solver, const BaselineObject& objec
     g.contacts.row(i) = object.cloud->points.row(v);
     normals.row(i) = object.cloud->normals.row(v);
   }
-  IkProblem problem;
-  problem.targets = ContactTargets(g.contacts, normals);
-  problem.normals = normals;
+  IkProblem problem = ContactProblem(g.contacts, normals);
   problem.object_centre = object.centre;
   problem.object_surface = object.surface;
   g.q = solver.Solve(problem).q;

@@ -86,6 +86,14 @@ Eigen::Matrix<double, kNumKeypoints, 3> ContactTargets(const Eigen::Matrix<doubl
   return targets;
 }
 
+IkProblem ContactProblem(const Eigen::Matrix<double, kNumKeypoints, 3>& points,
+                         const Eigen::Matrix<double, kNumKeypoints, 3>& normals) {
+  IkProblem problem;
+  problem.targets = ContactTargets(points, normals);
+  problem.normals = normals;
+  return problem;
+}
+
 IkSolver::IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOptions options)
     : hand_(hand), keypoints_(keypoints), options_(options) {
   ValidateKeypoints(keypoints_, hand_, "IK keypoints");

@@ -106,6 +106,11 @@ Eigen::Matrix<double, kNumKeypoints, 3> ContactTargets(const Eigen::Matrix<doubl
                                                        const Eigen::Matrix<double, kNumKeypoints, 3>& normals,
                                                        double offset = 0.005);
 
+// The problem for predicted contacts with outward normals: those targets, and the normals for
+// the palm starts (weights 1, no object; the caller adds those).
+IkProblem ContactProblem(const Eigen::Matrix<double, kNumKeypoints, 3>& points,
+                         const Eigen::Matrix<double, kNumKeypoints, 3>& normals);
+
 // Each point moved to the nearest surface sample, with that sample's outward normal: test
 // contacts from a pose's keypoints.
 void SnapToSurface(const SurfaceDistance& surface, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
