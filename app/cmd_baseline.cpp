@@ -15,7 +15,7 @@ namespace geomatch::app {
 namespace {
 
 struct BaselineArgs {
-  std::string method = "approach", hand, object, keypoints, out;
+  std::string method = "approach", hand, object, keypoints, out, approach_choice = "cost";
   int count = 4, candidates = 1;
   uint64_t seed = 0;
   bool eval = false;
@@ -36,7 +36,8 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   object.surface = &surface;
   object.cloud = &cloud;
   object.centre = Bounds(mesh).center();
-  const std::vector<BaselineGrasp> grasps = BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, a.candidates);
+  const std::vector<BaselineGrasp> grasps =
+      BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, a.candidates, a.approach_choice == "touch");
   nlohmann::json out = nlohmann::json::array();
   std::vector<Eigen::VectorXd> poses;
   std::vector<std::string> labels;
@@ -79,6 +80,10 @@ void AddBaselineCommand(CLI::App& app) {
                   "tries per grasp; keep the one that touches the object best (as predict --candidates)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--approach-choice", a.approach_choice,
+                  "random: which IK approach's pose a try keeps, cost or touch (as predict --approach-choice)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cost", "touch"}));
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
   cmd->add_flag("--eval", a.eval, "run the shake test on every grasp");
   cmd->add_option("-o,--out", a.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

@@ -103,7 +103,7 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
 }
 
 struct PredictArgs {
-  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints;
+  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "cost";
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1;
@@ -202,27 +202,38 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   ik_options.penetration = true;
   ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, keypoints, ik_options);
+  if (a.approach_choice != "cost" && a.approach_choice != "touch") {
+    throw Error("--approach-choice must be cost or touch, not '" + a.approach_choice + "'");
+  }
+  const bool by_touch = a.approach_choice == "touch";
   const TouchMeter touch_meter(hand, surface);
   nlohmann::json grasps = nlohmann::json::array();
   std::vector<GraspSpec> specs;
   std::vector<const PredictedGrasp*> picked;
   double ik_seconds = 0;
   for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(a.candidates)) {
+    // Every chain's pose (with --approach-choice touch, one per IK approach) competes by touch.
     std::vector<IkResult> solved;
     std::vector<Eigen::VectorXd> poses;
+    std::vector<size_t> chain_of;
     for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
       const PredictedGrasp& g = p.grasps[c];
       IkProblem problem = ContactProblem(g.contacts, g.normals);
       for (int i = 0; i < kNumKeypoints; ++i) problem.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
       problem.object_centre = object_centre;
       problem.object_surface = &surface;
-      solved.push_back(solver.Solve(problem));
-      ik_seconds += solved.back().seconds;
-      poses.push_back(solved.back().q);
+      const std::vector<IkResult> results =
+          by_touch ? solver.SolveEachApproach(problem) : std::vector<IkResult>{solver.Solve(problem)};
+      for (const IkResult& r : results) {
+        solved.push_back(r);
+        ik_seconds += r.seconds;
+        poses.push_back(r.q);
+        chain_of.push_back(c);
+      }
     }
     GraspTouch best_touch;
     const size_t chosen = touch_meter.Best(poses, &best_touch);
-    const PredictedGrasp& g = p.grasps[first + chosen];
+    const PredictedGrasp& g = p.grasps[chain_of[chosen]];
     const IkResult& r = solved[chosen];
     picked.push_back(&g);
     nlohmann::json contacts = nlohmann::json::array(), normals = nlohmann::json::array();
@@ -244,7 +255,8 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
                       {"likelihoods", g.probability},
                       {"vertices", g.vertex},
                       {"reach_fallbacks", g.reach_fallbacks},
-                      {"ik_max_error_m", r.max_error}});
+                      {"ik_max_error_m", r.max_error},
+                      {"ik_approach", r.best_start < ik_options.restarts ? "centroid" : "palm"}});
     specs.push_back({hand.name(), a.object, r.q});
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -496,6 +508,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   predict->add_flag("--no-palm-starts", p.no_palm_starts,
                     "IK starts only from the contacts' centroid approach (as before the palm-contact starts)");
+  predict->add_option("--approach-choice", p.approach_choice,
+                      "which IK approach's pose a chain keeps: cost (the lowest final cost of all starts) or "
+                      "touch (each approach's best start competes by touch, as --candidates' chains do)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cost", "touch"}));
   predict->add_option("--candidates", p.candidates,
                       "contact chains per rank: the arg-max one and C-1 drawn from each AR step's 8 most likely "
                       "vertices; the grasp is the IK pose that touches the object best (see README)")

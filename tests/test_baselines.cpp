@@ -120,6 +120,27 @@ TEST(Baselines, CandidatesKeepTheBestTouchingTry) {
   EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), 1, 0, 0), Error);
 }
 
+// Choosing the IK approach by touch: the same contacts, and a pose that touches no worse than the
+// lowest-cost one (which is one of the approaches' poses).
+TEST(Baselines, ApproachByTouchKeepsTheBetterTouchingApproach) {
+  const Fixture f;
+  const HandCloud cloud = SampleHandCloud(f.hand, RestPose(f.hand), kHandCloudSize, kHandCloudSeed);
+  const int count = 6;
+  const auto by_cost = BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5);
+  const auto by_touch =
+      BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5, 1, true);
+  ASSERT_EQ(by_touch.size(), by_cost.size());
+  int changed = 0;
+  for (int g = 0; g < count; ++g) {
+    EXPECT_EQ(by_touch[g].contacts, by_cost[g].contacts);
+    const GraspTouch cost_touch = MeasureTouch(f.hand, cloud, f.surface, by_cost[g].q);
+    const GraspTouch kept = MeasureTouch(f.hand, cloud, f.surface, by_touch[g].q);
+    EXPECT_FALSE(TouchesBetter(cost_touch, kept)) << "grasp " << g;
+    changed += !by_touch[g].q.isApprox(by_cost[g].q);
+  }
+  EXPECT_GT(changed, 0) << "the touch choice kept every lowest-cost pose: the test shows nothing";
+}
+
 // The touch measure: nothing away from the object; a closed grasp touches it from opposite sides;
 // a hand inside it is rejected before any count.
 TEST(GraspTouch, CountsTouchingPointsAndTheSidesTheyStop) {

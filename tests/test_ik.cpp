@@ -142,6 +142,35 @@ TEST(Ik, PalmStartsComeInAgainstThePalmContactsNormal) {
   EXPECT_EQ(solver.Solve(problem).starts, 4);
 }
 
+TEST(Ik, EachApproachGivesItsOwnBestStartAndSolveKeepsTheCheaper) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  const IkSolver solver(hand, keypoints);
+  IkProblem problem;
+  problem.targets = KeypointPositions(hand, keypoints, LinkTransforms(hand, RestPose(hand)));
+  problem.targets.col(0).array() += 2.0;  // out of reach: no start stops the search early
+  problem.object_centre = Eigen::Vector3d(2.3, 0, 0);
+  Eigen::Matrix<double, kNumKeypoints, 3> normals = Eigen::Matrix<double, kNumKeypoints, 3>::Zero();
+  normals.rowwise() = Eigen::RowVector3d(0, 0, 1);
+  problem.normals = normals;
+  const std::vector<IkResult> each = solver.SolveEachApproach(problem);
+  ASSERT_EQ(each.size(), 2u);
+  const int restarts = IkOptions{}.restarts;
+  EXPECT_LT(each[0].best_start, restarts);   // the centroid approach's starts
+  EXPECT_GE(each[1].best_start, restarts);   // the palm contact's
+  EXPECT_EQ(each[0].starts, restarts);
+  EXPECT_EQ(each[1].starts, restarts);
+  // Solve keeps the lowest cost of all eight starts: the same pose as its approach's best.
+  const IkResult all = solver.Solve(problem);
+  EXPECT_EQ(all.q, each[all.best_start / restarts].q);
+  EXPECT_NE(each[0].q, each[1].q);
+  // Without normals there is one approach, and it is Solve.
+  problem.normals.reset();
+  const std::vector<IkResult> one = solver.SolveEachApproach(problem);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].q, solver.Solve(problem).q);
+}
+
 TEST(Ik, PalmStartsSolveGraspsThatSurroundTheObjectCentre) {
   // shadowhand, the most redundant hand: measured 40/40 with palm starts, 34/40 without.
   GEOMATCH_REQUIRE_DATA(root);

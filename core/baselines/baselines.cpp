@@ -39,7 +39,9 @@ double KeypointSpread(const HandModel& hand, const KeypointSet& keypoints, const
   return (p.rowwise() - centre.transpose()).rowwise().norm().sum();
 }
 
-BaselineGrasp RandomContacts(const IkSolver& solver, const BaselineObject& object, Rng& rng) {
+// Six random surface points and their IK pose; with `each_approach`, one grasp per IK approach.
+std::vector<BaselineGrasp> RandomContacts(const IkSolver& solver, const BaselineObject& object, Rng& rng,
+                                          bool each_approach) {
   BaselineGrasp g;
   Eigen::Matrix<double, kNumKeypoints, 3> normals;
   for (int i = 0; i < kNumKeypoints; ++i) {
@@ -50,8 +52,12 @@ BaselineGrasp RandomContacts(const IkSolver& solver, const BaselineObject& objec
   IkProblem problem = ContactProblem(g.contacts, normals);
   problem.object_centre = object.centre;
   problem.object_surface = object.surface;
-  g.q = solver.Solve(problem).q;
-  return g;
+  std::vector<BaselineGrasp> out;
+  for (const IkResult& r : each_approach ? solver.SolveEachApproach(problem) : std::vector{solver.Solve(problem)}) {
+    out.push_back(g);
+    out.back().q = r.q;
+  }
+  return out;
 }
 
 BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoints, const IkSolver& solver,
@@ -139,7 +145,8 @@ const char* BaselineMethodName(BaselineMethod method) {
 }
 
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
-                                          const BaselineObject& object, int count, uint64_t seed, int candidates) {
+                                          const BaselineObject& object, int count, uint64_t seed, int candidates,
+                                          bool approach_by_touch) {
   if (!object.surface) throw Error("baseline grasps need the object's surface");
   if (method == BaselineMethod::kRandomContacts && (!object.cloud || !object.cloud->HasNormals() || object.cloud->Size() == 0)) {
     throw Error("random-contact grasps need the object's cloud with normals");
@@ -150,8 +157,10 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
   options.penetration = true;
   const IkSolver solver(hand, keypoints, options);
   const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), 400, kHandCloudSeed);
-  const std::optional<TouchMeter> touch_meter =
-      candidates > 1 ? std::optional<TouchMeter>(std::in_place, hand, *object.surface) : std::nullopt;
+  const bool each_approach = approach_by_touch && method == BaselineMethod::kRandomContacts;
+  const std::optional<TouchMeter> touch_meter = candidates > 1 || each_approach
+                                                    ? std::optional<TouchMeter>(std::in_place, hand, *object.surface)
+                                                    : std::nullopt;
   std::vector<BaselineGrasp> out;
   for (int g = 0; g < count; ++g) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -159,11 +168,15 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
     std::vector<Eigen::VectorXd> poses;
     for (int c = 0; c < candidates; ++c) {
       Rng rng(c == 0 ? GraspSeed(seed, g) : GraspSeed(GraspSeed(seed, g), c));
-      tries.push_back(method == BaselineMethod::kRandomContacts
-                          ? RandomContacts(solver, object, rng)
-                          : ApproachAndClose(hand, keypoints, solver, cloud, object, rng));
-      tries.back().candidate = c;
-      poses.push_back(tries.back().q);
+      const std::vector<BaselineGrasp> made =
+          method == BaselineMethod::kRandomContacts
+              ? RandomContacts(solver, object, rng, each_approach)
+              : std::vector{ApproachAndClose(hand, keypoints, solver, cloud, object, rng)};
+      for (const BaselineGrasp& m : made) {
+        tries.push_back(m);
+        tries.back().candidate = c;
+        poses.push_back(m.q);
+      }
     }
     BaselineGrasp grasp = std::move(tries[touch_meter ? touch_meter->Best(poses) : 0]);
     grasp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

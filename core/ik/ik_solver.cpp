@@ -165,7 +165,23 @@ void SnapToSurface(const SurfaceDistance& surface, const Eigen::Matrix<double, E
   }
 }
 
+int IkSolver::ApproachCount(const IkProblem& problem) const {
+  return options_.palm_starts && problem.normals && palm_keypoint_ >= 0 ? 2 : 1;
+}
+
 IkResult IkSolver::Solve(const IkProblem& problem) const {
+  return SolveStarts(problem, 0, options_.restarts * ApproachCount(problem));
+}
+
+std::vector<IkResult> IkSolver::SolveEachApproach(const IkProblem& problem) const {
+  std::vector<IkResult> results;
+  for (int a = 0; a < ApproachCount(problem); ++a) {
+    results.push_back(SolveStarts(problem, a * options_.restarts, options_.restarts));
+  }
+  return results;
+}
+
+IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) const {
   const auto start_time = std::chrono::steady_clock::now();
   if (!problem.targets.allFinite()) throw Error("IK targets have non-finite values");
   if (problem.weights.size() != kNumKeypoints) {
@@ -223,15 +239,13 @@ IkResult IkSolver::Solve(const IkProblem& problem) const {
               options_.penetration_weight, maps);
   IkResult best;
   double best_cost = std::numeric_limits<double>::infinity();
-  // Starts: rolls about the centroid approach, then (with normals and a palm keypoint) the same
-  // rolls about the palm contact's approach.
-  const bool palm_starts = options_.palm_starts && problem.normals && palm_keypoint_ >= 0;
-  const int starts = options_.restarts * (palm_starts ? 2 : 1);
-  for (int s = 0; s < starts; ++s) {
+  // Start s rolls the centroid approach (s < restarts) or the palm contact's approach (the next
+  // restarts) by 360 s / restarts degrees.
+  for (int s = first; s < first + count; ++s) {
     const int k = s % options_.restarts;
     const auto [q, final_cost, termination] =
         solve(cost, InitialPose(problem, 2 * M_PI * k / options_.restarts, s >= options_.restarts), &best);
-    best.starts = s + 1;
+    best.starts = s - first + 1;
     if (final_cost < best_cost) {
       best_cost = final_cost;
       best.q = q;

@@ -76,8 +76,14 @@ class IkSolver {
   IkSolver(const HandModel& hand, const KeypointSet& keypoints, IkOptions options = {});
   ~IkSolver();
 
-  // Throws geomatch::Error on non-finite targets or weights, or a wrong weight count.
+  // The lowest-cost start of all. Throws geomatch::Error on non-finite targets or weights, or a
+  // wrong weight count.
   IkResult Solve(const IkProblem& problem) const;
+  // The lowest-cost start of each approach that runs (the centroid's first, then the palm
+  // contact's), each solved as Solve solves its starts: for a caller that chooses between the
+  // approaches by something other than cost (predict --approach-choice touch). IkResult::best_start
+  // >= IkOptions::restarts marks the palm contact's approach.
+  std::vector<IkResult> SolveEachApproach(const IkProblem& problem) const;
   // The heuristic start with roll `roll` (radians) about the approach direction: from the
   // contacts' centroid towards the object centre, or with `palm_side`, against the normal at the
   // palm keypoint's contact (needs normals and a palm keypoint, else the same as without).
@@ -90,6 +96,11 @@ class IkSolver {
   const HandModel& hand() const { return hand_; }
 
  private:
+  // 1, or 2 when the palm contact's approach runs too.
+  int ApproachCount(const IkProblem& problem) const;
+  // Starts first .. first + count - 1 (with the early stop), then the depenetration solve.
+  IkResult SolveStarts(const IkProblem& problem, int first, int count) const;
+
   const HandModel& hand_;
   KeypointSet keypoints_;
   IkOptions options_;
