@@ -15,7 +15,7 @@ namespace geomatch::app {
 namespace {
 
 struct BaselineArgs {
-  std::string method = "approach", hand, object, keypoints, out, approach_choice = "cost";
+  std::string method = "approach", hand, object, keypoints, out, approach_choice = "touch";
   int count = 4, candidates = 1;
   uint64_t seed = 0;
   bool eval = false;

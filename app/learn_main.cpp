@@ -103,7 +103,7 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
 }
 
 struct PredictArgs {
-  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "cost";
+  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch";
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1;
