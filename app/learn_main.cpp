@@ -202,9 +202,6 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   ik_options.penetration = true;
   ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, keypoints, ik_options);
-  if (a.approach_choice != "cost" && a.approach_choice != "touch") {
-    throw Error("--approach-choice must be cost or touch, not '" + a.approach_choice + "'");
-  }
   const bool by_touch = a.approach_choice == "touch";
   const TouchMeter touch_meter(hand, surface);
   nlohmann::json grasps = nlohmann::json::array();

@@ -126,9 +126,9 @@ TEST(Baselines, ApproachByTouchKeepsTheBetterTouchingApproach) {
   const Fixture f;
   const HandCloud cloud = SampleHandCloud(f.hand, RestPose(f.hand), kHandCloudSize, kHandCloudSeed);
   const int count = 6;
-  const auto by_cost = BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5);
-  const auto by_touch =
-      BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5, 1, true);
+  const auto by_cost =
+      BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5, 1, false);
+  const auto by_touch = BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), count, 5);
   ASSERT_EQ(by_touch.size(), by_cost.size());
   int changed = 0;
   for (int g = 0; g < count; ++g) {

@@ -40,10 +40,11 @@ const char* BaselineMethodName(BaselineMethod method);
 // `count` grasps, seeded: grasp g uses seed (seed, g), so any one can be reproduced alone.
 // With `candidates` C > 1, each grasp is the best-touching (TouchesBetter) of C tries, the
 // first of which is the C = 1 grasp: the selection GeoMatch's predict --candidates applies.
-// With `approach_by_touch`, a random-contact try's IK gives a pose per approach
-// (IkSolver::SolveEachApproach) and those compete by touch too (predict --approach-choice touch).
+// With `approach_by_touch` (as predict's default --approach-choice touch), a random-contact try's
+// IK gives a pose per approach (IkSolver::SolveEachApproach) and those compete by touch too;
+// without it, the try keeps IkSolver::Solve's lowest-cost pose.
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
                                           const BaselineObject& object, int count, uint64_t seed, int candidates = 1,
-                                          bool approach_by_touch = false);
+                                          bool approach_by_touch = true);
 
 }  // namespace geomatch
