@@ -253,7 +253,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
                       {"vertices", g.vertex},
                       {"reach_fallbacks", g.reach_fallbacks},
                       {"ik_max_error_m", r.max_error},
-                      {"ik_approach", r.best_start < ik_options.restarts ? "centroid" : "palm"}});
+                      {"ik_approach", r.palm_approach ? "palm" : "centroid"}});
     specs.push_back({hand.name(), a.object, r.q});
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

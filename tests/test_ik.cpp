@@ -158,6 +158,8 @@ TEST(Ik, EachApproachGivesItsOwnBestStartAndSolveKeepsTheCheaper) {
   const int restarts = IkOptions{}.restarts;
   EXPECT_LT(each[0].best_start, restarts);   // the centroid approach's starts
   EXPECT_GE(each[1].best_start, restarts);   // the palm contact's
+  EXPECT_FALSE(each[0].palm_approach);
+  EXPECT_TRUE(each[1].palm_approach);
   EXPECT_EQ(each[0].starts, restarts);
   EXPECT_EQ(each[1].starts, restarts);
   // Solve keeps the lowest cost of all eight starts: the same pose as its approach's best.

@@ -250,6 +250,7 @@ IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) c
       best_cost = final_cost;
       best.q = q;
       best.best_start = s;
+      best.palm_approach = s >= options_.restarts;
       best.termination = termination;
       measure(q, surface_points, &best);
     }

@@ -66,6 +66,7 @@ struct IkResult {
   int iterations = 0;                // over all starts
   int starts = 0;                    // starts run
   int best_start = 0;
+  bool palm_approach = false;        // the best start came in against the palm contact's normal
   double seconds = 0;
   std::string termination;           // Ceres's reason for the best start
 };
@@ -81,8 +82,8 @@ class IkSolver {
   IkResult Solve(const IkProblem& problem) const;
   // The lowest-cost start of each approach that runs (the centroid's first, then the palm
   // contact's), each solved as Solve solves its starts: for a caller that chooses between the
-  // approaches by something other than cost (predict --approach-choice touch). IkResult::best_start
-  // >= IkOptions::restarts marks the palm contact's approach.
+  // approaches by something other than cost (predict --approach-choice touch); each result's
+  // palm_approach says which it is.
   std::vector<IkResult> SolveEachApproach(const IkProblem& problem) const;
   // The heuristic start with roll `roll` (radians) about the approach direction: from the
   // contacts' centroid towards the object centre, or with `palm_side`, against the normal at the
