@@ -16,6 +16,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 #include <tuple>
 #include <torch/csrc/autograd/profiler_legacy.h>
@@ -58,12 +59,14 @@ void WriteLossCurve(const fs::path& path, const std::vector<EpochMetrics>& histo
 struct TrainArgs {
   std::string dataset, preset = "cpu", out, hands, val_objects, init;
   int epochs = 0, batch = 0, per_object = 0;
+  std::optional<uint64_t> seed;
 };
 
 void RunTrain(const TrainArgs& a, const DataRoot& root) {
   ModelConfig config = PresetConfig(a.preset);
   if (a.epochs > 0) config.epochs = a.epochs;
   if (a.batch > 0) config.batch = a.batch;
+  if (a.seed) config.seed = *a.seed;
   const GraspDataset dataset = GraspDataset::Open(a.dataset);
   std::cerr << "train: loading " << a.dataset << " (labels, graphs)\n";
   const TrainingSet set(dataset, root, config, SplitList(a.hands));
@@ -93,13 +96,102 @@ void RunTrain(const TrainArgs& a, const DataRoot& root) {
   o.on_epoch = [&](const EpochMetrics& m) {
     history.push_back(m);
     std::fprintf(stderr,
-                 "epoch %3d  train %.4f  val %.4f  precision %.3f  recall %.3f  top-1 %.1f mm (random %.1f mm)  %.1f s\n",
+                 "epoch %3d  train %.4f  val %.4f  precision %.3f  recall %.3f  top-1 %.1f mm (random %.1f mm)  "
+                 "rank %.3f  AR top-1 %.1f mm, rank %.3f  %.1f s\n",
                  m.epoch, m.train_loss, m.val_loss, m.precision, m.recall, 1000 * m.top1_error,
-                 1000 * m.random_top1_error, m.seconds);
+                 1000 * m.random_top1_error, m.rank, 1000 * m.ar_top1_error, m.ar_rank, m.seconds);
   };
   const auto all = Train(config, set, o);
   WriteLossCurve(fs::path(a.out) / "loss.png", all);
   std::cout << "trained " << all.size() << " epochs -> " << (fs::path(a.out) / "best.pt").string() << " (log.csv, loss.png)\n";
+}
+
+struct EvaluateArgs {
+  std::string model, dataset, hands, val_objects, split = "val";
+};
+
+// A reference for the P_F rank that needs no network: each grasp's true contact ranked under
+// a map made from the other grasps of the same hand and object (a 1 cm Gaussian at each of
+// their contacts of that keypoint). No map of the object and hand alone can rank the contacts
+// of grasps it cannot see much better than their neighbours do.
+double DensityRank(const TrainingSet& set, const std::vector<int>& indices) {
+  std::map<std::pair<int, int>, std::vector<int>> groups;
+  for (int i : indices) groups[{set.samples()[i].hand, set.samples()[i].object}].push_back(i);
+  constexpr double kSigma = 0.01;
+  double sum = 0;
+  int count = 0;
+  for (const auto& [key, members] : groups) {
+    const Points& p = set.objects()[key.second].points;
+    const Eigen::Index n = p.rows();
+    for (int k = 0; k < kNumKeypoints; ++k) {
+      for (int s : members) {
+        const ContactLabels& l = set.samples()[s].labels;
+        if (!l.in_contact[k]) continue;
+        Eigen::VectorXd score = Eigen::VectorXd::Zero(n);
+        for (int o : members) {
+          const ContactLabels& other = set.samples()[o].labels;
+          if (o == s || !other.in_contact[k]) continue;
+          const Eigen::RowVector3d c = p.row(other.nearest[k]);
+          score += (-(p.rowwise() - c).rowwise().squaredNorm() / (2 * kSigma * kSigma)).array().exp().matrix();
+        }
+        const double truth = score[l.nearest[k]];
+        sum += static_cast<double>((score.array() > truth).count()) / static_cast<double>(n - 1);
+        ++count;
+      }
+    }
+  }
+  return count ? sum / count : 0;
+}
+
+// The validation metrics of a checkpoint, per hand, on a data set's split (the same split as
+// `train` makes with the same --val-objects).
+void RunEvaluate(const EvaluateArgs& a, const DataRoot& root) {
+  const CheckpointHeader header = ReadCheckpointHeader(a.model);
+  GeoMatchNet net(header.config);
+  LoadCheckpoint(a.model, net);
+  const GraspDataset dataset = GraspDataset::Open(a.dataset);
+  std::vector<std::string> hands = SplitList(a.hands);
+  if (hands.empty()) {  // the model's hands that the data set has
+    for (const std::string& h : header.hands) {
+      if (dataset.manifest().hands.count(h)) hands.push_back(h);
+    }
+    if (hands.empty()) throw Error("data set " + a.dataset + " has none of the model's hands");
+  }
+  for (const std::string& h : hands) {
+    if (std::find(header.hands.begin(), header.hands.end(), h) == header.hands.end()) {
+      ThrowFileError(a.model, "was not trained on hand '" + h + "'");
+    }
+  }
+  const TrainingSet set(dataset, root, header.config, hands);
+  std::vector<int> train, val;
+  SplitByObject(set, SplitList(a.val_objects), &train, &val);
+  std::vector<int> chosen = a.split == "train" ? train : val;
+  if (a.split == "all") chosen.insert(chosen.end(), train.begin(), train.end());
+  if (chosen.empty()) throw Error("data set " + a.dataset + " has no " + a.split + " grasps for these hands");
+  std::set<std::string> objects;
+  for (int i : chosen) objects.insert(set.objects()[set.samples()[i].object].name);
+  std::string names;
+  for (const std::string& o : objects) names += (names.empty() ? "" : ", ") + o;
+  std::printf("%s on %s, %s split (%zu grasps; objects %s)\n", a.model.c_str(), a.dataset.c_str(), a.split.c_str(),
+              chosen.size(), names.c_str());
+  std::printf("rank: the true contact vertex's rank among the object's points, 0 best, 0.5 chance; data rank: its\n"
+              "rank under the other grasps' contacts on the same object (a reference no P_F can beat by much)\n\n");
+  std::printf("| hand | grasps | loss | P_F top-1 mm | random mm | P_F rank | data rank | AR top-1 mm | AR rank |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  auto row = [&](const std::string& name, const std::vector<int>& indices) {
+    const EpochMetrics m = Evaluate(net, set, indices, header.config.batch);
+    std::printf("| %s | %zu | %.4f | %.1f | %.1f | %.3f | %.3f | %.1f | %.3f |\n", name.c_str(), indices.size(),
+                m.val_loss, 1000 * m.top1_error, 1000 * m.random_top1_error, m.rank, DensityRank(set, indices),
+                1000 * m.ar_top1_error, m.ar_rank);
+  };
+  for (size_t h = 0; h < set.hands().size(); ++h) {
+    std::vector<int> of_hand;
+    for (int i : chosen) {
+      if (set.samples()[i].hand == static_cast<int>(h)) of_hand.push_back(i);
+    }
+    if (!of_hand.empty()) row(set.hands()[h].name, of_hand);
+  }
+  if (set.hands().size() > 1) row("all", chosen);
 }
 
 struct PredictArgs {
@@ -475,11 +567,22 @@ int main(int argc, char** argv) {
   train->add_option("--val-objects", t.val_objects, "validation objects (a,b); default every fifth object");
   train->add_option("--epochs", t.epochs, "epochs (default: the preset's)");
   train->add_option("--batch", t.batch, "batch size (default: the preset's)");
+  train->add_option("--seed", t.seed, "seed of the weights, shuffles and augmentation (default: the preset's, 42)");
   train->add_option("--per-object", t.per_object, "use the first N grasps of each hand and object only (training and validation)");
   train->add_option("--init", t.init, "start from this checkpoint's weights (fine-tuning; same preset)")
       ->check(CLI::ExistingFile);
   train->add_option("-o,--out", t.out, "run folder: last.pt, best.pt, log.csv, loss.png")->required();
   train->callback([train_data] { RunTrain(t, ResolveDataRoot(*train_data)); });
+
+  static EvaluateArgs ev;
+  auto* evaluate = app.add_subcommand("evaluate", "a checkpoint's contact-map metrics per hand on a data set split");
+  std::string* evaluate_data = AddDataOption(evaluate);
+  evaluate->add_option("--model", ev.model, "checkpoint (best.pt)")->required()->check(CLI::ExistingFile);
+  evaluate->add_option("--dataset", ev.dataset, "data set from geomatch synth")->required();
+  evaluate->add_option("--hands", ev.hands, "these hands only (a,b); default the model's hands in the data set");
+  evaluate->add_option("--val-objects", ev.val_objects, "validation objects as given to train (default every fifth)");
+  evaluate->add_option("--split", ev.split, "val | train | all")->capture_default_str()->check(CLI::IsMember({"val", "train", "all"}));
+  evaluate->callback([evaluate_data] { RunEvaluate(ev, ResolveDataRoot(*evaluate_data)); });
 
   static PredictArgs p;
   auto* predict = app.add_subcommand("predict", "contacts, IK poses (and shake tests) for a hand on an object");

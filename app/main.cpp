@@ -36,7 +36,7 @@ int RunLearn(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && (std::strcmp(argv[1], "train") == 0 || std::strcmp(argv[1], "predict") == 0 ||
-                   std::strcmp(argv[1], "learn-bench") == 0 ||
+                   std::strcmp(argv[1], "evaluate") == 0 || std::strcmp(argv[1], "learn-bench") == 0 ||
                    (std::strcmp(argv[1], "dataset") == 0 && argc > 2 &&
                     (std::strcmp(argv[2], "import") == 0 || std::strcmp(argv[2], "export") == 0)))) {
     if (std::strcmp(argv[1], "learn-bench") == 0) argv[1] = const_cast<char*>("bench");
@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   // Listed for --help; run by geomatch-learn (see RunLearn).
   app.add_subcommand("train", "train the GeoMatch network on a data set (runs geomatch-learn train)");
   app.add_subcommand("predict", "predict grasps with a trained model (runs geomatch-learn predict)");
+  app.add_subcommand("evaluate", "a model's contact-map metrics per hand on a data set (runs geomatch-learn evaluate)");
   app.add_subcommand("learn-bench", "time a training step and inference (runs geomatch-learn bench)");
   try {
     app.parse(argc, argv);

@@ -448,6 +448,34 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   EXPECT_NE(again.output.find("labels of 1 of 1 hand(s) from the cache"), std::string::npos) << again.output;
   for (const char* f : {"best.pt", "last.pt", "log.csv", "loss.png"}) EXPECT_TRUE(std::filesystem::exists(run / f)) << f;
   EXPECT_TRUE(IsPng(run / "loss.png"));
+  // Another seed trains another model (same data, same split).
+  const CliRun seeded = Geomatch("train --dataset " + ds.string() + " --preset cpu --epochs 1 --seed 3 -o " +
+                                 (dir / "run3").string());
+  ASSERT_EQ(seeded.code, 0) << seeded.output;
+  auto first_row = [](const std::filesystem::path& csv) {
+    std::ifstream in(csv);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    return row.substr(0, row.rfind(','));  // without the seconds
+  };
+  EXPECT_NE(first_row(dir / "run2" / "log.csv"), first_row(dir / "run3" / "log.csv"));
+  // evaluate: the metrics of a checkpoint per hand on the split train held out (box, the first
+  // of every fifth object by name), and on the training split.
+  const CliRun evaluated = Geomatch("evaluate --model " + (run / "best.pt").string() + " --dataset " + ds.string());
+  ASSERT_EQ(evaluated.code, 0) << evaluated.output;
+  EXPECT_NE(evaluated.output.find("val split (3 grasps; objects box)"), std::string::npos) << evaluated.output;
+  EXPECT_NE(evaluated.output.find("| gripper2 | 3 | "), std::string::npos) << evaluated.output;
+  const CliRun on_train =
+      Geomatch("evaluate --model " + (run / "best.pt").string() + " --dataset " + ds.string() + " --split train");
+  ASSERT_EQ(on_train.code, 0) << on_train.output;
+  EXPECT_NE(on_train.output.find("| gripper2 | 9 | "), std::string::npos) << on_train.output;
+  ExpectOneLineError(Geomatch("evaluate --model " + (run / "best.pt").string() + " --dataset " + ds.string() +
+                              " --split test"),
+                     "--split");
+  ExpectOneLineError(Geomatch("evaluate --model " + (run / "best.pt").string() + " --dataset " + ds.string() +
+                              " --hands gripper3"),
+                     "was not trained on hand 'gripper3'");
   const auto grasps = dir / "grasps.json", maps = dir / "maps.json";
   const CliRun predict = Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box " +
                                   "--topk 0,20 --eval --maps " + maps.string() + " -o " + grasps.string());

@@ -365,6 +365,14 @@ TEST(GeoMatchNet, TrainingLearnsContactsBetterThanRandomAndResumesExactly) {
   EXPECT_LT(history.back().val_loss, history.front().val_loss);
   EXPECT_LT(history.back().top1_error, 0.8 * history.back().random_top1_error)
       << "top-1 " << history.back().top1_error << " m vs random " << history.back().random_top1_error << " m";
+  // The true contacts rank above most vertices, under P_F and under the AR modules (0.5: chance).
+  EXPECT_LT(history.back().rank, 0.25);
+  EXPECT_LT(history.back().ar_rank, 0.25);
+  EXPECT_LT(history.back().ar_top1_error, 0.8 * history.back().random_top1_error);
+  for (const EpochMetrics& m : history) {
+    EXPECT_GE(m.rank, 0);
+    EXPECT_GE(m.ar_rank, 0);
+  }
   EXPECT_TRUE(std::filesystem::exists(o.out / "best.pt"));
   EXPECT_TRUE(std::filesystem::exists(o.out / "log.csv"));
   EXPECT_EQ(ReadCheckpointHeader(o.out / "last.pt").epoch, 8);

@@ -203,8 +203,8 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
   net->eval();
   const torch::Device device = net->parameters().front().device();
   EpochMetrics m;
-  double loss = 0, tp = 0, fp = 0, fn = 0, top1 = 0, random_top1 = 0;
-  int contacts = 0, batches = 0;
+  double loss = 0, tp = 0, fp = 0, fn = 0, top1 = 0, random_top1 = 0, rank = 0, ar_top1 = 0, ar_rank = 0;
+  int contacts = 0, ar_contacts = 0, batches = 0;
   Rng rng(12345);
   for (size_t start = 0; start < indices.size(); start += batch_size) {
     const std::vector<int> chunk(indices.begin() + start,
@@ -218,17 +218,37 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
     tp += (predicted & truth).sum().item<double>();
     fp += (predicted & ~truth).sum().item<double>();
     fn += (~predicted & truth).sum().item<double>();
-    const torch::Tensor best = out.likelihood.argmax(1).cpu();  // [B, 6]
-    auto best_a = best.accessor<int64_t, 2>();
+    const torch::Tensor likelihood = out.likelihood.cpu().contiguous();  // [B, N, 6]
+    std::vector<torch::Tensor> ar;                                       // 6 x [B, N]; ar[0] unused
+    ar.push_back(torch::Tensor());
+    for (const torch::Tensor& t : out.ar) ar.push_back(t.cpu().contiguous());
+    const auto lk = likelihood.accessor<float, 3>();
+    const int64_t n = likelihood.size(1);
     for (size_t s = 0; s < chunk.size(); ++s) {
       const NetSample& sample = set.samples()[chunk[s]];
       const Points& p = set.objects()[sample.object].points;
       for (int i = 0; i < kNumKeypoints; ++i) {
         if (!sample.labels.in_contact[i]) continue;
-        const Eigen::Vector3d truth_p = p.row(sample.labels.nearest[i]).transpose();
-        top1 += (p.row(best_a[s][i]).transpose() - truth_p).norm();
+        const int truth_v = sample.labels.nearest[i];
+        const Eigen::Vector3d truth_p = p.row(truth_v).transpose();
+        // The arg-max and the true vertex's rank of a score column.
+        auto score = [&](auto&& at, double* top1_sum, double* rank_sum) {
+          int64_t best = 0, above = 0;
+          for (int64_t v = 0; v < n; ++v) {
+            if (at(v) > at(best)) best = v;
+            above += at(v) > at(truth_v);
+          }
+          *top1_sum += (p.row(best).transpose() - truth_p).norm();
+          *rank_sum += static_cast<double>(above) / static_cast<double>(n - 1);
+        };
+        score([&](int64_t v) { return lk[s][v][i]; }, &top1, &rank);
         random_top1 += (p.row(rng.UniformInt(static_cast<int>(p.rows()))).transpose() - truth_p).norm();
         ++contacts;
+        if (i > 0) {
+          const float* a = ar[i].data_ptr<float>() + static_cast<int64_t>(s) * n;
+          score([&](int64_t v) { return a[v]; }, &ar_top1, &ar_rank);
+          ++ar_contacts;
+        }
       }
     }
   }
@@ -238,6 +258,9 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
   m.recall = tp + fn > 0 ? tp / (tp + fn) : 0;
   m.top1_error = contacts ? top1 / contacts : 0;
   m.random_top1_error = contacts ? random_top1 / contacts : 0;
+  m.rank = contacts ? rank / contacts : 0;
+  m.ar_top1_error = ar_contacts ? ar_top1 / ar_contacts : 0;
+  m.ar_rank = ar_contacts ? ar_rank / ar_contacts : 0;
   return m;
 }
 
@@ -358,6 +381,9 @@ std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& se
         m.top1_error = e.at("top1_error_m");
         m.random_top1_error = e.at("random_top1_error_m");
         m.seconds = e.at("seconds");
+        m.rank = e.value("rank", 0.0);  // runs from before these columns
+        m.ar_top1_error = e.value("ar_top1_error_m", 0.0);
+        m.ar_rank = e.value("ar_rank", 0.0);
         history.push_back(m);
       }
     }
@@ -401,14 +427,18 @@ std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& se
     for (const EpochMetrics& e : history) {
       rows.push_back({{"epoch", e.epoch}, {"train_loss", e.train_loss}, {"val_loss", e.val_loss},
                       {"precision", e.precision}, {"recall", e.recall}, {"top1_error_m", e.top1_error},
-                      {"random_top1_error_m", e.random_top1_error}, {"seconds", e.seconds}});
+                      {"random_top1_error_m", e.random_top1_error}, {"rank", e.rank},
+                      {"ar_top1_error_m", e.ar_top1_error}, {"ar_rank", e.ar_rank}, {"seconds", e.seconds}});
     }
     WriteJsonFileAtomically(history_file, rows);
-    std::string csv = "epoch,train_loss,val_loss,precision,recall,top1_error_m,random_top1_error_m,seconds\n";
+    std::string csv =
+        "epoch,train_loss,val_loss,precision,recall,top1_error_m,random_top1_error_m,rank,ar_top1_error_m,ar_rank,"
+        "seconds\n";
     for (const EpochMetrics& e : history) {
       char line[256];
-      std::snprintf(line, sizeof line, "%d,%.6g,%.6g,%.4f,%.4f,%.5f,%.5f,%.2f\n", e.epoch, e.train_loss, e.val_loss,
-                    e.precision, e.recall, e.top1_error, e.random_top1_error, e.seconds);
+      std::snprintf(line, sizeof line, "%d,%.6g,%.6g,%.4f,%.4f,%.5f,%.5f,%.4f,%.5f,%.4f,%.2f\n", e.epoch, e.train_loss,
+                    e.val_loss, e.precision, e.recall, e.top1_error, e.random_top1_error, e.rank, e.ar_top1_error,
+                    e.ar_rank, e.seconds);
       csv += line;
     }
     WriteTextAtomically(options.out / "log.csv", csv);
