@@ -161,6 +161,13 @@ void RunEvaluate(const EvaluateArgs& a, const DataRoot& root) {
     if (std::find(header.hands.begin(), header.hands.end(), h) == header.hands.end()) {
       ThrowFileError(a.model, "was not trained on hand '" + h + "'");
     }
+    // The labels come from the data set's keypoints: they must be the ones the model learnt.
+    const auto in_data = dataset.manifest().hands.find(h);
+    const auto in_model = header.keypoint_hashes.find(h);
+    if (in_data != dataset.manifest().hands.end() && in_model != header.keypoint_hashes.end() &&
+        in_data->second.keypoints_hash != in_model->second) {
+      ThrowFileError(a.model, "was trained with other keypoints of '" + h + "' than data set " + a.dataset + " has");
+    }
   }
   const TrainingSet set(dataset, root, header.config, hands);
   std::vector<int> train, val;

@@ -476,6 +476,20 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ExpectOneLineError(Geomatch("evaluate --model " + (run / "best.pt").string() + " --dataset " + ds.string() +
                               " --hands gripper3"),
                      "was not trained on hand 'gripper3'");
+  {  // A data set labelled with other keypoints of the hand is not the model's to evaluate on.
+    const HandModel hand = LoadHand("gripper2", std::nullopt);
+    KeypointSet moved = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+    moved.keypoints[0].p_link.x() += 0.002;
+    SaveKeypoints(dir / "moved.json", moved, hand);
+    const auto other = dir / "other";
+    ASSERT_EQ(Geomatch("synth --hand gripper2 --objects box --per-object 2 --keypoints " + (dir / "moved.json").string() +
+                       " -o " + other.string())
+                  .code,
+              0);
+    ExpectOneLineError(Geomatch("evaluate --model " + (run / "best.pt").string() + " --dataset " + other.string() +
+                                " --split all"),
+                       "was trained with other keypoints of 'gripper2'");
+  }
   const auto grasps = dir / "grasps.json", maps = dir / "maps.json";
   const CliRun predict = Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box " +
                                   "--topk 0,20 --eval --maps " + maps.string() + " -o " + grasps.string());
