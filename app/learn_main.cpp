@@ -135,7 +135,7 @@ double DensityRank(const TrainingSet& set, const std::vector<int>& indices) {
           score += (-(p.rowwise() - c).rowwise().squaredNorm() / (2 * kSigma * kSigma)).array().exp().matrix();
         }
         const double truth = score[l.nearest[k]];
-        sum += static_cast<double>((score.array() > truth).count()) / static_cast<double>(n - 1);
+        sum += n > 1 ? static_cast<double>((score.array() > truth).count()) / static_cast<double>(n - 1) : 0;
         ++count;
       }
     }
