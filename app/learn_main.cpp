@@ -113,34 +113,42 @@ struct EvaluateArgs {
 // A reference for the P_F rank that needs no network: each grasp's true contact ranked under
 // a map made from the other grasps of the same hand and object (a 1 cm Gaussian at each of
 // their contacts of that keypoint). No map of the object and hand alone can rank the contacts
-// of grasps it cannot see much better than their neighbours do.
-double DensityRank(const TrainingSet& set, const std::vector<int>& indices) {
+// of grasps it cannot see much better than their neighbours do. Sums of ranks and their count,
+// so that rows of several hands add up.
+struct RankSum {
+  double sum = 0;
+  int count = 0;
+};
+RankSum DensityRank(const TrainingSet& set, const std::vector<int>& indices) {
   std::map<std::pair<int, int>, std::vector<int>> groups;
   for (int i : indices) groups[{set.samples()[i].hand, set.samples()[i].object}].push_back(i);
   constexpr double kSigma = 0.01;
-  double sum = 0;
-  int count = 0;
+  RankSum out;
   for (const auto& [key, members] : groups) {
     const Points& p = set.objects()[key.second].points;
     const Eigen::Index n = p.rows();
     for (int k = 0; k < kNumKeypoints; ++k) {
-      for (int s : members) {
-        const ContactLabels& l = set.samples()[s].labels;
+      // Each member's Gaussian over the object once (empty when keypoint k is not in contact).
+      std::vector<Eigen::VectorXd> bump(members.size());
+      for (size_t m = 0; m < members.size(); ++m) {
+        const ContactLabels& l = set.samples()[members[m]].labels;
         if (!l.in_contact[k]) continue;
+        const Eigen::RowVector3d c = p.row(l.nearest[k]);
+        bump[m] = (-(p.rowwise() - c).rowwise().squaredNorm() / (2 * kSigma * kSigma)).array().exp().matrix();
+      }
+      for (size_t m = 0; m < members.size(); ++m) {
+        if (bump[m].size() == 0) continue;
         Eigen::VectorXd score = Eigen::VectorXd::Zero(n);
-        for (int o : members) {
-          const ContactLabels& other = set.samples()[o].labels;
-          if (o == s || !other.in_contact[k]) continue;
-          const Eigen::RowVector3d c = p.row(other.nearest[k]);
-          score += (-(p.rowwise() - c).rowwise().squaredNorm() / (2 * kSigma * kSigma)).array().exp().matrix();
+        for (size_t o = 0; o < members.size(); ++o) {
+          if (o != m && bump[o].size() > 0) score += bump[o];
         }
-        const double truth = score[l.nearest[k]];
-        sum += n > 1 ? static_cast<double>((score.array() > truth).count()) / static_cast<double>(n - 1) : 0;
-        ++count;
+        const double truth = score[set.samples()[members[m]].labels.nearest[k]];
+        out.sum += n > 1 ? static_cast<double>((score.array() > truth).count()) / static_cast<double>(n - 1) : 0;
+        ++out.count;
       }
     }
   }
-  return count ? sum / count : 0;
+  return out;
 }
 
 // The validation metrics of a checkpoint, per hand, on a data set's split (the same split as
@@ -163,9 +171,7 @@ void RunEvaluate(const EvaluateArgs& a, const DataRoot& root) {
     }
     // The labels come from the data set's keypoints: they must be the ones the model learnt.
     const auto in_data = dataset.manifest().hands.find(h);
-    const auto in_model = header.keypoint_hashes.find(h);
-    if (in_data != dataset.manifest().hands.end() && in_model != header.keypoint_hashes.end() &&
-        in_data->second.keypoints_hash != in_model->second) {
+    if (in_data != dataset.manifest().hands.end() && in_data->second.keypoints_hash != header.keypoint_hashes.at(h)) {
       ThrowFileError(a.model, "was trained with other keypoints of '" + h + "' than data set " + a.dataset + " has");
     }
   }
@@ -185,20 +191,25 @@ void RunEvaluate(const EvaluateArgs& a, const DataRoot& root) {
               "rank under the other grasps' contacts on the same object (a reference no P_F can beat by much)\n\n");
   std::printf("| hand | grasps | loss | P_F top-1 mm | random mm | P_F rank | data rank | AR top-1 mm | AR rank |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  auto row = [&](const std::string& name, const std::vector<int>& indices) {
+  auto row = [&](const std::string& name, const std::vector<int>& indices, const RankSum& density) {
     const EpochMetrics m = Evaluate(net, set, indices, header.config.batch);
     std::printf("| %s | %zu | %.4f | %.1f | %.1f | %.3f | %.3f | %.1f | %.3f |\n", name.c_str(), indices.size(),
-                m.val_loss, 1000 * m.top1_error, 1000 * m.random_top1_error, m.rank, DensityRank(set, indices),
-                1000 * m.ar_top1_error, m.ar_rank);
+                m.val_loss, 1000 * m.top1_error, 1000 * m.random_top1_error, m.rank,
+                density.count ? density.sum / density.count : 0, 1000 * m.ar_top1_error, m.ar_rank);
   };
+  RankSum density_all;  // the data's map is per hand and object: the hands' sums add up
   for (size_t h = 0; h < set.hands().size(); ++h) {
     std::vector<int> of_hand;
     for (int i : chosen) {
       if (set.samples()[i].hand == static_cast<int>(h)) of_hand.push_back(i);
     }
-    if (!of_hand.empty()) row(set.hands()[h].name, of_hand);
+    if (of_hand.empty()) continue;
+    const RankSum density = DensityRank(set, of_hand);
+    density_all.sum += density.sum;
+    density_all.count += density.count;
+    row(set.hands()[h].name, of_hand, density);
   }
-  if (set.hands().size() > 1) row("all", chosen);
+  if (set.hands().size() > 1) row("all", chosen, density_all);
 }
 
 struct PredictArgs {

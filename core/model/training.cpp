@@ -219,8 +219,7 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
     fp += (predicted & ~truth).sum().item<double>();
     fn += (~predicted & truth).sum().item<double>();
     const torch::Tensor likelihood = out.likelihood.cpu().contiguous();  // [B, N, 6]
-    std::vector<torch::Tensor> ar;                                       // 6 x [B, N]; ar[0] unused
-    ar.push_back(torch::Tensor());
+    std::vector<torch::Tensor> ar;                                       // M_1..M_5: 5 x [B, N]
     for (const torch::Tensor& t : out.ar) ar.push_back(t.cpu().contiguous());
     const auto lk = likelihood.accessor<float, 3>();
     const int64_t n = likelihood.size(1);
@@ -245,7 +244,7 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
         random_top1 += (p.row(rng.UniformInt(static_cast<int>(p.rows()))).transpose() - truth_p).norm();
         ++contacts;
         if (i > 0) {
-          const float* a = ar[i].data_ptr<float>() + static_cast<int64_t>(s) * n;
+          const float* a = ar[i - 1].data_ptr<float>() + static_cast<int64_t>(s) * n;
           score([&](int64_t v) { return a[v]; }, &ar_top1, &ar_rank);
           ++ar_contacts;
         }
