@@ -354,6 +354,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
                       {"candidate", g.candidate},
                       {"touch", {{"points", best_touch.points},
                                  {"directions", best_touch.directions},
+                                 {"surround", best_touch.surround},
                                  {"max_penetration_m", best_touch.max_penetration}}},
                       {"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
                       {"contacts", contacts},

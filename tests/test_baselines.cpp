@@ -1,5 +1,6 @@
 // The Table 1 baselines on a bundled hand and object: approach-and-close ends touching the object
 // without entering it and holds in the shake test; random contacts go through IK; both seeded.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include "core/baselines/baselines.h"
@@ -152,6 +153,7 @@ TEST(GraspTouch, CountsTouchingPointsAndTheSidesTheyStop) {
   EXPECT_EQ(none.points, 0);
   EXPECT_EQ(none.directions, 0);
   EXPECT_EQ(none.max_penetration, 0);
+  EXPECT_EQ(none.surround, -1);
   // Approach-and-close grasps end touching: the best of them is held from at least two sides.
   GraspTouch closed;
   for (const BaselineGrasp& g : BaselineGrasps(BaselineMethod::kApproachAndClose, f.hand, f.keypoints, f.Object(), 4, 11)) {
@@ -162,18 +164,46 @@ TEST(GraspTouch, CountsTouchingPointsAndTheSidesTheyStop) {
   EXPECT_GT(closed.points, 0);
   EXPECT_GE(closed.directions, 2);
   EXPECT_LE(closed.directions, 6);
+  EXPECT_GT(closed.surround, -1);
+  EXPECT_LE(closed.surround, 1);
   // The hand's origin at the box's centre: deep inside, worse than not touching at all.
   Eigen::VectorXd inside = RestPose(f.hand);
   inside.head<3>() = Bounds(f.mesh).center();
   const GraspTouch deep = MeasureTouch(f.hand, cloud, f.surface, inside);
   EXPECT_GT(deep.max_penetration, kTouchMaxPenetration);
   EXPECT_TRUE(TouchesBetter(none, deep));
-  // Order: penetration limit first, then directions, then points; ties are not better.
-  const GraspTouch a{10, 6, 0.002}, b{50, 5, 0.0}, c{20, 6, 0.002}, d{99, 6, 0.02};
+  // Order: penetration limit first, then surround, then directions, then points; ties are not
+  // better.
+  const GraspTouch a{10, 6, 0.002, 0.3}, b{50, 5, 0.0, 0.3}, c{20, 6, 0.002, 0.3}, d{99, 6, 0.02, 0.9},
+      e{5, 4, 0.004, 0.5};
   EXPECT_TRUE(TouchesBetter(a, b));
   EXPECT_TRUE(TouchesBetter(c, a));
   EXPECT_TRUE(TouchesBetter(b, d));
+  EXPECT_TRUE(TouchesBetter(e, c));
   EXPECT_FALSE(TouchesBetter(a, a));
+}
+
+// Surround: how far round the object the touching normals reach, as the worst push direction.
+TEST(GraspTouch, SurroundIsTheWorstDirectionsBestNormal) {
+  using V = Eigen::Vector3d;
+  EXPECT_EQ(SurroundScore({}), -1);
+  // One normal: the opposite direction meets it head-on.
+  EXPECT_NEAR(SurroundScore({V::UnitZ()}), -1, 0.01);
+  // The six axes: the worst directions are the cube's corners, 1/sqrt(3) from three of them.
+  const std::vector<V> axes{V::UnitX(), -V::UnitX(), V::UnitY(), -V::UnitY(), V::UnitZ(), -V::UnitZ()};
+  EXPECT_GE(SurroundScore(axes), 1 / std::sqrt(3.0) - 1e-9);
+  EXPECT_LT(SurroundScore(axes), 0.62);
+  // Without -z: the directions near -z meet only the sideways normals, nearly square on.
+  const std::vector<V> open_below(axes.begin(), axes.end() - 1);
+  EXPECT_LT(SurroundScore(open_below), 0.1);
+  EXPECT_GT(SurroundScore(open_below), -0.01);
+  // Fingers on one side only (normals within 30 degrees of +x): pushed towards -x, nothing stops it.
+  std::vector<V> one_side;
+  for (int i = 0; i < 12; ++i) {
+    const double a = 2 * M_PI * i / 12;
+    one_side.push_back(V(std::cos(M_PI / 6), std::sin(M_PI / 6) * std::cos(a), std::sin(M_PI / 6) * std::sin(a)));
+  }
+  EXPECT_LT(SurroundScore(one_side), -0.8);
 }
 
 }  // namespace

@@ -18,16 +18,27 @@ struct GraspTouch {
   int directions = 0;            // of +-x, +-y, +-z: those some touching point's outward object normal
                                  // leans into (cosine > 0.5), i.e. sides the hand would stop the object
   double max_penetration = 0;    // metres, deepest hand cloud point inside the object
+  // How well the hand surrounds the object: over push directions d spread over the sphere, the
+  // smallest of the largest n . d among hand points within `kSurroundDistance` of the surface
+  // (n their outward object normal). Above 0, the hand would stop the object whichever way it
+  // went; -1 when nothing is that near.
+  double surround = -1;
 };
 
 constexpr double kTouchDistance = 0.005;  // the shake test's refinement radius (PROTOCOL)
 constexpr double kTouchMaxPenetration = 0.01;  // deeper starts fail the shake test outright
+constexpr double kSurroundDistance = 0.01;     // how near a point counts for `surround`
 
 GraspTouch MeasureTouch(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
                         const Eigen::VectorXd& q, double touch_distance = kTouchDistance);
 
+// The smallest, over directions d spread evenly over the sphere, of the largest n . d among
+// `normals` (-1 for none): above 0 when the normals face every way, about 0.58 for the six axes.
+double SurroundScore(const std::vector<Eigen::Vector3d>& normals);
+
 // Whether `a` is the better grasp: not deeper than `max_penetration` in the object first, then
-// more push directions stopped, then more touching points. Ties are not better.
+// the larger `surround`, then more push directions stopped, then more touching points. Ties are
+// not better.
 bool TouchesBetter(const GraspTouch& a, const GraspTouch& b, double max_penetration = kTouchMaxPenetration);
 
 // One hand against one object, with the hand cloud the network uses (kHandCloudSize points,
