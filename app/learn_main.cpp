@@ -216,7 +216,7 @@ struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch";
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
-  int candidates = 1;
+  int candidates = 1, sample_top = 0;
   uint64_t seed = 0;
 };
 
@@ -301,6 +301,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   if (reach) options.reach = &*reach;
   options.reach_slack = a.reach_slack;
   options.candidates = a.candidates;
+  options.sample_top = a.sample_top;
   options.seed = a.seed;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
@@ -633,10 +634,15 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"cost", "touch"}));
   predict->add_option("--candidates", p.candidates,
-                      "contact chains per rank: the arg-max one and C-1 drawn from each AR step's 8 most likely "
-                      "vertices; the grasp is the IK pose that touches the object best (see README)")
+                      "contact chains per rank: the arg-max one and C-1 drawn from each AR step's likeliest "
+                      "vertices (--sample-top); the grasp is the IK pose that touches the object best (see README)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  predict->add_option("--sample-top", p.sample_top,
+                      "--candidates' sampled chains draw each AR step in proportion to the vertices' probability, "
+                      "among this many most likely ones (0: among all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

@@ -188,7 +188,8 @@ TEST(GeoMatchNet, PredictionKeepsContactsWithinTheHandsReach) {
 }
 
 // Candidate chains: per rank, chain 0 is the arg-max chain; the others share keypoint 0 and take
-// each AR step from that step's `sample_top` most likely vertices; a seed repeats them.
+// each AR step from that step's `sample_top` most likely vertices (all by default); a seed
+// repeats them.
 TEST(GeoMatchNet, CandidateChainsStartWithTheArgMaxAndSampleAmongTheLikeliest) {
   Decoding d;
   auto& [net, hand, object, ranks, plain] = d;
@@ -221,6 +222,17 @@ TEST(GeoMatchNet, CandidateChainsStartWithTheArgMaxAndSampleAmongTheLikeliest) {
   EXPECT_GT(differ, 0) << "no sampled chain left the arg-max: the test shows nothing";
   const Prediction again = PredictContacts(net, hand, object, ranks, options);
   for (size_t i = 0; i < p.grasps.size(); ++i) EXPECT_EQ(again.grasps[i].vertex, p.grasps[i].vertex);
+  // By default the draw is over all vertices: with enough chains some step leaves the 4 likeliest.
+  options.sample_top = 0;
+  options.candidates = 32;
+  int beyond = 0;
+  for (const PredictedGrasp& g : PredictContacts(net, hand, object, ranks, options).grasps) {
+    for (int k = 1; k < kNumKeypoints; ++k) {
+      const Eigen::VectorXf& m = g.marginals[k - 1];
+      beyond += (m.array() > m[g.vertex[k]]).count() >= 4;
+    }
+  }
+  EXPECT_GT(beyond, 0);
   options.candidates = 0;
   EXPECT_THROW(PredictContacts(net, hand, object, ranks, options), Error);
 }

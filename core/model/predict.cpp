@@ -38,7 +38,7 @@ bool MaskUnreachable(const PredictOptions& o, const Points& points, int k, const
 int64_t SampleTop(const float* logits, int64_t n, int top, Rng& rng) {
   std::vector<int64_t> order(n);
   for (int64_t v = 0; v < n; ++v) order[v] = v;
-  const int64_t m = std::min<int64_t>(std::max(top, 1), n);
+  const int64_t m = top <= 0 ? n : std::min<int64_t>(top, n);
   std::partial_sort(order.begin(), order.begin() + m, order.end(),
                     [&](int64_t a, int64_t b) { return logits[a] > logits[b]; });
   std::vector<double> weight(m);

@@ -11,9 +11,9 @@
 // network's own.
 //
 // With `candidates` C > 1, each rank gets C contact chains that share keypoint 0: the first is
-// the arg-max chain above, the others draw each AR step from the step's `sample_top` most likely
-// vertices in proportion to their probability (seeded). The caller picks one, e.g. the chain the
-// hand can reach best (predict --candidates).
+// the arg-max chain above, the others draw each AR step from the step's vertices in proportion to
+// their probability (seeded; among the `sample_top` most likely only, when it is above 0). The
+// caller picks one, e.g. the chain that touches the object best (predict --candidates).
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -49,7 +49,7 @@ struct PredictOptions {
   double reach_slack = 0.01;             // metres
   double reach_from_probability = kContactProbability;  // earlier contacts this likely constrain the next
   int candidates = 1;                    // contact chains per rank (>= 1)
-  int sample_top = 8;                    // sampled chains draw among this many vertices per step
+  int sample_top = 0;                    // sampled chains draw among this many vertices per step (0: all)
   uint64_t seed = 0;                     // of the sampled chains
 };
 
