@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <vector>
 #include <tuple>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/hand/kinematics.h"

@@ -4,10 +4,10 @@
 // every side it can be pushed to. Measured on the real hands (160 predicted grasps, held-out
 // objects): poses whose touching points face all six push directions of the shake test
 // (+-x, +-y, +-z) held 79% of the time, five 33%, four or fewer 17%, over 1 cm deep 0%.
-// Six axes are a coarse test, though: a barrett grasp that faced all six touched a large
-// cylinder only round its lower rim, and the closing fingers pushed it out of the hand while it
-// settled. `surround` asks the same question for 200 directions over the sphere. Choosing by it raised GeoMatch (8 chains) from 36
-// to 43 and random contacts (8 tries) from 44 to 52 of 80 grasps on the validation objects.
+// Six axes are a coarse test, though: a hand faces all six with a few points near the corners
+// of the object's sides. `surround` asks the same question for 200 directions over the sphere,
+// as a number rather than a count. Choosing by it raised GeoMatch (8 chains) from 36 to 43 and
+// random contacts (8 tries) from 44 to 52 of 80 grasps on the validation objects.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
