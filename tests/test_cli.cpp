@@ -525,11 +525,14 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
                               " --hand gripper2 --object box --candidates 0 -o " + (dir / "x.json").string()),
                      "--candidates");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
+                              " --hand gripper2 --object box --candidates 2 --sample-top -1 -o " + (dir / "x.json").string()),
+                     "--sample-top");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
   // The reach decoding and the IK weights change the grasps, not their number or form.
   const auto reached = dir / "reach.json";
   ASSERT_EQ(Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box --topk 0,20 " +
-                     "--reach --unflagged-weight 1 --candidates 3 -o " + reached.string())
+                     "--reach --unflagged-weight 1 --candidates 3 --sample-top 4 -o " + reached.string())
                 .code,
             0);
   std::ifstream rin(reached);
@@ -541,6 +544,8 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
     EXPECT_GE(g["candidate"].get<int>(), 0);
     EXPECT_LT(g["candidate"].get<int>(), 3);
     EXPECT_LE(g["touch"]["directions"].get<int>(), 6);
+    EXPECT_GE(g["touch"]["surround"].get<double>(), -1);
+    EXPECT_LE(g["touch"]["surround"].get<double>(), 1);
   }
 }
 
