@@ -143,7 +143,7 @@ RankSum DensityRank(const TrainingSet& set, const std::vector<int>& indices) {
           if (o != m && bump[o].size() > 0) score += bump[o];
         }
         const double truth = score[set.samples()[members[m]].labels.nearest[k]];
-        out.sum += n > 1 ? static_cast<double>((score.array() > truth).count()) / static_cast<double>(n - 1) : 0;
+        out.sum += RankFraction((score.array() > truth).count(), n);
         ++out.count;
       }
     }

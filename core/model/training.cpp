@@ -238,7 +238,7 @@ EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vecto
             above += at(v) > at(truth_v);
           }
           *top1_sum += (p.row(best).transpose() - truth_p).norm();
-          *rank_sum += n > 1 ? static_cast<double>(above) / static_cast<double>(n - 1) : 0;
+          *rank_sum += RankFraction(above, n);
         };
         score([&](int64_t v) { return lk[s][v][i]; }, &top1, &rank);
         random_top1 += (p.row(rng.UniformInt(static_cast<int>(p.rows()))).transpose() - truth_p).norm();

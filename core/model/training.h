@@ -3,6 +3,7 @@
 // "Network"): samples from a grasp data set (core/data), mini-batches that may mix hands,
 // rotation augmentation, Adam with value clipping, per-epoch validation metrics, checkpoints
 // written atomically every epoch ("last") and at the best validation loss ("best"), resumable.
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -106,6 +107,10 @@ struct EpochMetrics {
   double ar_top1_error = 0, ar_rank = 0;
   double seconds = 0;
 };
+// A rank as EpochMetrics::rank counts it: `above` of the other n - 1 vertices scored higher.
+inline double RankFraction(int64_t above, int64_t n) {
+  return n > 1 ? static_cast<double>(above) / static_cast<double>(n - 1) : 0;
+}
 // Validation metrics of `net` on samples `indices` (no gradients, no augmentation).
 EpochMetrics Evaluate(GeoMatchNet& net, const TrainingSet& set, const std::vector<int>& indices, int batch);
 
