@@ -107,6 +107,42 @@ TEST(HandModel, JointOrderIsDepthFirstInDocumentOrder) {
   EXPECT_EQ(shadow.joints()[shadow.DofJoint(23)].name, "THJ1");
 }
 
+TEST(HandModel, OnlyTheShadowhandsTwoWristJointsCarryTheWholeHand) {
+  GEOMATCH_REQUIRE_DATA(data);
+  for (const auto& info : testing::kDataHands) {
+    const HandModel hand = LoadHand(info.name, data);
+    const std::vector<bool> wrist = hand.WristDofs();
+    ASSERT_EQ(static_cast<int>(wrist.size()), hand.NumDof()) << info.name;
+    std::vector<std::string> names;
+    for (int d = 0; d < hand.NumDof(); ++d) {
+      if (wrist[d]) names.push_back(hand.joints()[hand.DofJoint(d)].name);
+    }
+    const std::vector<std::string> expected =
+        std::string(info.name) == "shadowhand" ? std::vector<std::string>{"WRJ2", "WRJ1"} : std::vector<std::string>{};
+    EXPECT_EQ(names, expected) << info.name;
+  }
+  for (const char* name : {"gripper2", "gripper3"}) {
+    const HandModel hand = LoadHand(name, std::nullopt);
+    for (bool w : hand.WristDofs()) EXPECT_FALSE(w) << name;
+  }
+}
+
+TEST(HandModel, ASingleChainHasNoWristDofs) {
+  TempDir dir;
+  const auto urdf = dir.Write("chain.urdf", R"(<?xml version="1.0"?>
+<robot name="chain">
+  <link name="a"><visual><geometry><box size="0.01 0.01 0.01"/></geometry></visual></link>
+  <link name="b"><visual><geometry><box size="0.01 0.01 0.01"/></geometry></visual></link>
+  <link name="c"><visual><geometry><box size="0.01 0.01 0.01"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.02"/>
+    <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0 0 0.02"/>
+    <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)");
+  const HandModel hand = HandModel::Load(urdf, "chain");
+  EXPECT_EQ(hand.WristDofs(), std::vector<bool>(2, false));
+}
+
 TEST(HandModel, MimicJointsAreRecordedButStayIndependent) {
   GEOMATCH_REQUIRE_DATA(data);
   const HandModel ez = LoadHand("ezgripper", data);

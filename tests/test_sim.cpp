@@ -3,6 +3,7 @@
 
 #include "core/common/error.h"
 #include "core/geometry/mesh_io.h"
+#include "core/geometry/primitives.h"
 #include "core/hand/kinematics.h"
 #include "core/sim/shake_test.h"
 #include "tests/test_util.h"
@@ -104,6 +105,40 @@ TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
     }
     EXPECT_LT(drift, 0.002) << info.name;
   }
+}
+
+TEST(ShakeTest, TheRefinementClosesTheFingersButLeavesTheShadowhandsWrist) {
+  // A ball 2 mm in front of the index fingertip: the contact's gradient reaches the wrist too,
+  // but only finger joints may move (the reference test optimises those alone).
+  GEOMATCH_REQUIRE_DATA(root);
+  const HandModel hand = LoadHand("shadowhand", root);
+  const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  const Eigen::VectorXd q = MakePose(hand, Eigen::Isometry3d::Identity(), hand.RestJoints());
+  const auto T = LinkTransforms(hand, q);
+  const int tip = hand.LinkIndex("ffdistal");
+  ASSERT_GE(tip, 0);
+  int i = 0;
+  while (i < cloud.Size() && cloud.link[i] != tip) ++i;
+  ASSERT_LT(i, cloud.Size());
+  const Eigen::Vector3d p = T[tip] * cloud.p_link.row(i).transpose();
+  const Eigen::Vector3d n = T[tip].linear() * cloud.n_link.row(i).transpose();
+  const double radius = 0.03;
+  TriMesh ball = MakeSphere(radius);
+  ball.vertices.rowwise() += (p + (radius + 0.002) * n).transpose();
+  const SimObject object = MakeSimObject("ball", ball);
+  const Eigen::VectorXd refined = RefineGrasp(hand, cloud, *object.distance, q);
+  const std::vector<bool> wrist = hand.WristDofs();
+  int moved = 0;
+  for (int d = 0; d < hand.NumDof(); ++d) {
+    const double step = std::abs(refined[kPoseJoints + d] - q[kPoseJoints + d]);
+    if (wrist[d]) {
+      EXPECT_EQ(step, 0.0) << hand.joints()[hand.DofJoint(d)].name;
+    } else {
+      moved += step > 0.1;
+    }
+  }
+  EXPECT_GE(moved, 1);
+  EXPECT_TRUE(refined.head(kPoseJoints).isApprox(q.head(kPoseJoints)));
 }
 
 TEST(ShakeTest, RecordingIsIndexedByProtocolTime) {

@@ -270,4 +270,20 @@ Eigen::VectorXd HandModel::RestJoints() const {
   return LowerLimits() + profile_.rest_fraction * (UpperLimits() - LowerLimits());
 }
 
+std::vector<bool> HandModel::WristDofs() const {
+  std::vector<bool> has_child(links_.size(), false);
+  for (const Joint& j : joints_) has_child[j.parent_link] = true;
+  std::vector<int> leaves_below(joints_.size(), 0);
+  int leaves = 0;
+  for (size_t l = 0; l < links_.size(); ++l) {
+    if (has_child[l]) continue;
+    ++leaves;
+    for (int j = links_[l].parent_joint; j >= 0; j = links_[joints_[j].parent_link].parent_joint) ++leaves_below[j];
+  }
+  std::vector<bool> wrist(NumDof(), false);
+  if (leaves < 2) return wrist;
+  for (int d = 0; d < NumDof(); ++d) wrist[d] = leaves_below[dof_joints_[d]] == leaves;
+  return wrist;
+}
+
 }  // namespace geomatch

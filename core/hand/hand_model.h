@@ -73,6 +73,10 @@ class HandModel {
   Eigen::VectorXd UpperLimits() const;
   // Joint angles of the rest pose: lower + profile.rest_fraction * (upper - lower).
   Eigen::VectorXd RestJoints() const;
+  // Per DOF: true for a wrist DOF, one that carries the whole hand, i.e. every leaf link of a
+  // tree with at least two leaves hangs below it (shadowhand's WRJ2 and WRJ1). A finger DOF
+  // moves only some leaves. A single chain has no wrist DOFs.
+  std::vector<bool> WristDofs() const;
 
  private:
   std::string name_;

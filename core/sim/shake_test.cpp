@@ -180,11 +180,14 @@ Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const
     gradient += J.transpose() * n;  // d/dq of sum n . p: moving p along n lowers the objective
   }
   // Adam's first step is lr * g / (|g| + eps) per coordinate: a full lr step wherever g != 0.
+  // The wrist stays where IK put it, as in the reference test (it optimises the finger joints
+  // only): a 0.5 rad wrist turn would swing the whole hand through the object.
   Eigen::VectorXd refined = q;
   const Eigen::VectorXd lo = hand.LowerLimits(), hi = hand.UpperLimits();
+  const std::vector<bool> wrist = hand.WristDofs();
   for (int d = 0; d < hand.NumDof(); ++d) {
     const double g = gradient[d];
-    if (std::abs(g) < 1e-9) continue;
+    if (wrist[d] || std::abs(g) < 1e-9) continue;
     refined[kPoseJoints + d] = std::clamp(q[kPoseJoints + d] + options.refine_step * g / (std::abs(g) + 1e-8), lo[d], hi[d]);
   }
   return refined;

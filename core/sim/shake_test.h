@@ -10,7 +10,8 @@
 //           0.8) through ODE's implicit joint motors, which stays stable with light links;
 //   refine  hand points within 5 mm of the object move each contacted DOF 0.5 rad (0.5 of
 //           its unit for sliders) in the direction that pushes them along their normals
-//           (one Adam step, lr 0.5, on that objective), PD targets set there;
+//           (one Adam step, lr 0.5, on that objective), PD targets set there; wrist DOFs
+//           (HandModel::WristDofs) stay, as the reference test optimises finger joints only;
 //   settle  200 steps of 1/60 s; shake: +x, -x, +y, -y, +z, -z, 50 steps each, force
 //           5000 V newton (0.5 m/s^2) on the object; success: every window moves the object
 //           less than 2 cm; a hand that starts more than 1 cm inside the object fails too.
