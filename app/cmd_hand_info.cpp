@@ -30,6 +30,7 @@ nlohmann::json HandJson(const HandModel& hand) {
   }
   j["joints"] = nlohmann::json::array();
   const Eigen::VectorXd rest = hand.RestJoints();
+  const std::vector<bool> wrist = hand.WristDofs();
   for (const Joint& joint : hand.joints()) {
     nlohmann::json jj = {{"name", joint.name},
                          {"type", JointTypeName(joint.type)},
@@ -40,6 +41,7 @@ nlohmann::json HandJson(const HandModel& hand) {
       jj["lower"] = joint.lower;
       jj["upper"] = joint.upper;
       jj["rest"] = rest[joint.dof];
+      jj["wrist"] = static_cast<bool>(wrist[joint.dof]);
     }
     if (!joint.mimic.joint.empty()) {
       jj["mimic"] = {{"joint", joint.mimic.joint},
@@ -59,6 +61,7 @@ void PrintHand(const HandModel& hand) {
             << ", DOF " << hand.NumDof() << ", pose size " << PoseSize(hand) << "\n";
   std::cout << "  actuated joints (MultiDex order):\n";
   const Eigen::VectorXd rest = hand.RestJoints();
+  const std::vector<bool> wrist = hand.WristDofs();
   std::cout << std::fixed << std::setprecision(4);
   for (int d = 0; d < hand.NumDof(); ++d) {
     const Joint& joint = hand.joints()[hand.DofJoint(d)];
@@ -67,6 +70,7 @@ void PrintHand(const HandModel& hand) {
               << joint.lower << ", " << std::setw(8) << joint.upper << "]  rest " << std::setw(8)
               << rest[d];
     if (!joint.mimic.joint.empty()) std::cout << "  (mimics " << joint.mimic.joint << ")";
+    if (wrist[d]) std::cout << "  wrist (the shake test's refinement leaves it)";
     std::cout << "\n";
   }
   TriMesh merged;

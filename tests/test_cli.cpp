@@ -198,8 +198,16 @@ TEST(Cli, DataHandsLoadFromTheCommandLine) {
   for (const auto& info : testing::kDataHands) {
     const CliRun run = Geomatch(std::string("hand-info ") + info.name + " --json --data " + data->string());
     ASSERT_EQ(run.code, 0) << run.output;
-    EXPECT_EQ(nlohmann::json::parse(run.output)["num_dof"], info.dof);
+    const auto j = nlohmann::json::parse(run.output);
+    EXPECT_EQ(j["num_dof"], info.dof);
+    int wrist = 0;
+    for (const auto& joint : j["joints"]) wrist += joint.value("wrist", false);
+    EXPECT_EQ(wrist, std::string(info.name) == "shadowhand" ? 2 : 0) << info.name;
   }
+  const CliRun text = Geomatch("hand-info shadowhand --data " + data->string());
+  ASSERT_EQ(text.code, 0) << text.output;
+  EXPECT_NE(text.output.find("WRJ1"), std::string::npos);
+  EXPECT_NE(text.output.find("wrist (the shake test's refinement leaves it)"), std::string::npos);
   ExpectOneLineError(Geomatch("hands --data /no/such/folder"), "/no/such/folder");
 }
 
