@@ -128,6 +128,13 @@ TEST(ShakeTest, TheRefinementClosesTheFingersButLeavesTheShadowhandsWrist) {
   const SimObject object = MakeSimObject("ball", ball);
   const Eigen::VectorXd refined = RefineGrasp(hand, cloud, *object.distance, q);
   const std::vector<bool> wrist = hand.WristDofs();
+  // The fingertip point's own gradient on the wrist joints is far from zero: without the rule
+  // the step would turn the wrist.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, hand.NumDof());
+  JointJacobian(hand, T, tip, p, J);
+  const Eigen::VectorXd g = J.transpose() * n;
+  ASSERT_TRUE(wrist[0] && wrist[1]);
+  EXPECT_GT(g.head(2).cwiseAbs().maxCoeff(), 0.01);
   int moved = 0;
   for (int d = 0; d < hand.NumDof(); ++d) {
     const double step = std::abs(refined[kPoseJoints + d] - q[kPoseJoints + d]);
