@@ -107,6 +107,35 @@ TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
   }
 }
 
+TEST(ShakeTest, AShadowhandGraspGetsTheSameVerdictWithAnEightTimesFinerStep) {
+  // A GeoMatch prediction on the medium sphere (seed-7 model, 16 chains) that holds: the
+  // fingers wrap it. With 0.1 kg links at the default step, QuickStep let the finger chains
+  // yield and the sphere moved 4.2 cm in one push; with 1/1920 s steps it moves 0.5 cm.
+  GEOMATCH_REQUIRE_DATA(root);
+  const HandModel hand = LoadHand("shadowhand", root);
+  const std::vector<double> values = {
+      -0.2209836202229051,  -0.02812460714130759, -0.2669251023399013,  -0.7493105827072728, -0.017686377389099228,
+      0.6619825093593771,   0.0912679153271337,   -0.9928619229747264,  0.07678130982711714, -0.07118221737593657,
+      -0.7402551509007768,  -0.34410051523371166, 1.0932722727119426e-08, 1.2682305180837263, 1.5306036310812772,
+      -0.40971922811697153, 0.023590866896817664, 1.4094837317499889,   1.5707963022350782,  0.09517628017321764,
+      0.01713077978561084,  1.5707770620659434,   1.5707963178677835,   0.10019086993972592, -0.25508827363000625,
+      1.570794327995904,    0.020306859085966744, 0.1465724220832052,   0.17762658607091644, 1.0429655076063347,
+      0.04492585957783019,  -0.19030105418044732, 0.8949875715405067};
+  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<int>(values.size()));
+  const HandCollision collision = MakeHandCollision(hand);
+  const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  const SimObject sphere = MakeSimObject("contactdb+sphere_medium", LoadMesh(ResolveObject("contactdb+sphere_medium", root)));
+  SimOptions fine;
+  fine.substeps *= 8;
+  const ShakeResult coarse_result = RunShakeTest(hand, collision, cloud, sphere, q);
+  const ShakeResult fine_result = RunShakeTest(hand, collision, cloud, sphere, q, fine);
+  const auto worst = [](const ShakeResult& r) { return *std::max_element(r.displacement.begin(), r.displacement.end()); };
+  EXPECT_TRUE(fine_result.success) << fine_result.failure;
+  EXPECT_TRUE(coarse_result.success) << coarse_result.failure;
+  EXPECT_LT(worst(coarse_result), 0.012);
+  EXPECT_NEAR(worst(coarse_result), worst(fine_result), 0.006);
+}
+
 TEST(ShakeTest, TheRefinementClosesTheFingersButLeavesTheShadowhandsWrist) {
   // A ball 2 mm in front of the index fingertip: the contact's gradient reaches the wrist too,
   // but only finger joints may move (the reference test optimises those alone).

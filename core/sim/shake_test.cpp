@@ -17,7 +17,12 @@ const char* const kPushNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
 namespace {
 
-constexpr double kLinkMass = 0.1;           // kg per rigid hand body (the URDFs' inertials vary wildly)
+// kg per rigid hand body, not the URDFs' inertials (they range from 1 g to 1 kg). Gravity is off,
+// so what the hand holds does not depend on it, but how well QuickStep solves the chain does: at
+// 0.1 kg, 1/240 s steps left chains of light links yielding under the push (of 53 sampled grasps
+// of the five hands, 14 failed that hold with 1/1920 s steps). At 0.5 kg all 53 verdicts match
+// the 1/1920 s ones, at the cost of the 1/240 s steps.
+constexpr double kLinkMass = 0.5;
 constexpr double kLinkInertiaRadius = 0.03;  // m: inertia of a finger whose mass sits ~3 cm out
 constexpr double kMaxDriveEffort = 10;       // N m (N for sliders): what one drive may exert
 constexpr double kMaxCorrectingSpeed = 0.2;  // m/s: how fast ODE may separate penetrating geoms
