@@ -107,7 +107,9 @@ std::vector<GraspSpec> DatasetGrasps(const std::string& dir, const std::string& 
 }
 
 void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
-  WriteJsonFileAtomically(a.out, ReportJson(outcomes, shard));
+  nlohmann::json report = ReportJson(outcomes, shard);
+  report["shake_test_revision"] = kShakeTestRevision;
+  WriteJsonFileAtomically(a.out, report);
   std::filesystem::path md = a.markdown;
   if (md.empty()) md = std::filesystem::path(a.out).replace_extension(".md");
   WriteTextAtomically(md, ReportMarkdown(outcomes));
@@ -119,6 +121,13 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     std::vector<GraspOutcome> all;
     std::map<int, std::string> seen;
     for (const std::string& file : a.merge) {
+      // Shards of one batch come from one build: a report from another revision of the test
+      // (or from before revisions were recorded) would mix two verdicts in one table.
+      const nlohmann::json report = ReadJsonFile(file);
+      if (report.value("shake_test_revision", 0) != kShakeTestRevision) {
+        ThrowFileError(file, "was made by shake test revision " + std::to_string(report.value("shake_test_revision", 0)) +
+                                 ", this build runs revision " + std::to_string(kShakeTestRevision) + ": re-run that shard");
+      }
       for (GraspOutcome& o : ReadReportOutcomes(file)) {
         if (seen.count(o.index)) ThrowFileError(file, "grasp " + std::to_string(o.index) + " is also in " + seen[o.index]);
         seen[o.index] = file;

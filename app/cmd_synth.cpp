@@ -78,7 +78,7 @@ nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uin
           {"weights", {o.w_distance, o.w_force_closure, o.w_penetration, o.w_self}},
           {"gates_m", {o.max_contact_distance, o.max_penetration, o.max_self_penetration}},
           {"shake", {{"dt", s.step / s.substeps}, {"settle_steps", s.settle_steps}, {"push_steps", s.push_steps},
-                     {"success_m", s.success_displacement}}}};
+                     {"success_m", s.success_displacement}, {"revision", kShakeTestRevision}}}};
   // Only when set, so data sets made before the setting existed keep their id.
   if (o.keypoint_radius > 0) j["keypoint_radius_m"] = o.keypoint_radius;
   return j;

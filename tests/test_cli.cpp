@@ -14,6 +14,7 @@
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
+#include "core/sim/shake_test.h"
 #include "render/image.h"
 #include "tests/test_util.h"
 
@@ -305,6 +306,15 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
   ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + (dir / "s0.json").string() +
                               " -o " + (dir / "dup.json").string()),
                      "is also in");
+  // A shard from another revision of the shake test is refused, not mixed in.
+  EXPECT_EQ(merged["shake_test_revision"].get<int>(), kShakeTestRevision);
+  nlohmann::json old_shard = nlohmann::json::parse(std::ifstream(dir / "s1.json"));
+  old_shard["shake_test_revision"] = kShakeTestRevision - 1;
+  const auto old_file = dir.Write("old.json", old_shard.dump());
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + old_file.string() + " -o " +
+                              (dir / "mixed.json").string()),
+                     "shake test revision");
+  EXPECT_FALSE(std::filesystem::exists(dir / "mixed.json"));
 }
 
 TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {

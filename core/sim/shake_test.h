@@ -2,7 +2,8 @@
 // The physics test of a grasp (PROTOCOL.md "Evaluation protocol"), in ODE:
 //   object  free rigid body (trimesh), density 10000, gravity off, linear damping 10/s,
 //           angular damping 100/s, friction 10, at the origin of its mesh;
-//   hand    links merged across fixed joints into rigid bodies; collision geometry: spheres
+//   hand    links merged across fixed joints into rigid bodies of 0.5 kg (see kLinkMass in
+//           the .cpp: lighter ones leave QuickStep unconverged); collision geometry: spheres
 //           sitting just inside each link's surface (ODE's sphere-trimesh collider is its most
 //           robust one; convex-trimesh needs libccd-free preprocessing and is less stable);
 //           the root held kinematically at its pose (infinitely stiff "virtual joints");
@@ -29,6 +30,11 @@
 #include "core/hand/hand_model.h"
 
 namespace geomatch {
+
+// Changes when the test's verdicts can change for the same grasp; eval reports and synthesised
+// data sets record it. 1: first version; 2: wrist DOFs left alone in the refinement; 3: 0.5 kg
+// hand bodies (0.1 kg let QuickStep's light finger chains yield under the push).
+inline constexpr int kShakeTestRevision = 3;
 
 struct SimOptions {
   double step = 1.0 / 60;          // protocol step (s)
