@@ -20,7 +20,7 @@ namespace {
 // kg per rigid hand body, not the URDFs' inertials (they range from 1 g to 1 kg). Gravity is off,
 // so what the hand holds does not depend on it, but how well QuickStep solves the chain does: at
 // 0.1 kg, 1/240 s steps left chains of light links yielding under the push (of 53 sampled grasps
-// of the five hands, 14 failed that hold with 1/1920 s steps). At 0.5 kg all 53 verdicts match
+// of the five hands, 13 failed that hold with 1/1920 s steps). At 0.5 kg all 53 verdicts match
 // the 1/1920 s ones, at the cost of the 1/240 s steps.
 constexpr double kLinkMass = 0.5;
 constexpr double kLinkInertiaRadius = 0.03;  // m: inertia of a finger whose mass sits ~3 cm out
