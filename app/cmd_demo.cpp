@@ -54,6 +54,7 @@ struct DemoArgs {
 struct Plan {
   std::vector<std::string> hands;
   std::vector<std::string> train, test;  // object names or mesh paths
+  std::string dataset;                    // an existing data set to train on (else synthesised)
   int per_object = 0, epochs = 0;
   std::string ranks;  // of keypoint 0's vertex: one GeoMatch grasp each per hand and object
   int grasps = 0;     // per hand and object and method
@@ -218,8 +219,13 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
                  const std::vector<Snapshot>& snaps, const std::map<std::string, double>& seconds, double total) {
   std::ostringstream md, html;
   md << "# GeoMatch main job\n\n"
-     << "Hands: " << plan.hands.size() << "; training objects: " << plan.train.size() << " ("
-     << plan.per_object << " synthesised grasps each per hand); held-out objects: ";
+     << "Hands: " << plan.hands.size() << "; ";
+  if (plan.dataset.empty()) {
+    md << "training objects: " << plan.train.size() << " (" << plan.per_object << " synthesised grasps each per hand)";
+  } else {
+    md << "trained on the existing data set " << plan.dataset;
+  }
+  md << "; held-out objects: ";
   for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << ObjectKey(plan.test[i]);
   md << ". " << plan.grasps << " grasps per hand, object and method (GeoMatch: keypoint 0 at ranks " << plan.ranks
      << " of P_F). Success = the object held through the six pushes of the shake test (PROTOCOL.md).\n\n";
@@ -303,6 +309,7 @@ void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   const fs::path out = fs::absolute(a.out);
   Plan plan;
   plan.hands = SplitList(a.hands);
+  plan.dataset = a.dataset;
   if (plan.hands.empty()) {
     plan.hands = a.real ? std::vector<std::string>{"ezgripper", "barrett", "robotiq_3finger", "allegro", "shadowhand"}
                         : std::vector<std::string>{"gripper2", "gripper3"};

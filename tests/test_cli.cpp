@@ -167,6 +167,7 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   std::ifstream in(out / "report.md");
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(md.find("| gripper2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("training objects: 2 (2 synthesised grasps each per hand)"), std::string::npos) << md;
   EXPECT_NE(md.find("![loss curve](model/loss.png)"), std::string::npos) << md;
   for (const char* section : {"## Success on held-out objects", "## Single- vs multi-embodiment (Table 2)",
                               "## Robustness to the input cloud (Table 3)", "## New hand gripper3",
@@ -189,6 +190,16 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
   }
   EXPECT_TRUE(std::filesystem::exists(out / "model-without-gripper3/best.pt"));
   EXPECT_TRUE(std::filesystem::exists(out / "model-gripper3-n2/best.pt"));
+  // On an existing data set: nothing synthesised, and the report says what it trained on.
+  const auto reused = dir / "reused";
+  const CliRun again = Geomatch("demo --quick --dataset " + (out / "dataset").string() + " --test-objects " +
+                                (out / "objects" / "box_45x35x70.obj").string() + " -o " + reused.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(again.output.find("synthesise"), std::string::npos) << again.output;
+  std::ifstream reused_in(reused / "report.md");
+  const std::string reused_md((std::istreambuf_iterator<char>(reused_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(reused_md.find("trained on the existing data set " + (out / "dataset").string()), std::string::npos)
+      << reused_md;
   ExpectOneLineError(Geomatch("demo --quick --hands gripper9 -o " + (dir / "bad").string()), "unknown hand 'gripper9'");
   ExpectOneLineError(Geomatch("demo --quick --new-hand gripper9 -o " + (dir / "bad").string()),
                      "--new-hand 'gripper9' must be one of");
@@ -315,6 +326,10 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
                               (dir / "mixed.json").string()),
                      "shake test revision");
   EXPECT_FALSE(std::filesystem::exists(dir / "mixed.json"));
+  old_shard.erase("shake_test_revision");
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " +
+                              dir.Write("older.json", old_shard.dump()).string() + " -o " + (dir / "mixed.json").string()),
+                     "records no shake test revision");
 }
 
 TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {
