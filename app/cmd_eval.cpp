@@ -121,16 +121,17 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     std::vector<GraspOutcome> all;
     std::map<int, std::string> seen;
     for (const std::string& file : a.merge) {
+      const nlohmann::json report = ReadJsonFile(file);
+      std::vector<GraspOutcome> outcomes = ReportOutcomes(report, file);  // checks it is a report
       // Shards of one batch come from one build: a report from another revision of the test
       // (or from before revisions were recorded) would mix two verdicts in one table.
-      const nlohmann::json report = ReadJsonFile(file);
       const int revision = report.value("shake_test_revision", 0);
       if (revision != kShakeTestRevision) {
         ThrowFileError(file, (revision == 0 ? std::string("records no shake test revision (an older build)")
                                             : "was made by shake test revision " + std::to_string(revision)) +
                                  "; this build runs revision " + std::to_string(kShakeTestRevision) + ": re-run that shard");
       }
-      for (GraspOutcome& o : ReadReportOutcomes(file)) {
+      for (GraspOutcome& o : outcomes) {
         if (seen.count(o.index)) ThrowFileError(file, "grasp " + std::to_string(o.index) + " is also in " + seen[o.index]);
         seen[o.index] = file;
         all.push_back(std::move(o));

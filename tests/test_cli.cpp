@@ -330,6 +330,9 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
   ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " +
                               dir.Write("older.json", old_shard.dump()).string() + " -o " + (dir / "mixed.json").string()),
                      "records no shake test revision");
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + dir.Write("list.json", "[1, 2]").string() +
+                              " -o " + (dir / "mixed.json").string()),
+                     "not an evaluation report");
 }
 
 TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {

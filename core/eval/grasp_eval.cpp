@@ -202,7 +202,10 @@ std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
 }
 
 std::vector<GraspOutcome> ReadReportOutcomes(const std::filesystem::path& path) {
-  const nlohmann::json j = ReadJsonFile(path);
+  return ReportOutcomes(ReadJsonFile(path), path);
+}
+
+std::vector<GraspOutcome> ReportOutcomes(const nlohmann::json& j, const std::filesystem::path& path) {
   if (!j.is_object() || !j.contains("grasps") || !j["grasps"].is_array()) {
     ThrowFileError(path, "not an evaluation report (no \"grasps\" list)");
   }

@@ -55,5 +55,7 @@ nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::
 std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes);
 // Reads the grasp outcomes of a report (for merging shards).
 std::vector<GraspOutcome> ReadReportOutcomes(const std::filesystem::path& path);
+// The same from a report already parsed; `path` names it in errors.
+std::vector<GraspOutcome> ReportOutcomes(const nlohmann::json& report, const std::filesystem::path& path);
 
 }  // namespace geomatch
