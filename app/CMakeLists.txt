@@ -9,7 +9,10 @@ add_executable(geomatch
   cmd_hand_info.cpp
   cmd_sample.cpp
   cmd_catalog.cpp
-  cmd_demo.cpp
+  demo/cmd_demo.cpp
+  demo/demo_plan.cpp
+  demo/demo_runner.cpp
+  demo/demo_report.cpp
   cmd_make_object.cpp
   cmd_render.cpp
   cmd_keypoints.cpp
@@ -32,12 +35,22 @@ target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
 pkg_check_modules(GLFW_APP REQUIRED IMPORTED_TARGET glfw3)
-add_executable(geomatch-inspector inspector/inspector_main.cpp inspector/inspector_gui.cpp)
+add_executable(geomatch-inspector inspector/inspector_main.cpp inspector/inspector_gui.cpp inspector/inspector_panels.cpp)
 target_include_directories(geomatch-inspector PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 target_link_libraries(geomatch-inspector PRIVATE geomatch_inspector_state CLI11::CLI11 ${IMGUI_LIBRARY}
   PkgConfig::GLFW_APP ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 
 # The network's commands: the only executable with LibTorch (train, predict, bench).
-add_executable(geomatch-learn learn_main.cpp learn_dataset.cpp cli_util.cpp progress.cpp shake_report.cpp)
+add_executable(geomatch-learn
+  learn/main.cpp
+  learn/cmd_train.cpp
+  learn/cmd_contact_metrics.cpp
+  learn/cmd_predict.cpp
+  learn/cmd_bench.cpp
+  learn/cmd_multidex.cpp
+  cli_util.cpp
+  progress.cpp
+  shake_report.cpp)
 target_link_libraries(geomatch-learn PRIVATE geomatch_model geomatch_ik geomatch_sim geomatch_eval geomatch_render
   CLI11::CLI11)
+target_precompile_headers(geomatch-learn PRIVATE <torch/torch.h>)

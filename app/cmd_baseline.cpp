@@ -7,7 +7,7 @@
 #include "app/shake_report.h"
 #include "core/baselines/baselines.h"
 #include "core/common/error.h"
-#include "core/common/json_io.h"
+#include "core/formats/grasps_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
 
@@ -25,10 +25,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   const BaselineMethod method = BaselineMethodFromName(a.method);
   if (a.count < 1 || a.count > 10000) throw Error("--count must be within 1..10000");
   const HandModel hand = LoadHand(a.hand, root);
-  const auto keypoint_file =
-      a.keypoints.empty() ? DefaultKeypointFile(hand) : std::optional<std::filesystem::path>(a.keypoints);
-  if (!keypoint_file) throw Error("hand '" + hand.name() + "' has no keypoint file; pass --keypoints");
-  const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
+  const KeypointSet keypoints = LoadKeypoints(KeypointFileFor(hand, a.keypoints), hand);
   const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
   const SurfaceDistance surface(mesh);
   const PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
@@ -38,29 +35,28 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   object.centre = Bounds(mesh).center();
   const std::vector<BaselineGrasp> grasps =
       BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, a.candidates, a.approach_choice == "touch");
-  nlohmann::json out = nlohmann::json::array();
+  GraspsFile file;
+  file.method = BaselineMethodName(method);
+  file.seed = a.seed;
   std::vector<Eigen::VectorXd> poses;
   std::vector<std::string> labels;
   double seconds = 0;
   for (size_t g = 0; g < grasps.size(); ++g) {
-    nlohmann::json contacts = nlohmann::json::array();
-    for (int i = 0; i < kNumKeypoints; ++i) {
-      contacts.push_back({grasps[g].contacts(i, 0), grasps[g].contacts(i, 1), grasps[g].contacts(i, 2)});
-    }
-    const Eigen::VectorXd& q = grasps[g].q;
-    out.push_back({{"hand", hand.name()},
-                   {"object", a.object},
-                   {"method", BaselineMethodName(method)},
-                   {"index", g},
-                   {"candidate", grasps[g].candidate},
-                   {"q", std::vector<double>(q.data(), q.data() + q.size())},
-                   {"contacts", contacts},
-                   {"seconds", grasps[g].seconds}});
-    poses.push_back(q);
+    GraspEntry e;
+    e.hand = hand.name();
+    e.object = a.object;
+    e.method = file.method;
+    e.index = static_cast<int>(g);
+    e.candidate = grasps[g].candidate;
+    e.q = grasps[g].q;
+    e.contacts = grasps[g].contacts;
+    e.seconds = grasps[g].seconds;
+    file.grasps.push_back(std::move(e));
+    poses.push_back(grasps[g].q);
     labels.push_back("grasp " + std::to_string(g));
     seconds += grasps[g].seconds;
   }
-  WriteJsonFileAtomically(a.out, {{"method", BaselineMethodName(method)}, {"seed", a.seed}, {"grasps", out}});
+  WriteGraspsFile(a.out, file);
   std::cout << grasps.size() << " " << BaselineMethodName(method) << " grasps for " << hand.name() << " on " << a.object
             << " in " << std::lround(1000 * seconds) << " ms -> " << a.out << "\n";
   if (a.eval) ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);

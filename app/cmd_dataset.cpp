@@ -4,6 +4,7 @@
 #include <map>
 
 #include "app/cli_util.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/scene_builder.h"
 #include "core/common/error.h"
@@ -125,8 +126,9 @@ void AddDatasetCommand(CLI::App& app) {
   std::string* data = AddDataOption(sheet);
   sheet->callback([data] { Sheet(dir, hand, count, view, out, ResolveDataRoot(*data)); });
   // Listed for --help; run by geomatch-learn (LibTorch reads the pickles), see main.cpp.
-  cmd->add_subcommand("import", "make a data set from MultiDex's PyTorch pickles (runs geomatch-learn)");
-  cmd->add_subcommand("export", "write kept grasps as MultiDex pickles (runs geomatch-learn)");
+  for (const char* sub : {"import", "export"}) {  // listed here, run by geomatch-learn (main.cpp)
+    cmd->add_subcommand(sub, std::string(LearnHelp(std::string("dataset ") + sub)) + " (runs geomatch-learn)");
+  }
 }
 
 }  // namespace geomatch::app

@@ -1,4 +1,4 @@
-// geomatch eval: the physics test (PROTOCOL "Evaluation protocol") over a file of grasps, in
+// geomatch eval: the physics test (docs/PROTOCOL.md, "Evaluation protocol") over a file of grasps, in
 // parallel worker processes, with progress, sharding and merging of shard reports.
 //
 // Workers are forked processes (core/common/process_pool.h), which keeps every grasp's result
@@ -34,14 +34,12 @@ struct EvalArgs {
 
 struct Loaded {
   std::map<std::string, std::unique_ptr<HandModel>> hands;
-  std::map<std::string, HandCollision> collision;
-  std::map<std::string, HandCloud> cloud;
+  std::map<std::string, SimHand> sim;
   std::map<std::string, SimObject> objects;
 };
 
-GraspOutcome Evaluate(const Loaded& l, const GraspSpec& g, int index) {
-  const HandModel& hand = *l.hands.at(g.hand);
-  const ShakeResult r = RunShakeTest(hand, l.collision.at(g.hand), l.cloud.at(g.hand), l.objects.at(g.object), g.q);
+GraspOutcome Evaluate(const Loaded& l, const GraspEntry& g, int index) {
+  const ShakeResult r = RunShakeTest(l.sim.at(g.hand), l.objects.at(g.object), g.q);
   GraspOutcome o;
   o.index = index;
   o.hand = g.hand;
@@ -58,7 +56,7 @@ GraspOutcome Evaluate(const Loaded& l, const GraspSpec& g, int index) {
 }
 
 // Runs `indices` over `jobs` forked workers (ProcessPool); results come back as JSON lines.
-std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<GraspSpec>& grasps,
+std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<GraspEntry>& grasps,
                                      const std::vector<int>& indices, int jobs) {
   auto failed = [&](int i, const std::string& why, bool blew_up) {
     GraspOutcome o;
@@ -95,12 +93,16 @@ std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<Gra
 }
 
 // The kept grasps of a data set (of one hand, if given), objects by the name they were made from.
-std::vector<GraspSpec> DatasetGrasps(const std::string& dir, const std::string& hand) {
+std::vector<GraspEntry> DatasetGrasps(const std::string& dir, const std::string& hand) {
   const GraspDataset dataset = GraspDataset::Open(dir);
-  std::vector<GraspSpec> grasps;
+  std::vector<GraspEntry> grasps;
   for (const GraspRecord& r : dataset.records()) {
     if (!r.kept || (!hand.empty() && r.hand != hand)) continue;
-    grasps.push_back({r.hand, dataset.manifest().objects.at(r.object).source, r.q});
+    GraspEntry g;
+    g.hand = r.hand;
+    g.object = dataset.manifest().objects.at(r.object).source;
+    g.q = r.q;
+    grasps.push_back(std::move(g));
   }
   if (grasps.empty()) ThrowFileError(dir, "has no kept grasps" + (hand.empty() ? std::string() : " of hand '" + hand + "'"));
   return grasps;
@@ -143,17 +145,16 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   }
   if (a.grasps.empty() && a.dataset.empty()) throw Error("eval needs --grasps or --dataset (or --merge reports...)");
   const auto [shard_i, shard_n] = ParseShard(a.shard);
-  const std::vector<GraspSpec> grasps = a.dataset.empty() ? ReadGrasps(a.grasps) : DatasetGrasps(a.dataset, a.hand);
+  const std::vector<GraspEntry> grasps = a.dataset.empty() ? ReadGrasps(a.grasps) : DatasetGrasps(a.dataset, a.hand);
   Loaded loaded;
   std::vector<int> indices;
   for (size_t i = 0; i < grasps.size(); ++i) {
-    const GraspSpec& g = grasps[i];
+    const GraspEntry& g = grasps[i];
     if (static_cast<int>(i % shard_n) != shard_i) continue;
     indices.push_back(static_cast<int>(i));
     if (!loaded.hands.count(g.hand)) {
       auto hand = std::make_unique<HandModel>(LoadHand(g.hand, root));
-      loaded.collision[g.hand] = MakeHandCollision(*hand);
-      loaded.cloud[g.hand] = SampleHandCloud(*hand, RestPose(*hand), kHandCloudSize, kHandCloudSeed);
+      loaded.sim[g.hand] = PrepareSimHand(*hand);
       loaded.hands[g.hand] = std::move(hand);
     }
     const HandModel& hand = *loaded.hands[g.hand];

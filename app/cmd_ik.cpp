@@ -1,4 +1,4 @@
-// geomatch ik: hand pose from predicted contacts (PROTOCOL "Inference" 4-5).
+// geomatch ik: hand pose from predicted contacts (docs/PROTOCOL.md, "Inverse kinematics").
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,8 +10,8 @@
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/kinematics.h"
-#include "core/hand/pose_io.h"
-#include "core/ik/contacts_io.h"
+#include "core/formats/pose_file.h"
+#include "core/formats/contacts_file.h"
 #include "core/ik/ik_solver.h"
 
 namespace geomatch::app {
@@ -75,8 +75,8 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
   const auto reached = KeypointPositions(hand, keypoints, LinkTransforms(hand, r.q));
   const Eigen::VectorXd errors = (reached - problem.targets).rowwise().norm();
 
-  nlohmann::json j = {{"hand", hand.name()}, {"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())}};
-  j["ik"] = {{"rms_error_m", r.rms_error},
+  nlohmann::json extra;
+  extra["ik"] = {{"rms_error_m", r.rms_error},
              {"max_error_m", r.max_error},
              {"keypoint_errors_m", std::vector<double>(errors.data(), errors.data() + errors.size())},
              {"max_penetration_m", r.max_penetration},
@@ -89,8 +89,8 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
              {"targets", Rows(problem.targets)},
              {"keypoints", Rows(reached)},
              {"keypoint_file", keypoint_file.string()}};
-  if (!a.object.empty()) j["object"] = a.object;
-  WriteJsonFileAtomically(a.out, j);
+  if (!a.object.empty()) extra["object"] = a.object;
+  WritePose(a.out, hand.name(), r.q, extra);
 
   std::cout << std::fixed << std::setprecision(2) << "ik " << hand.name() << ": rms " << 1000 * r.rms_error
             << " mm, max " << 1000 * r.max_error << " mm";

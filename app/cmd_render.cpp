@@ -14,7 +14,7 @@
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "core/hand/hand_cloud.h"
-#include "core/hand/pose_io.h"
+#include "core/formats/pose_file.h"
 #include "core/sim/shake_test.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -107,9 +107,8 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     if (shake) {
       // The grasp's state at that time of its shake test: hand links and object as recorded.
       const SimOptions sim;
-      const ShakeResult r = RunShakeTest(*hand, MakeHandCollision(*hand),
-                                         SampleHandCloud(*hand, RestPose(*hand), kHandCloudSize, kHandCloudSeed),
-                                         MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
+      const ShakeResult r =
+          RunShakeTest(PrepareSimHand(*hand), MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
       const ShakeFrame& frame = FrameAt(r, o.shake_time);
       T = frame.links;
       scene.meshes.front().model = frame.object.matrix().cast<float>();

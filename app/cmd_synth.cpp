@@ -13,6 +13,8 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <tuple>
 #include <set>
 #include <sstream>
 
@@ -35,7 +37,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kCloudPoints = 2048;  // PROTOCOL.md: object clouds of the network
+constexpr int kCloudPoints = 2048;  // docs/PROTOCOL.md, "Inputs and point clouds"
 
 struct SynthArgs {
   std::string hand, objects, out, keypoints, shard = "0/1";
@@ -129,113 +131,151 @@ struct ObjectWork {
   bool Done(int per_object, int max_attempts) const { return kept >= per_object || committed >= max_attempts; }
 };
 
-void RunSynth(const SynthArgs& a, const DataRoot& root) {
-  if (a.per_object < 1) throw Error("--per-object must be at least 1");
-  const int max_attempts = a.max_attempts > 0 ? a.max_attempts : std::max(100, 20 * a.per_object);
-  const auto [shard_i, shard_n] = ParseShard(a.shard);
-  const std::vector<std::string> all_objects = ReadObjectList(a.objects);
-  const HandModel hand = LoadHand(a.hand, root);
-  const auto keypoint_file = a.keypoints.empty() ? DefaultKeypointFile(hand) : std::optional<fs::path>(a.keypoints);
-  if (!keypoint_file) {
-    throw Error("hand '" + hand.name() + "' has no keypoint file: annotate one in the inspector and pass --keypoints");
+// One synth run: the stages are Load (hand, keypoints, this shard's objects), WriteManifest
+// (manifest and object clouds), Resume (what the grasps file holds), RunAttempts (the worker
+// pool, committing in attempt order) and Summarise.
+class SynthJob {
+ public:
+  SynthJob(const SynthArgs& a, const DataRoot& root)
+      : a_(a), out_(a.out), hand_(LoadHand(a.hand, root)), keypoint_file_(KeypointFileFor(hand_, a.keypoints)),
+        keypoints_(LoadKeypoints(keypoint_file_, hand_)) {
+    if (a.per_object < 1) throw Error("--per-object must be at least 1");
+    max_attempts_ = a.max_attempts > 0 ? a.max_attempts : std::max(100, 20 * a.per_object);
+    std::tie(shard_i_, shard_n_) = ParseShard(a.shard);
+    options_.keypoint_radius = a.keypoint_radius;
+    LoadObjects(root);
+    synth_hand_ = std::make_unique<SynthHand>(hand_, keypoints_, options_);
   }
-  const KeypointSet keypoints = LoadKeypoints(*keypoint_file, hand);
-  SynthOptions options;
-  options.keypoint_radius = a.keypoint_radius;
-  const SynthHand synth_hand(hand, keypoints, options);
-  const SimOptions sim;
 
-  // This shard's objects, loaded (and checked) before anything is written.
-  std::vector<ObjectWork> work;
-  std::vector<SynthObject> objects;
+  void Run() {
+    WriteManifest();
+    RecordWriter writer(DatasetGraspsPath(out_, hand_.name(), shard_i_, shard_n_));
+    Resume(writer);
+    RunAttempts(writer);
+    Summarise();
+  }
+
+ private:
+  void LoadObjects(const DataRoot& root);
+  void WriteManifest();
+  void Resume(const RecordWriter& writer);
+  GraspRecord Attempt(int k, int attempt) const;
+  void RunAttempts(RecordWriter& writer);
+  void Summarise() const;
+
+  const SynthArgs& a_;
+  fs::path out_;
+  HandModel hand_;
+  fs::path keypoint_file_;
+  KeypointSet keypoints_;
+  int max_attempts_ = 0, shard_i_ = 0, shard_n_ = 1;
+  SynthOptions options_;
+  const SimOptions sim_;
+  std::unique_ptr<SynthHand> synth_hand_;
+  std::vector<ObjectWork> work_;
+  std::vector<SynthObject> objects_;
+};
+
+// This shard's objects, loaded (and checked) before anything is written.
+void SynthJob::LoadObjects(const DataRoot& root) {
+  const std::vector<std::string> all_objects = ReadObjectList(a_.objects);
   for (size_t k = 0; k < all_objects.size(); ++k) {
-    if (static_cast<int>(k % shard_n) != shard_i) continue;
+    if (static_cast<int>(k % shard_n_) != shard_i_) continue;
     TriMesh mesh = LoadMesh(ResolveObject(all_objects[k], root));
     ObjectWork w;
     w.name = all_objects[k];
     w.key = ObjectKey(w.name);
-    objects.push_back(MakeSynthObject(w.key, std::move(mesh)));
-    work.push_back(std::move(w));
+    objects_.push_back(MakeSynthObject(w.key, std::move(mesh)));
+    work_.push_back(std::move(w));
   }
-  if (work.empty()) throw Error("shard " + a.shard + " has no objects (" + std::to_string(all_objects.size()) + " listed)");
+  if (work_.empty()) throw Error("shard " + a_.shard + " has no objects (" + std::to_string(all_objects.size()) + " listed)");
+}
 
-  // The manifest and the object clouds (written once, atomically).
-  const fs::path out(a.out);
+// The manifest and the object clouds (written once, atomically).
+void SynthJob::WriteManifest() {
   Manifest update;
-  update.generator = GeneratorSettings(options, sim, a.seed);
+  update.generator = GeneratorSettings(options_, sim_, a_.seed);
   ManifestHand mh;
-  mh.dof = hand.NumDof();
-  for (int d = 0; d < hand.NumDof(); ++d) mh.joints.push_back(hand.joints()[hand.DofJoint(d)].name);
-  mh.keypoints = ReadJsonFile(*keypoint_file);
+  mh.dof = hand_.NumDof();
+  for (int d = 0; d < hand_.NumDof(); ++d) mh.joints.push_back(hand_.joints()[hand_.DofJoint(d)].name);
+  mh.keypoints = ReadJsonFile(keypoint_file_);
   mh.keypoints_hash = HashText(mh.keypoints.dump());
-  update.hands[hand.name()] = mh;
-  for (size_t k = 0; k < work.size(); ++k) {
-    update.objects[work[k].key] = {fs::relative(CloudFile(out, work[k].key), out).string(), kCloudPoints,
-                                   work[k].name};
+  update.hands[hand_.name()] = mh;
+  for (size_t k = 0; k < work_.size(); ++k) {
+    update.objects[work_[k].key] = {fs::relative(CloudFile(out_, work_[k].key), out_).string(), kCloudPoints,
+                                    work_[k].name};
   }
-  UpdateManifest(out, update);
-  for (size_t k = 0; k < work.size(); ++k) {
-    const fs::path cloud = CloudFile(out, work[k].key);
+  UpdateManifest(out_, update);
+  for (size_t k = 0; k < work_.size(); ++k) {
+    const fs::path cloud = CloudFile(out_, work_[k].key);
     if (fs::exists(cloud)) continue;
     fs::create_directories(cloud.parent_path());
-    WritePointCloud(cloud, SampleSurface(objects[k].sim.mesh, kCloudPoints, AttemptSeed(a.seed, "cloud", work[k].key, 0)).cloud);
+    WritePointCloud(cloud,
+                    SampleSurface(objects_[k].sim.mesh, kCloudPoints, AttemptSeed(a_.seed, "cloud", work_[k].key, 0)).cloud);
   }
+}
 
-  // Resume: what the grasps file already holds.
-  RecordWriter writer(GraspsFile(out, hand.name(), shard_i, shard_n));
+// Resume: what the grasps file already holds.
+void SynthJob::Resume(const RecordWriter& writer) {
   std::map<std::string, int> index_of;
-  for (size_t k = 0; k < work.size(); ++k) index_of[work[k].key] = static_cast<int>(k);
+  for (size_t k = 0; k < work_.size(); ++k) index_of[work_[k].key] = static_cast<int>(k);
   for (const GraspRecord& r : writer.existing()) {
     const auto it = index_of.find(r.object);
-    if (it == index_of.end() || r.hand != hand.name()) continue;
-    ObjectWork& w = work[it->second];
+    if (it == index_of.end() || r.hand != hand_.name()) continue;
+    ObjectWork& w = work_[it->second];
     if (r.attempt != w.committed) {
-      throw Error(GraspsFile(out, hand.name(), shard_i, shard_n).string() + ": attempt " + std::to_string(r.attempt) +
-                  " on '" + r.object + "' is out of order (expected " + std::to_string(w.committed) + ")");
+      throw Error(DatasetGraspsPath(out_, hand_.name(), shard_i_, shard_n_).string() + ": attempt " +
+                  std::to_string(r.attempt) + " on '" + r.object + "' is out of order (expected " +
+                  std::to_string(w.committed) + ")");
     }
     w.Commit(r);
   }
-  for (ObjectWork& w : work) w.submitted = w.committed;
+  for (ObjectWork& w : work_) w.submitted = w.committed;
   int resumed = 0;
-  for (const ObjectWork& w : work) resumed += w.committed;
+  for (const ObjectWork& w : work_) resumed += w.committed;
   if (writer.repaired()) std::cerr << "synth: cut off a torn last record (an interrupted run)\n";
   if (resumed) std::cerr << "synth: resuming after " << resumed << " committed attempt(s)\n";
+}
 
-  const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
-  std::cerr << "synth: " << hand.name() << " on " << work.size() << " object(s) (shard " << a.shard << "), "
-            << a.per_object << " grasps each, " << jobs << " worker(s), at most " << max_attempts
+// One attempt, run in a worker: never throws (a failure is a rejected record).
+GraspRecord SynthJob::Attempt(int k, int attempt) const {
+  GraspRecord r;
+  r.hand = hand_.name();
+  r.object = work_[k].key;
+  r.attempt = attempt;
+  r.seed = AttemptSeed(a_.seed, hand_.name(), work_[k].key, attempt);
+  try {
+    // CPU time, not wall time: the rate must not depend on what else the machine runs.
+    const double cpu_start = ProcessCpuSeconds();
+    const SynthCandidate c = SynthesizeGrasp(*synth_hand_, objects_[k], r.seed, options_, sim_);
+    r.kept = c.kept;
+    r.q = c.q;
+    r.rejection = c.rejection;
+    r.metrics = Metrics(c);
+    r.metrics["cpu_seconds"] = ProcessCpuSeconds() - cpu_start;
+  } catch (const std::exception& e) {
+    r.q = RestPose(hand_);
+    r.rejection = std::string("synthesis error: ") + e.what();
+  }
+  return r;
+}
+
+void SynthJob::RunAttempts(RecordWriter& writer) {
+  const int jobs = a_.jobs > 0 ? a_.jobs : DefaultJobs();
+  std::cerr << "synth: " << hand_.name() << " on " << work_.size() << " object(s) (shard " << a_.shard << "), "
+            << a_.per_object << " grasps each, " << jobs << " worker(s), at most " << max_attempts_
             << " attempts per object\n";
   ProcessPool pool(jobs, [&](const std::string& task) {
     std::istringstream in(task);
     int k = 0, attempt = 0;
     in >> k >> attempt;
-    GraspRecord r;
-    r.hand = hand.name();
-    r.object = work[k].key;
-    r.attempt = attempt;
-    r.seed = AttemptSeed(a.seed, hand.name(), work[k].key, attempt);
-    try {
-      // CPU time, not wall time: the rate must not depend on what else the machine runs.
-      const double cpu_start = ProcessCpuSeconds();
-      const SynthCandidate c = SynthesizeGrasp(synth_hand, objects[k], r.seed, options, sim);
-      r.kept = c.kept;
-      r.q = c.q;
-      r.rejection = c.rejection;
-      r.metrics = Metrics(c);
-      r.metrics["cpu_seconds"] = ProcessCpuSeconds() - cpu_start;
-    } catch (const std::exception& e) {
-      r.q = RestPose(hand);
-      r.rejection = std::string("synthesis error: ") + e.what();
-    }
-    return ToJson(r).dump();
+    return ToJson(Attempt(k, attempt)).dump();
   });
-
-  Progress progress("synth " + hand.name(), a.per_object * static_cast<int>(work.size()), "grasps");
-  int attempts_run = 0;
+  Progress progress("synth " + hand_.name(), a_.per_object * static_cast<int>(work_.size()), "grasps");
   auto report = [&] {
     int kept = 0, committed = 0;
-    for (const ObjectWork& w : work) {
-      kept += std::min(w.kept, a.per_object);
+    for (const ObjectWork& w : work_) {
+      kept += std::min(w.kept, a_.per_object);
       committed += w.committed;
     }
     progress.Update(kept, std::to_string(committed) + " attempts");
@@ -245,12 +285,12 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
   auto refill = [&] {
     for (bool added = true; added && pool.Pending() < 2 * jobs;) {
       added = false;
-      for (size_t k = 0; k < work.size() && pool.Pending() < 2 * jobs; ++k) {
-        ObjectWork& w = work[k];
-        if (w.Done(a.per_object, max_attempts) || w.submitted >= max_attempts) continue;
+      for (size_t k = 0; k < work_.size() && pool.Pending() < 2 * jobs; ++k) {
+        ObjectWork& w = work_[k];
+        if (w.Done(a_.per_object, max_attempts_) || w.submitted >= max_attempts_) continue;
         const double acceptance = std::max(0.1, (w.kept + 1.0) / (w.committed + 2.0));
         const int ahead = w.submitted - w.committed;
-        if (ahead >= std::max(1.0, std::ceil((a.per_object - w.kept) / acceptance))) continue;
+        if (ahead >= std::max(1.0, std::ceil((a_.per_object - w.kept) / acceptance))) continue;
         pool.Submit(std::to_string(k) + " " + std::to_string(w.submitted++));
         added = true;
       }
@@ -262,72 +302,73 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
     std::istringstream in(result->task);
     int k = 0, attempt = 0;
     in >> k >> attempt;
-    ObjectWork& w = work[k];
-    ++attempts_run;
+    ObjectWork& w = work_[k];
     GraspRecord r;
     if (result->lost) {
-      r.hand = hand.name();
+      r.hand = hand_.name();
       r.object = w.key;
       r.attempt = attempt;
-      r.seed = AttemptSeed(a.seed, hand.name(), w.key, attempt);
-      r.q = RestPose(hand);
+      r.seed = AttemptSeed(a_.seed, hand_.name(), w.key, attempt);
+      r.q = RestPose(hand_);
       r.rejection = "worker process died (" + result->result + ")";
     } else {
       r = RecordFromJson(nlohmann::json::parse(result->result), "worker result");
     }
-    if (!w.Done(a.per_object, max_attempts)) w.waiting.emplace(attempt, std::move(r));
+    if (!w.Done(a_.per_object, max_attempts_)) w.waiting.emplace(attempt, std::move(r));
     // Commit in attempt order until the object has its grasps; later results are dropped.
-    for (auto it = w.waiting.find(w.committed); it != w.waiting.end() && !w.Done(a.per_object, max_attempts);
+    for (auto it = w.waiting.find(w.committed); it != w.waiting.end() && !w.Done(a_.per_object, max_attempts_);
          it = w.waiting.find(w.committed)) {
       writer.Append(it->second);
       w.Commit(it->second);
       w.waiting.erase(it);
     }
-    if (w.Done(a.per_object, max_attempts)) w.waiting.clear();
+    if (w.Done(a_.per_object, max_attempts_)) w.waiting.clear();
     report();
     refill();
   }
+}
 
-  // Summary: per object, and the batch's rate, acceptance and diversity (PROTOCOL.md's two).
+// Per object, and the batch's rate, acceptance and diversity (docs/PROTOCOL.md, "Metrics").
+void SynthJob::Summarise() const {
   std::vector<GraspOutcome> kept_outcomes;
   int kept = 0, committed = 0;
   double cpu = 0;
   nlohmann::json per_object = nlohmann::json::object();
   std::cout << "object                              kept  attempts  acceptance\n";
-  for (const ObjectWork& w : work) {
+  for (const ObjectWork& w : work_) {
     kept += w.kept;
     committed += w.committed;
     cpu += w.cpu_seconds;
     char line[160];
     std::snprintf(line, sizeof line, "%-34s %5d %9d %10.0f%%%s\n", w.key.c_str(), w.kept, w.committed,
                   w.committed ? 100.0 * w.kept / w.committed : 0.0,
-                  w.kept < a.per_object ? "  (short: --max-attempts reached)" : "");
+                  w.kept < a_.per_object ? "  (short: --max-attempts reached)" : "");
     std::cout << line;
     per_object[w.key] = {{"kept", w.kept}, {"attempts", w.committed}};
     for (const Eigen::VectorXd& q : w.kept_q) {
       GraspOutcome o;
-      o.hand = hand.name();
+      o.hand = hand_.name();
       o.object = w.key;
       o.success = true;
       o.q = q;
       kept_outcomes.push_back(o);
     }
   }
-  const auto summary = Summarise(kept_outcomes);
-  const double div_a = summary.count(hand.name()) ? summary.at(hand.name()).diversity_object : 0;
-  const double div_b = summary.count(hand.name()) ? summary.at(hand.name()).diversity_pooled : 0;
+  const std::string& name = hand_.name();
+  const auto summary = geomatch::Summarise(kept_outcomes);
+  const double div_a = summary.count(name) ? summary.at(name).diversity_object : 0;
+  const double div_b = summary.count(name) ? summary.at(name).diversity_pooled : 0;
   const double rate = cpu > 0 ? kept / (cpu / 60) : 0;
   char text[320];
   std::snprintf(text, sizeof text,
                 "%s: %d grasps kept of %d attempts (%.0f%%), %.1f kept per CPU-minute, diversity (a) %.3f rad, "
                 "(b) %.3f rad -> %s\n",
-                hand.name().c_str(), kept, committed, committed ? 100.0 * kept / committed : 0.0, rate, div_a, div_b,
-                out.string().c_str());
+                name.c_str(), kept, committed, committed ? 100.0 * kept / committed : 0.0, rate, div_a, div_b,
+                out_.string().c_str());
   std::cout << text;
-  const fs::path summary_file =
-      out / (shard_n > 1 ? "summary-" + hand.name() + ".shard-" + std::to_string(shard_i) + ".json"
-                         : "summary-" + hand.name() + ".json");
-  WriteJsonFileAtomically(summary_file, {{"hand", hand.name()},
+  const fs::path summary_file = out_ / (shard_n_ > 1 ? "summary-" + name + ".shard-" + std::to_string(shard_i_) + ".json"
+                                                     : "summary-" + name + ".json");
+  WriteJsonFileAtomically(summary_file, {{"hand", name},
                                          {"kept", kept},
                                          {"attempts", committed},
                                          {"acceptance", committed ? double(kept) / committed : 0.0},
@@ -337,6 +378,8 @@ void RunSynth(const SynthArgs& a, const DataRoot& root) {
                                          {"diversity_pooled_rad", div_b},
                                          {"objects", per_object}});
 }
+
+void RunSynth(const SynthArgs& a, const DataRoot& root) { SynthJob(a, root).Run(); }
 
 }  // namespace
 

@@ -8,13 +8,14 @@
 #include <vector>
 
 #include "app/cli_util.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "core/common/error.h"
 
 namespace {
 
-// train and predict live in geomatch-learn (the only program linked with LibTorch); the
-// commands here hand over to it, so users need to know one name.
+// The network's commands live in geomatch-learn (the only program linked with LibTorch,
+// app/command_table.h); the commands here hand over to it, so users need to know one name.
 int RunLearn(int argc, char** argv) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -35,11 +36,11 @@ int RunLearn(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 1 && (std::strcmp(argv[1], "train") == 0 || std::strcmp(argv[1], "predict") == 0 ||
-                   std::strcmp(argv[1], "evaluate") == 0 || std::strcmp(argv[1], "learn-bench") == 0 ||
-                   (std::strcmp(argv[1], "dataset") == 0 && argc > 2 &&
-                    (std::strcmp(argv[2], "import") == 0 || std::strcmp(argv[2], "export") == 0)))) {
-    if (std::strcmp(argv[1], "learn-bench") == 0) argv[1] = const_cast<char*>("bench");
+  using geomatch::app::kLearnCommands;
+  if (const geomatch::app::LearnCommand* c = geomatch::app::FindLearnCommand(argc, argv)) {
+    // A top-level name may differ in geomatch-learn (learn-bench is its bench); the table's
+    // literals stay alive for exec.
+    if (c->name.find(' ') == std::string_view::npos) argv[1] = const_cast<char*>(c->learn.data());
     return RunLearn(argc, argv);
   }
   CLI::App app{"GeoMatch Studio: multi-embodiment grasping tools (headless commands)", "geomatch"};
@@ -58,11 +59,12 @@ int main(int argc, char** argv) {
   geomatch::app::AddSynthCommand(app);
   geomatch::app::AddDatasetCommand(app);
   geomatch::app::AddBaselineCommand(app);
-  // Listed for --help; run by geomatch-learn (see RunLearn).
-  app.add_subcommand("train", "train the GeoMatch network on a data set (runs geomatch-learn train)");
-  app.add_subcommand("predict", "predict grasps with a trained model (runs geomatch-learn predict)");
-  app.add_subcommand("evaluate", "a model's contact-map metrics per hand on a data set (runs geomatch-learn evaluate)");
-  app.add_subcommand("learn-bench", "time a training step and inference (runs geomatch-learn bench)");
+  // Listed for --help; run by geomatch-learn (see RunLearn). Nested ones (dataset import) are
+  // listed by their parent command.
+  for (const geomatch::app::LearnCommand& c : kLearnCommands) {
+    if (!c.listed || c.name.find(' ') != std::string_view::npos) continue;
+    app.add_subcommand(std::string(c.name), std::string(c.help) + " (runs geomatch-learn " + std::string(c.learn) + ")");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

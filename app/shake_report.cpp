@@ -8,12 +8,11 @@ namespace geomatch::app {
 
 int ShakeAndReport(const HandModel& hand, const TriMesh& mesh, const std::string& object,
                    const std::vector<Eigen::VectorXd>& poses, const std::vector<std::string>& labels, std::ostream& out) {
-  const HandCollision collision = MakeHandCollision(hand);
-  const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  const SimHand sim_hand = PrepareSimHand(hand);
   const SimObject sim_object = MakeSimObject(object, mesh);
   int held = 0;
   for (size_t g = 0; g < poses.size(); ++g) {
-    const ShakeResult r = RunShakeTest(hand, collision, cloud, sim_object, poses[g]);
+    const ShakeResult r = RunShakeTest(sim_hand, sim_object, poses[g]);
     held += r.success;
     out << "  " << labels[g] << ": " << (r.success ? "held" : "failed: " + r.failure) << "\n";
   }

@@ -34,8 +34,9 @@ void BM_ShakeTest(benchmark::State& state, Case c) {
 Case MakeCase(const std::string& hand_name, const std::string& object_name, const DataRoot& data) {
   Case c;
   c.hand = std::make_shared<HandModel>(LoadHand(hand_name, data));
-  c.collision = std::make_shared<HandCollision>(MakeHandCollision(*c.hand));
-  c.cloud = std::make_shared<HandCloud>(SampleHandCloud(*c.hand, RestPose(*c.hand), kHandCloudSize, kHandCloudSeed));
+  SimHand sim = PrepareSimHand(*c.hand);
+  c.collision = std::make_shared<HandCollision>(std::move(sim.collision));
+  c.cloud = std::make_shared<HandCloud>(std::move(sim.cloud));
   c.object = std::make_shared<SimObject>(MakeSimObject(object_name, LoadMesh(ResolveObject(object_name, data))));
   return c;
 }

@@ -35,33 +35,42 @@ add_library(geomatch_hand
   hand/kinematics.cpp
   hand/keypoints.cpp
   hand/hand_cloud.cpp
-  hand/pose_io.cpp
   hand/keypoint_suggest.cpp
   hand/keypoint_reach.cpp)
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
+
+# File formats: one reader and one writer per file the commands exchange (grasps, likelihood
+# maps, poses, contacts).
+add_library(geomatch_formats
+  formats/grasps_file.cpp
+  formats/likelihood_maps_file.cpp
+  formats/pose_file.cpp
+  formats/contacts_file.cpp)
+target_link_libraries(geomatch_formats PUBLIC geomatch_hand)
 
 add_library(geomatch_data
   data/catalog.cpp
   data/grasp_dataset.cpp
   data/contact_labels.cpp
   data/multidex.cpp)
-target_link_libraries(geomatch_data PUBLIC geomatch_hand)
+target_link_libraries(geomatch_data PUBLIC geomatch_hand geomatch_formats)
 
 find_package(Ceres REQUIRED)
 add_library(geomatch_ik
   ik/ik_solver.cpp
-  ik/contacts_io.cpp
-  ik/grasp_touch.cpp)
-target_link_libraries(geomatch_ik PUBLIC geomatch_hand PRIVATE Ceres::ceres)
+  ik/grasp_touch.cpp
+  ik/pose_step.cpp)
+target_link_libraries(geomatch_ik PUBLIC geomatch_hand geomatch_formats PRIVATE Ceres::ceres)
 
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(geomatch_sim
-  sim/shake_test.cpp)
+  sim/shake_test.cpp
+  sim/shake_world.cpp)
 target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
 
 add_library(geomatch_eval
   eval/grasp_eval.cpp)
-target_link_libraries(geomatch_eval PUBLIC geomatch_common Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(geomatch_eval PUBLIC geomatch_formats)
 
 add_library(geomatch_synth
   synth/grasp_synth.cpp)
@@ -78,6 +87,10 @@ add_library(geomatch_model_config model/model_config.cpp)
 target_link_libraries(geomatch_model_config PUBLIC geomatch_common)
 add_library(geomatch_model
   model/geomatch_net.cpp
+  model/net_inputs.cpp
+  model/training_set.cpp
+  model/contact_metrics.cpp
+  model/checkpoint.cpp
   model/training.cpp
   model/predict.cpp
   model/multidex_pickle.cpp)
@@ -88,3 +101,6 @@ add_library(geomatch_model
 find_library(GEOMATCH_OPENBLAS NAMES libopenblas.so.0 openblas REQUIRED)
 target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES} ${GEOMATCH_OPENBLAS})
 target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")
+# Every LibTorch translation unit parses torch/torch.h (~20 s each here); a precompiled header
+# parses it once per target.
+target_precompile_headers(geomatch_model PRIVATE <torch/torch.h>)

@@ -4,6 +4,7 @@
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
+#include "core/formats/likelihood_maps_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/ray_pick.h"
 #include "core/hand/keypoint_suggest.h"
@@ -25,7 +26,7 @@ void InspectorState::LoadHand(const std::string& name_or_urdf) {
   base_ = Eigen::Isometry3d::Identity();
   ClearIk();
   ClearShake();
-  collision_.reset();
+  sim_hand_.reset();
   heatmap_.reset();
   labels_.reset();
   dataset_grasp_ = nullptr;
@@ -168,10 +169,9 @@ void InspectorState::SolveIk() {
 void InspectorState::RunShake() {
   if (!hand_) throw Error("no hand loaded");
   if (!object_mesh_) throw Error("the shake test needs an object: load one");
-  if (!collision_) collision_ = MakeHandCollision(*hand_);
+  if (!sim_hand_) sim_hand_ = PrepareSimHand(*hand_);
   if (!sim_object_) sim_object_ = MakeSimObject(object_name_, *object_mesh_);
-  shake_ = RunShakeTest(*hand_, *collision_, cloud_, *sim_object_, MakePose(*hand_, base_, joints_), shake_options_,
-                        /*record=*/true);
+  shake_ = RunShakeTest(*sim_hand_, *sim_object_, MakePose(*hand_, base_, joints_), shake_options_, /*record=*/true);
   shake_time = 0;
   shake_view = true;
   const ShakeResult& r = *shake_;
@@ -234,49 +234,20 @@ void InspectorState::ShowDatasetGrasp(const std::string& hand, const std::string
 }
 
 void InspectorState::OpenPrediction(const fs::path& path) {
-  const nlohmann::json j = ReadJsonFile(path);
-  std::vector<std::vector<float>> likelihood;
+  LikelihoodMaps maps = ReadLikelihoodMaps(path);
   std::vector<PredictedSteps> grasps;
-  Points points;
-  try {
-    const auto& p = j.at("points");
-    points.resize(static_cast<Eigen::Index>(p.size()), 3);
-    for (size_t v = 0; v < p.size(); ++v) {
-      for (int k = 0; k < 3; ++k) points(v, k) = p[v].at(k).get<double>();
-    }
-    likelihood = j.at("likelihood").get<std::vector<std::vector<float>>>();
-    for (const auto& g : j.at("grasps")) {
-      PredictedSteps s;
-      s.rank = g.at("rank").get<int>();
-      const auto v = g.at("vertices").get<std::vector<int>>();
-      if (v.size() != kNumKeypoints) throw std::runtime_error("a grasp needs 6 vertices");
-      std::copy(v.begin(), v.end(), s.vertex.begin());
-      s.marginals = g.at("marginals").get<std::vector<std::vector<float>>>();
-      s.q = g.at("q").get<std::vector<double>>();
-      if (s.marginals.size() != kNumKeypoints - 1) throw std::runtime_error("a grasp needs 5 AR marginals");
-      grasps.push_back(std::move(s));
-    }
-  } catch (const std::exception& e) {
-    ThrowFileError(path, std::string("not a likelihood-maps file from geomatch predict --maps (") + e.what() + ")");
+  for (MapsGrasp& g : maps.grasps) {
+    PredictedSteps s;
+    s.rank = g.rank;
+    s.vertex = g.vertex;
+    s.marginals = std::move(g.marginals);
+    s.q = std::move(g.q);
+    grasps.push_back(std::move(s));
   }
-  const int n = static_cast<int>(points.rows());
-  if (likelihood.size() != kNumKeypoints) ThrowFileError(path, "needs 6 likelihood maps");
-  for (const auto& l : likelihood) {
-    if (static_cast<int>(l.size()) != n) ThrowFileError(path, "a likelihood map does not have one value per point");
-  }
-  for (const auto& g : grasps) {
-    for (const auto& m : g.marginals) {
-      if (static_cast<int>(m.size()) != n) ThrowFileError(path, "an AR marginal does not have one value per point");
-    }
-    for (int v : g.vertex) {
-      if (v < 0 || v >= n) ThrowFileError(path, "a chosen vertex is outside the cloud");
-    }
-  }
-  const std::string hand = j.value("hand", ""), object = j.value("object", "");
-  if (!hand_ || hand_->name() != hand) LoadHand(hand);
-  if (object_name_ != object) LoadObject(object);
-  prediction_points_ = points;
-  prediction_likelihood_ = std::move(likelihood);
+  if (!hand_ || hand_->name() != maps.hand) LoadHand(maps.hand);
+  if (object_name_ != maps.object) LoadObject(maps.object);
+  prediction_points_ = maps.points;
+  prediction_likelihood_ = std::move(maps.likelihood);
   prediction_ = std::move(grasps);
   prediction_grasp_ = -1;
   ShowLikelihood(0);

@@ -13,10 +13,10 @@
 #include "core/data/catalog.h"
 #include "core/data/contact_labels.h"
 #include "core/data/grasp_dataset.h"
+#include "core/formats/contacts_file.h"
 #include "core/geometry/kd_tree.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
-#include "core/ik/contacts_io.h"
 #include "core/ik/ik_solver.h"
 #include "core/sim/shake_test.h"
 #include "render/camera.h"
@@ -71,7 +71,7 @@ class InspectorState {
   Eigen::VectorXd IkErrors() const;
   int ik_version() const { return ik_version_; }
 
-  // --- shake test (PROTOCOL "Evaluation protocol") of the current pose on the loaded object,
+  // --- shake test (docs/PROTOCOL.md, "Evaluation protocol") of the current pose on the loaded object,
   // recorded so it can be played back: while shake_view is on, the scene shows the recorded
   // state at shake_time instead of the current pose.
   void RunShake();
@@ -86,7 +86,7 @@ class InspectorState {
 
   // --- data set browser (a folder from `geomatch synth`): step through the kept grasps of a
   // hand on an object; the hand is posed at the grasp, the object's cloud shows the grasp's
-  // contact-map labels (PROTOCOL "Labels") as a heatmap.
+  // contact-map labels (docs/PROTOCOL.md, "Contact labels") as a heatmap.
   void OpenDataset(const std::filesystem::path& dir);
   const GraspDataset* dataset() const { return dataset_ ? &*dataset_ : nullptr; }
   // Kept grasp `index` (clamped) of `hand` on `object`; loads both when they change.
@@ -151,7 +151,7 @@ class InspectorState {
   std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> ik_normals_;  // from a contacts file: palm starts
   std::optional<IkResult> ik_result_;
   int ik_version_ = 0;
-  std::optional<HandCollision> collision_;  // built on first shake test of a hand
+  std::optional<SimHand> sim_hand_;  // built on the first shake test of a hand
   std::optional<SimObject> sim_object_;     // built on first shake test with an object
   SimOptions shake_options_;
   std::optional<ShakeResult> shake_;

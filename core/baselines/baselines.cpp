@@ -10,6 +10,7 @@
 #include "core/hand/kinematics.h"
 #include "core/ik/grasp_touch.h"
 #include "core/ik/ik_solver.h"
+#include "core/ik/pose_step.h"
 
 namespace geomatch {
 
@@ -39,25 +40,15 @@ double KeypointSpread(const HandModel& hand, const KeypointSet& keypoints, const
   return (p.rowwise() - centre.transpose()).rowwise().norm().sum();
 }
 
-// Six random surface points and their IK pose; with `each_approach`, one grasp per IK approach.
-std::vector<BaselineGrasp> RandomContacts(const IkSolver& solver, const BaselineObject& object, Rng& rng,
-                                          bool each_approach) {
-  BaselineGrasp g;
-  Eigen::Matrix<double, kNumKeypoints, 3> normals;
+// Six random surface points, one per keypoint, with their outward normals.
+ContactChain RandomChain(const BaselineObject& object, Rng& rng) {
+  ContactChain chain;
   for (int i = 0; i < kNumKeypoints; ++i) {
     const int v = rng.UniformInt(object.cloud->Size());
-    g.contacts.row(i) = object.cloud->points.row(v);
-    normals.row(i) = object.cloud->normals.row(v);
+    chain.contacts.row(i) = object.cloud->points.row(v);
+    chain.normals.row(i) = object.cloud->normals.row(v);
   }
-  IkProblem problem = ContactProblem(g.contacts, normals);
-  problem.object_centre = object.centre;
-  problem.object_surface = object.surface;
-  std::vector<BaselineGrasp> out;
-  for (const IkResult& r : each_approach ? solver.SolveEachApproach(problem) : std::vector{solver.Solve(problem)}) {
-    out.push_back(g);
-    out.back().q = r.q;
-  }
-  return out;
+  return chain;
 }
 
 BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoints, const IkSolver& solver,
@@ -161,24 +152,34 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
   const std::optional<TouchMeter> touch_meter = candidates > 1 || each_approach
                                                     ? std::optional<TouchMeter>(std::in_place, hand, *object.surface)
                                                     : std::nullopt;
+  const TouchMeter* touch = touch_meter ? &*touch_meter : nullptr;
   std::vector<BaselineGrasp> out;
   for (int g = 0; g < count; ++g) {
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<BaselineGrasp> tries;
-    std::vector<Eigen::VectorXd> poses;
-    for (int c = 0; c < candidates; ++c) {
-      Rng rng(c == 0 ? GraspSeed(seed, g) : GraspSeed(GraspSeed(seed, g), c));
-      const std::vector<BaselineGrasp> made =
-          method == BaselineMethod::kRandomContacts
-              ? RandomContacts(solver, object, rng, each_approach)
-              : std::vector{ApproachAndClose(hand, keypoints, solver, cloud, object, rng)};
-      for (const BaselineGrasp& m : made) {
-        tries.push_back(m);
-        tries.back().candidate = c;
-        poses.push_back(m.q);
+    auto rng_of = [&](int c) { return Rng(c == 0 ? GraspSeed(seed, g) : GraspSeed(GraspSeed(seed, g), c)); };
+    BaselineGrasp grasp;
+    if (method == BaselineMethod::kRandomContacts) {
+      // The pose step GeoMatch's predictions go through, with random chains for the AR ones.
+      std::vector<ContactChain> chains;
+      for (int c = 0; c < candidates; ++c) {
+        Rng rng = rng_of(c);
+        chains.push_back(RandomChain(object, rng));
       }
+      const ChosenPose chosen = SolveAndChoose(solver, touch, chains, {object.surface, object.centre}, each_approach);
+      grasp.q = chosen.ik.q;
+      grasp.contacts = chains[chosen.chain].contacts;
+      grasp.candidate = static_cast<int>(chosen.chain);
+    } else {
+      std::vector<BaselineGrasp> tries;
+      std::vector<Eigen::VectorXd> poses;
+      for (int c = 0; c < candidates; ++c) {
+        Rng rng = rng_of(c);
+        tries.push_back(ApproachAndClose(hand, keypoints, solver, cloud, object, rng));
+        tries.back().candidate = c;
+        poses.push_back(tries.back().q);
+      }
+      grasp = std::move(tries[touch ? touch->Best(poses) : 0]);
     }
-    BaselineGrasp grasp = std::move(tries[touch_meter ? touch_meter->Best(poses) : 0]);
     grasp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.push_back(std::move(grasp));
   }

@@ -110,6 +110,12 @@ std::optional<fs::path> DefaultKeypointFile(const HandModel& hand) {
   return std::nullopt;
 }
 
+fs::path KeypointFileFor(const HandModel& hand, const std::string& given) {
+  if (!given.empty()) return given;
+  if (auto file = DefaultKeypointFile(hand)) return *file;
+  throw Error("hand '" + hand.name() + "' has no keypoint file: annotate one in the inspector and pass --keypoints");
+}
+
 std::vector<std::string> KnownObjects(const DataRoot& data) {
   std::vector<std::string> names;
   const fs::path dir = AssetsDir() / "objects";

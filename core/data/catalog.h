@@ -30,6 +30,9 @@ std::vector<std::string> KnownHands(const DataRoot& data);
 // The hand's keypoint file: its profile's "keypoints" entry, else assets/keypoints/<name>.json;
 // nullopt when neither exists.
 std::optional<std::filesystem::path> DefaultKeypointFile(const HandModel& hand);
+// The keypoint file a command uses: `given` (--keypoints) when not empty, else the hand's
+// default; throws geomatch::Error saying how to make one when there is neither.
+std::filesystem::path KeypointFileFor(const HandModel& hand, const std::string& given);
 
 std::filesystem::path ResolveObject(const std::string& name_or_mesh, const DataRoot& data);
 std::vector<std::string> KnownObjects(const DataRoot& data);

@@ -1,5 +1,5 @@
 #pragma once
-// Contact-map labels of one grasp (PROTOCOL.md "Labels"): with the hand at q, keypoint i is in
+// Contact-map labels of one grasp (docs/PROTOCOL.md, "Contact labels"): with the hand at q, keypoint i is in
 // contact when the nearest object point is closer than `threshold` (0.04 m, plain distance as
 // the authors' code); the M = 20 object points nearest to it form its proximity map; the
 // contact map is proximity x contact (N x 6); the nearest object point is keypoint i's

@@ -200,7 +200,7 @@ Manifest UpdateManifest(const fs::path& dir, const Manifest& update) {
   return m;
 }
 
-fs::path GraspsFile(const fs::path& dir, const std::string& hand, int shard, int shards) {
+fs::path DatasetGraspsPath(const fs::path& dir, const std::string& hand, int shard, int shards) {
   if (shards <= 1) return dir / "grasps" / (hand + ".jsonl");
   return dir / "grasps" / (hand + ".shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".jsonl");
 }

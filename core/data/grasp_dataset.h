@@ -90,7 +90,7 @@ class RecordWriter {
 };
 
 // The name a grasps file has for a hand (and shard: i of n, n > 1).
-std::filesystem::path GraspsFile(const std::filesystem::path& dir, const std::string& hand, int shard = 0,
+std::filesystem::path DatasetGraspsPath(const std::filesystem::path& dir, const std::string& hand, int shard = 0,
                                  int shards = 1);
 std::filesystem::path CloudFile(const std::filesystem::path& dir, const std::string& object);
 

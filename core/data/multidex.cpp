@@ -127,7 +127,7 @@ void FillFolder(const MultiDexSet& set, const std::string& source, const std::st
   }
   UpdateManifest(dir, manifest);
   for (const auto& [hand, text] : lines) {
-    const fs::path file = GraspsFile(dir, hand);
+    const fs::path file = DatasetGraspsPath(dir, hand);
     fs::create_directories(file.parent_path());
     WriteTextAtomically(file, text.str());
   }

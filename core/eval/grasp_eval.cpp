@@ -12,24 +12,6 @@ namespace {
 
 constexpr int kJointsStart = 9;  // q = [t 3 | r6 6 | joints]
 
-GraspSpec SpecFromJson(const std::filesystem::path& path, const nlohmann::json& j, size_t i) {
-  const std::string where = "grasp " + std::to_string(i);
-  if (!j.is_object()) ThrowFileError(path, where + " is not an object");
-  for (const char* key : {"hand", "object"}) {
-    if (!j.contains(key) || !j[key].is_string()) ThrowFileError(path, where + " needs a \"" + key + "\" name");
-  }
-  if (!j.contains("q") || !j["q"].is_array() || j["q"].size() < kJointsStart) {
-    ThrowFileError(path, where + " needs a \"q\" array of at least 9 numbers");
-  }
-  GraspSpec g{j["hand"], j["object"], Eigen::VectorXd(j["q"].size())};
-  for (size_t k = 0; k < j["q"].size(); ++k) {
-    if (!j["q"][k].is_number()) ThrowFileError(path, where + ": q[" + std::to_string(k) + "] is not a number");
-    g.q[k] = j["q"][k].get<double>();
-  }
-  if (!g.q.allFinite()) ThrowFileError(path, where + " has non-finite values in q");
-  return g;
-}
-
 double Mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -37,31 +19,6 @@ double Mean(const std::vector<double>& v) {
 }
 
 }  // namespace
-
-std::vector<GraspSpec> ReadGrasps(const std::filesystem::path& path) {
-  const nlohmann::json j = ReadJsonFile(path);
-  const nlohmann::json* list = &j;
-  nlohmann::json single;
-  if (j.is_object() && j.contains("grasps")) {
-    list = &j["grasps"];
-  } else if (j.is_object() && j.contains("q")) {
-    single = nlohmann::json::array({j});
-    list = &single;
-  }
-  if (!list->is_array()) ThrowFileError(path, "expected {\"grasps\": [...]}, a list of grasps, or one pose file");
-  if (list->empty()) ThrowFileError(path, "no grasps in the file");
-  std::vector<GraspSpec> out;
-  for (size_t i = 0; i < list->size(); ++i) out.push_back(SpecFromJson(path, (*list)[i], i));
-  return out;
-}
-
-void WriteGrasps(const std::filesystem::path& path, const std::vector<GraspSpec>& grasps) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const GraspSpec& g : grasps) {
-    list.push_back({{"hand", g.hand}, {"object", g.object}, {"q", std::vector<double>(g.q.data(), g.q.data() + g.q.size())}});
-  }
-  WriteJsonFileAtomically(path, {{"grasps", list}});
-}
 
 nlohmann::json ToJson(const GraspOutcome& o) {
   nlohmann::json d = nlohmann::json::array();
@@ -159,7 +116,7 @@ nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::
                    {"mean_initial_penetration_m", h.mean_penetration},
                    {"objects", objects}};
   }
-  return {{"protocol", "PROTOCOL.md evaluation (ODE shake test)"},
+  return {{"protocol", "docs/PROTOCOL.md, Evaluation protocol (ODE shake test)"},
           {"shard", shard},
           {"diversity_note", "per_object: (a) population std per joint, mean over joints then objects; "
                              "pooled: (b) sample std of all joint values of the hand's successful grasps"},

@@ -1,9 +1,7 @@
 #pragma once
-// Batch evaluation of grasps (PROTOCOL.md "Evaluation protocol"): grasp files, per-grasp
-// results, success and diversity per hand and object, JSON and Markdown reports.
-//
-// Grasps file:  {"grasps": [{"hand": "<name>", "object": "<name>", "q": [...]}, ...]}; a bare
-// list of such entries, or one pose file from `geomatch ik` (it names hand, object and q), too.
+// Batch evaluation of grasps (docs/PROTOCOL.md, "Evaluation protocol" and "Metrics"): per-grasp
+// results, success and diversity per hand and object, JSON and Markdown reports. The grasps
+// file they evaluate is core/formats/grasps_file.h.
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
@@ -12,17 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/grasps_file.h"
+
 namespace geomatch {
-
-struct GraspSpec {
-  std::string hand, object;
-  Eigen::VectorXd q;
-};
-
-// Throws geomatch::Error naming the file and the entry (missing keys, non-finite q, ...). The
-// q size is checked against the hand later, when the hand is loaded.
-std::vector<GraspSpec> ReadGrasps(const std::filesystem::path& path);
-void WriteGrasps(const std::filesystem::path& path, const std::vector<GraspSpec>& grasps);
 
 struct GraspOutcome {
   int index = 0;  // position in the grasps file (kept through shards and merges)

@@ -1,5 +1,5 @@
 #pragma once
-// The GeoMatch graph over a point cloud (PROTOCOL.md): each point joined to its K nearest
+// The GeoMatch graph over a point cloud (docs/PROTOCOL.md, "Inputs and point clouds"): each point joined to its K nearest
 // other points, symmetrised (max(A, A^T)), self-loops added (A + I), row-normalised D^-1 (A + I).
 #include <Eigen/SparseCore>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The hand's surface point cloud (PROTOCOL.md: 1000 points, area-weighted over all visual meshes
+// The hand's surface point cloud (docs/PROTOCOL.md, "Inputs and point clouds": 1000 points, area-weighted over all visual meshes
 // at the rest pose). Each point is stored in its link's frame so it follows the joints.
 #include <vector>
 

@@ -30,6 +30,76 @@ int GeometricParent(const HandModel& hand, const PointsByLink& by_link, int link
   return -1;
 }
 
+// Tip links: sampled links that are no other sampled link's geometric parent (at least two).
+std::vector<int> TipLinks(const HandModel& hand, const PointsByLink& by_link) {
+  const int n = static_cast<int>(hand.links().size());
+  std::vector<bool> is_parent(n, false);
+  for (const auto& [l, pts] : by_link) {
+    if (const int p = GeometricParent(hand, by_link, l); p >= 0) is_parent[p] = true;
+  }
+  std::vector<int> tips;
+  for (const auto& [l, pts] : by_link) {
+    if (!is_parent[l]) tips.push_back(l);
+  }
+  if (tips.size() < 2) {
+    throw Error("hand '" + hand.name() + "': found " + std::to_string(tips.size()) +
+                " fingertip link(s); suggestion needs at least two");
+  }
+  return tips;
+}
+
+// The palm: the deepest link that every finger hangs from (with surface points), so a forearm or
+// wrist above it is not mistaken for the palm.
+int PalmLink(const HandModel& hand, const PointsByLink& by_link, const std::vector<int>& tips) {
+  const int n = static_cast<int>(hand.links().size());
+  auto ancestors = [&](int link) {
+    std::vector<bool> up(n, false);
+    for (int l = link; l > 0;) {
+      l = hand.joints()[hand.links()[l].parent_joint].parent_link;
+      up[l] = true;
+    }
+    return up;
+  };
+  std::vector<bool> common = ancestors(tips[0]);
+  for (int t : tips) {
+    const std::vector<bool> up = ancestors(t);
+    for (int l = 0; l < n; ++l) common[l] = common[l] && up[l];
+  }
+  int palm = 0;
+  for (int l = 0; l < n; ++l) {
+    if (common[l]) palm = l;  // topological order: the last common ancestor is the deepest
+  }
+  while (palm > 0 && !by_link.count(palm)) palm = hand.joints()[hand.links()[palm].parent_joint].parent_link;
+  if (!by_link.count(palm)) throw Error("hand '" + hand.name() + "': the palm link has no surface points");
+
+  return palm;
+}
+
+// Sorts the fingers along the principal spread of their tips across the approach direction
+// (left to right), keeping at most kNumKeypoints spread evenly; returns that lateral axis.
+Eigen::Vector3d SortAcross(const Eigen::Vector3d& approach, const Eigen::Vector3d& mean_tip, std::vector<Finger>* out) {
+  std::vector<Finger>& fingers = *out;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - approach * approach.transpose();
+  for (const Finger& f : fingers) {
+    const Eigen::Vector3d d = across * (f.tip - mean_tip);
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d lateral = eig.eigenvectors().col(2);
+  const bool use_y = std::abs(lateral.y()) > 0.1;
+  if ((use_y ? lateral.y() : lateral.x()) < 0) lateral = -lateral;
+  for (Finger& f : fingers) f.lateral = f.tip.dot(lateral);
+  std::sort(fingers.begin(), fingers.end(), [](const Finger& a, const Finger& b) { return a.lateral < b.lateral; });
+  if (fingers.size() > kNumKeypoints) {
+    std::vector<Finger> spread;
+    for (int k = 0; k < kNumKeypoints; ++k) spread.push_back(fingers[k * (fingers.size() - 1) / (kNumKeypoints - 1)]);
+    fingers = spread;
+  }
+
+  return lateral;
+}
+
 }  // namespace
 
 int NearestCloudVertex(const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T_world_links,
@@ -54,43 +124,10 @@ KeypointSet SuggestKeypoints(const HandModel& hand, const HandCloud& cloud) {
     world[i] = T[cloud.link[i]] * cloud.p_link.row(i).transpose();
     by_link[cloud.link[i]].push_back(i);
   }
-  const int n = static_cast<int>(hand.links().size());
   if (by_link.empty()) throw Error("hand '" + hand.name() + "' has no surface points to place keypoints on");
 
-  // Tip links: sampled links that are no other sampled link's geometric parent.
-  std::vector<bool> is_parent(n, false);
-  for (const auto& [l, pts] : by_link) {
-    if (const int p = GeometricParent(hand, by_link, l); p >= 0) is_parent[p] = true;
-  }
-  std::vector<int> tips;
-  for (const auto& [l, pts] : by_link) {
-    if (!is_parent[l]) tips.push_back(l);
-  }
-  if (tips.size() < 2) {
-    throw Error("hand '" + hand.name() + "': found " + std::to_string(tips.size()) +
-                " fingertip link(s); suggestion needs at least two");
-  }
-  // The palm: the deepest link that every finger hangs from (with surface points), so a
-  // forearm or wrist above it is not mistaken for the palm.
-  auto ancestors = [&](int link) {
-    std::vector<bool> up(n, false);
-    for (int l = link; l > 0;) {
-      l = hand.joints()[hand.links()[l].parent_joint].parent_link;
-      up[l] = true;
-    }
-    return up;
-  };
-  std::vector<bool> common = ancestors(tips[0]);
-  for (int t : tips) {
-    const std::vector<bool> up = ancestors(t);
-    for (int l = 0; l < n; ++l) common[l] = common[l] && up[l];
-  }
-  int palm = 0;
-  for (int l = 0; l < n; ++l) {
-    if (common[l]) palm = l;  // topological order: the last common ancestor is the deepest
-  }
-  while (palm > 0 && !by_link.count(palm)) palm = hand.joints()[hand.links()[palm].parent_joint].parent_link;
-  if (!by_link.count(palm)) throw Error("hand '" + hand.name() + "': the palm link has no surface points");
+  const std::vector<int> tips = TipLinks(hand, by_link);
+  const int palm = PalmLink(hand, by_link, tips);
 
   std::vector<Finger> fingers;
   for (int l : tips) {
@@ -116,24 +153,7 @@ KeypointSet SuggestKeypoints(const HandModel& hand, const HandCloud& cloud) {
   const Eigen::Vector3d approach = (mean_tip - palm_centroid).normalized();
   const Eigen::Vector3d grasp_centre = 0.5 * (palm_centroid + mean_tip);
 
-  // Principal spread of the tips across the approach direction.
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - approach * approach.transpose();
-  for (const Finger& f : fingers) {
-    const Eigen::Vector3d d = across * (f.tip - mean_tip);
-    cov += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  Eigen::Vector3d lateral = eig.eigenvectors().col(2);
-  const bool use_y = std::abs(lateral.y()) > 0.1;
-  if ((use_y ? lateral.y() : lateral.x()) < 0) lateral = -lateral;
-  for (Finger& f : fingers) f.lateral = f.tip.dot(lateral);
-  std::sort(fingers.begin(), fingers.end(), [](const Finger& a, const Finger& b) { return a.lateral < b.lateral; });
-  if (fingers.size() > kNumKeypoints) {
-    std::vector<Finger> spread;
-    for (int k = 0; k < kNumKeypoints; ++k) spread.push_back(fingers[k * (fingers.size() - 1) / (kNumKeypoints - 1)]);
-    fingers = spread;
-  }
+  const Eigen::Vector3d lateral = SortAcross(approach, mean_tip, &fingers);
 
   auto link_point = [&](int vertex) {
     return LinkPoint{hand.links()[cloud.link[vertex]].name, cloud.p_link.row(vertex).transpose()};

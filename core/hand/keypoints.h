@@ -1,5 +1,5 @@
 #pragma once
-// Canonical hand keypoints (PROTOCOL.md): N = 6 points, each fixed in a link frame so it moves
+// Canonical hand keypoints (docs/PROTOCOL.md, "Inputs and point clouds"): N = 6 points, each fixed in a link frame so it moves
 // with the joints, picked on the rest-pose hand in a semantically consistent order across hands.
 // JSON on disk:
 //   {"hand": "<name>", "keypoints": [{"link": "<link>", "point": [x, y, z]}, ... 6 ...],

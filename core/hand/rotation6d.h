@@ -1,5 +1,5 @@
 #pragma once
-// The continuous 6D rotation of MultiDex poses (PROTOCOL.md): the first two columns of R.
+// The continuous 6D rotation of MultiDex poses (docs/PROTOCOL.md, "Inputs and point clouds"): the first two columns of R.
 //   a = n(c1), b = n(c2); m = n(a + b), d = n(a - b); x = n(m + d), y = n(m - d), z = x × y.
 // Symmetric in c1 and c2, and exact (R -> 6D -> R) for any rotation.
 #include <Eigen/Core>

@@ -29,7 +29,7 @@ struct GraspTouch {
   double surround = -1;
 };
 
-constexpr double kTouchDistance = 0.005;  // the shake test's refinement radius (PROTOCOL)
+constexpr double kTouchDistance = 0.005;  // the shake test's refinement radius (docs/PROTOCOL.md)
 constexpr double kTouchMaxPenetration = 0.01;  // deeper starts fail the shake test outright
 constexpr double kSurroundDistance = 0.01;     // how near a point counts for `surround`
 

@@ -1,5 +1,5 @@
 #pragma once
-// Inverse kinematics from contact targets (PROTOCOL.md "Inference" 4-5): a bounded nonlinear
+// Inverse kinematics from contact targets (docs/PROTOCOL.md, "Inverse kinematics"): a bounded nonlinear
 // least-squares problem solved with Ceres (Levenberg-Marquardt, exact Jacobians):
 //   variables  root translation t (each component within +-translation_bound, metres), root
 //              rotation (unit quaternion on its manifold), joint angles within URDF limits
@@ -113,7 +113,7 @@ class IkSolver {
 };
 
 // Contacts as the predictor writes them, turned into IK targets: each point pushed
-// `offset` metres out along its normal (PROTOCOL: 5 mm).
+// `offset` metres out along its normal (docs/PROTOCOL.md: 5 mm).
 Eigen::Matrix<double, kNumKeypoints, 3> ContactTargets(const Eigen::Matrix<double, kNumKeypoints, 3>& points,
                                                        const Eigen::Matrix<double, kNumKeypoints, 3>& normals,
                                                        double offset = 0.005);

@@ -1,5 +1,5 @@
 #pragma once
-// The GeoMatch network in LibTorch (PROTOCOL.md "Network"). Include only from core/model and
+// The GeoMatch network in LibTorch (docs/PROTOCOL.md, "Network"). Include only from core/model and
 // its programs: this header pulls in torch (about 20 s per translation unit).
 //   encoders   two GCNs (object, hand): graph conv 3 -> H, 3 x (H -> H), ReLU after each, then
 //              Linear H -> E; the graph convolution multiplies by the sparse, row-normalised

@@ -1,5 +1,5 @@
 #pragma once
-// GeoMatch network and training settings (PROTOCOL.md "Network"), free of LibTorch so any part
+// GeoMatch network and training settings (docs/PROTOCOL.md, "Network"), free of LibTorch so any part
 // of the project can read and write them. Presets: "paper" (the paper's sizes) and "cpu" (a
 // smaller model that trains usefully on two CPU cores in minutes).
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Inference (PROTOCOL.md "Inference"): encode object and hand once; keypoint 0 takes the object
+// Inference (docs/PROTOCOL.md, "Inference and decoding"): encode object and hand once; keypoint 0 takes the object
 // vertex of rank k by P_F(., 0) for each k asked for; keypoints 1..5 take the arg-max of their
 // AR module given the contacts chosen before; a contact is flagged when its probability is at
 // least 0.5. Also returns the likelihood maps the inspector draws.
@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "core/hand/keypoint_reach.h"
-#include "core/model/training.h"
+#include "core/model/net_inputs.h"
 
 namespace geomatch {
 
@@ -41,7 +41,7 @@ struct Prediction {
   double seconds = 0;          // network time
 };
 
-// A chosen vertex is flagged as a contact at this probability or above (PROTOCOL "Inference" 3).
+// A chosen vertex is flagged as a contact at this probability or above (docs/PROTOCOL.md, "Inference and decoding" 3).
 constexpr double kContactProbability = 0.5;
 
 struct PredictOptions {

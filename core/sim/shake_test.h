@@ -1,9 +1,9 @@
 #pragma once
-// The physics test of a grasp (PROTOCOL.md "Evaluation protocol"), in ODE:
+// The physics test of a grasp (docs/PROTOCOL.md, "Evaluation protocol"), in ODE:
 //   object  free rigid body (trimesh), density 10000, gravity off, linear damping 10/s,
 //           angular damping 100/s, friction 10, at the origin of its mesh;
 //   hand    links merged across fixed joints into rigid bodies of 0.5 kg (see kLinkMass in
-//           the .cpp: lighter ones leave QuickStep unconverged); collision geometry: spheres
+//           shake_world.cpp: lighter ones leave QuickStep unconverged); collision geometry: spheres
 //           sitting just inside each link's surface (ODE's sphere-trimesh collider is its most
 //           robust one; convex-trimesh needs libccd-free preprocessing and is less stable);
 //           the root held kinematically at its pose (infinitely stiff "virtual joints");
@@ -99,11 +99,24 @@ struct ShakeResult {
 
 extern const char* const kPushNames[6];
 
-// Runs the whole test for hand pose q. Throws geomatch::Error on a q of the wrong size or with
+// A hand ready for the test: its collision spheres and the cloud the penetration gate and the
+// refinement use (kHandCloudSize points at rest, seed kHandCloudSeed). Built once per hand; it
+// points at `hand`, which must outlive it.
+struct SimHand {
+  const HandModel* hand = nullptr;
+  HandCollision collision;
+  HandCloud cloud;
+};
+SimHand PrepareSimHand(const HandModel& hand);
+
+// Runs the whole test for hand pose q (stages: the gate's penetration, the refinement, the
+// world, settle, six pushes, the verdict). Throws geomatch::Error on a q of the wrong size or with
 // non-finite values; everything the physics does is reported in the result, never thrown.
 ShakeResult RunShakeTest(const HandModel& hand, const HandCollision& collision, const HandCloud& cloud,
                          const SimObject& object, const Eigen::VectorXd& q, const SimOptions& options = {},
                          bool record = false);
+ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eigen::VectorXd& q,
+                         const SimOptions& options = {}, bool record = false);
 
 // The recorded frame nearest to time t (clamped to the recording); the result must hold frames.
 const ShakeFrame& FrameAt(const ShakeResult& result, double t);
@@ -112,7 +125,7 @@ std::string PhaseAt(const SimOptions& options, double t);
 // Total protocol time in seconds (settle plus six pushes).
 double ProtocolDuration(const SimOptions& options);
 
-// The refinement step alone (PROTOCOL: contact-aware refinement), q in MultiDex layout.
+// The refinement step alone (docs/PROTOCOL.md, "Contact-aware refinement"), q in MultiDex layout.
 Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
                             const Eigen::VectorXd& q, const SimOptions& options = {});
 

@@ -192,8 +192,7 @@ constexpr int kKeypointCloudSize = 20000;
 
 SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options)
     : hand_(hand), keypoints_(keypoints), solver_(std::make_unique<IkSolver>(hand, keypoints)) {
-  cloud_ = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
-  collision_ = MakeHandCollision(hand);
+  sim_ = PrepareSimHand(hand);
   self_spheres_ = MakeHandCollision(hand, 0.012, 12);
   num_links_ = static_cast<int>(hand.links().size());
   const int palm = hand.LinkIndex(keypoints.palm_center->link);
@@ -218,7 +217,7 @@ SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const 
   // Near keypoints, a denser cloud: the 1000-point one has few points on a fingertip.
   const HandCloud dense =
       radius > 0 ? SampleHandCloud(hand, RestPose(hand), kKeypointCloudSize, kHandCloudSeed) : HandCloud{};
-  const HandCloud& source = radius > 0 ? dense : cloud_;
+  const HandCloud& source = radius > 0 ? dense : sim_.cloud;
   for (int i = 0; i < source.Size(); ++i) {
     const int l = source.link[i];
     const int g = group_of(l);
@@ -479,7 +478,7 @@ SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object,
   result.rejection = why;
   result.gated = result.rejection.empty();
   if (result.gated) {
-    result.test = RunShakeTest(model, hand.collision(), hand.cloud(), object.sim, result.q, sim);
+    result.test = RunShakeTest(hand.sim_hand(), object.sim, result.q, sim);
     result.kept = result.test.success;
     if (!result.kept) result.rejection = "shake test: " + result.test.failure;
   }

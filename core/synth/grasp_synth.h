@@ -70,8 +70,9 @@ class SynthHand {
   };
   const HandModel& hand() const { return hand_; }
   const KeypointSet& keypoints() const { return keypoints_; }
-  const HandCloud& cloud() const { return cloud_; }
-  const HandCollision& collision() const { return collision_; }
+  const HandCloud& cloud() const { return sim_.cloud; }
+  const HandCollision& collision() const { return sim_.collision; }
+  const SimHand& sim_hand() const { return sim_; }  // the shake test's view of the hand
   // Contact candidates per finger.
   const std::vector<std::vector<Candidate>>& fingers() const { return fingers_; }
   // Self-collision spheres (coarse) and which link pairs may not touch.
@@ -83,8 +84,7 @@ class SynthHand {
  private:
   const HandModel& hand_;
   KeypointSet keypoints_;
-  HandCloud cloud_;
-  HandCollision collision_;
+  SimHand sim_;
   HandCollision self_spheres_;
   std::vector<std::vector<Candidate>> fingers_;
   int num_links_ = 0;

@@ -1,4 +1,4 @@
-#include "core/hand/pose_io.h"
+#include "core/formats/pose_file.h"
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
@@ -35,7 +35,15 @@ Eigen::VectorXd ReadPose(const std::filesystem::path& path, const HandModel& han
 }
 
 void WritePose(const std::filesystem::path& path, const HandModel& hand, const Eigen::VectorXd& q) {
-  WriteJsonFileAtomically(path, {{"hand", hand.name()}, {"q", std::vector<double>(q.data(), q.data() + q.size())}});
+  WritePose(path, hand.name(), q);
+}
+
+void WritePose(const std::filesystem::path& path, const std::string& hand, const Eigen::VectorXd& q,
+               const nlohmann::json& extra) {
+  nlohmann::json j = extra.is_object() ? extra : nlohmann::json::object();
+  j["hand"] = hand;
+  j["q"] = std::vector<double>(q.data(), q.data() + q.size());
+  WriteJsonFileAtomically(path, j);
 }
 
 }  // namespace geomatch

@@ -1,5 +1,6 @@
 #pragma once
-// Predicted contacts on disk, the input of `geomatch ik`:
+// The contacts file, the input of `geomatch ik` (`geomatch contacts` writes one; the inspector
+// opens them). One reader and one writer, here:
 //   {"hand": "<name>"?, "object": "<name>"?,
 //    "contacts": [[x, y, z] x 6],            world metres, one per keypoint in keypoint order
 //    "normals":  [[x, y, z] x 6]?,           outward object normals there (targets move 5 mm out)

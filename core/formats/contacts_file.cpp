@@ -1,4 +1,4 @@
-#include "core/ik/contacts_io.h"
+#include "core/formats/contacts_file.h"
 
 #include <cmath>
 

@@ -5,7 +5,8 @@
 #include <iostream>
 
 #include "app/cli_util.h"
-#include "app/learn_commands.h"
+#include "app/command_table.h"
+#include "app/learn/learn_commands.h"
 #include "core/common/error.h"
 #include "core/model/multidex_pickle.h"
 
@@ -50,14 +51,14 @@ void AddMultiDexCommands(CLI::App& app) {
   auto* dataset = app.add_subcommand("dataset", "MultiDex import and export of grasp data sets");
   dataset->require_subcommand(1);
   static ImportArgs i;
-  auto* import = dataset->add_subcommand("import", "make a data-set folder from MultiDex's PyTorch pickles");
+  auto* import = dataset->add_subcommand("import", std::string(LearnHelp("dataset import")));
   import->add_option("--grasps", i.grasps, "MultiDex grasps file {'info', 'metadata'} (.pt)")->required();
   import->add_option("--clouds", i.clouds, "object_point_clouds.pt {object: Tensor[N, 3]}")->required();
   import->add_option("-o,--out", i.out, "new data-set folder")->required();
   std::string* data = AddDataOption(import);
   import->callback([data] { RunImport(i, ResolveDataRoot(*data)); });
   static ExportArgs e;
-  auto* exp = dataset->add_subcommand("export", "write a data set's kept grasps as MultiDex pickles");
+  auto* exp = dataset->add_subcommand("export", std::string(LearnHelp("dataset export")));
   exp->add_option("dir", e.dir, "data-set folder")->required();
   exp->add_option("--hands", e.hands, "these hands only (a,b)");
   exp->add_option("-o,--out", e.out, "folder for multidex_grasps.pt and object_point_clouds.pt")->required();

@@ -1,0 +1,188 @@
+// geomatch learn-bench: a training step's and inference's timings at a preset, with the step's
+// share of the matrix-multiply peak measured in the same run.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <tuple>
+#include <torch/csrc/autograd/profiler_legacy.h>
+
+#include "app/command_table.h"
+#include "app/learn/learn_commands.h"
+#include "core/common/rng.h"
+#include "core/model/predict.h"
+
+namespace geomatch::app {
+namespace {
+
+struct BenchArgs {
+  std::string preset = "paper";
+  int batch = 8, steps = 5;
+  bool profile = false;
+};
+
+// Runs `body` under LibTorch's profiler and prints the operators that took the most time of
+// their own (excluding the operators they called), summed over every thread; matrix products
+// are told apart by their operand shapes.
+template <class F>
+void PrintProfile(const char* title, F body) {
+  namespace prof = torch::autograd::profiler;
+  prof::enableProfilerLegacy(torch::profiler::impl::ProfilerConfig(torch::profiler::impl::ProfilerState::CPU, true));
+  const auto t0 = std::chrono::steady_clock::now();
+  body();
+  const double wall = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const prof::thread_event_lists lists = prof::disableProfilerLegacy();
+  std::map<std::string, std::pair<double, int>> self;  // name -> (microseconds, calls)
+  for (const auto& list : lists) {
+    struct Open {
+      const prof::LegacyEvent* start;
+      double children;
+    };
+    std::vector<Open> stack;
+    for (const prof::LegacyEvent& e : list) {
+      if (e.kind() == prof::EventKind::PushRange) {
+        stack.push_back({&e, 0});
+      } else if (e.kind() == prof::EventKind::PopRange && !stack.empty()) {
+        const Open o = stack.back();
+        stack.pop_back();
+        const double us = o.start->cpuElapsedUs(e);
+        std::string key = o.start->name();
+        if (key == "aten::mm" || key == "aten::addmm" || key == "aten::bmm") {
+          for (const auto& shape : o.start->shapes()) {
+            if (shape.empty()) continue;
+            key += " [";
+            for (size_t d = 0; d < shape.size(); ++d) key += (d ? "," : "") + std::to_string(shape[d]);
+            key += "]";
+          }
+        }
+        auto& entry = self[key];
+        entry.first += us - o.children;
+        entry.second += 1;
+        if (!stack.empty()) stack.back().children += us;
+      }
+    }
+  }
+  std::vector<std::tuple<double, std::string, int>> order;  // own time, name, calls
+  double total = 0;
+  for (const auto& [name, v] : self) {
+    order.emplace_back(v.first, name, v.second);
+    total += v.first;
+  }
+  std::sort(order.rbegin(), order.rend());
+  std::printf("%s: %.1f ms wall, %.1f ms in operators over all threads; top operators by own time:\n", title, wall / 1000,
+              total / 1000);
+  for (size_t i = 0; i < std::min<size_t>(order.size(), 16); ++i) {
+    const auto& [us, name, calls] = order[i];
+    std::printf("  %8.1f ms %5.1f%%  %6d calls  %s\n", us / 1000, 100 * us / total, calls, name.c_str());
+  }
+}
+
+// Timings at a preset on synthetic clouds (sphere and box samples): a training step
+// (forward + backward + Adam) per sample, and inference for 4 grasps (network only).
+void RunBench(const BenchArgs& a) {
+  ModelConfig c = PresetConfig(a.preset);
+  c.batch = a.batch;
+  torch::manual_seed(0);
+  GeoMatchNet net(c);
+  const torch::Device device = TrainingDevice();
+  net->to(device);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(c.lr).betas({c.beta1, c.beta2}));
+  Rng rng(1);
+  auto cloud = [&](int n) {
+    PointCloud pc;
+    pc.points.resize(n, 3);
+    pc.normals = Points::Zero(n, 3);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d p(rng.Normal(), rng.Normal(), rng.Normal());
+      pc.points.row(i) = 0.05 * p.normalized().transpose();
+    }
+    return pc;
+  };
+  const NetObject object = MakeNetObject("sphere", cloud(c.object_points), c);
+  ModelConfig hand_config = c;
+  hand_config.object_points = c.hand_points;
+  const NetObject hand_graph = MakeNetObject("hand", cloud(c.hand_points), hand_config);
+  NetHand hand;
+  hand.x = hand_graph.x;
+  hand.row_ptr = hand_graph.row_ptr;
+  hand.cols = hand_graph.cols;
+  hand.values = hand_graph.values;
+  for (int i = 0; i < kNumKeypoints; ++i) hand.keypoint_vertex[i] = i * 10;
+  // A batch of identical samples with a plausible label pattern.
+  GraphBatch batch;
+  const int64_t b = a.batch, n = c.object_points, m = c.hand_points;
+  batch.object_x = object.x.unsqueeze(0).expand({b, n, 3}).contiguous();
+  batch.hand_x = hand.x.unsqueeze(0).expand({b, m, 3}).contiguous();
+  batch.object_adj = BlockDiagonal(std::vector<const NetObject*>(b, &object), n);
+  batch.hand_adj = BlockDiagonal(std::vector<const NetHand*>(b, &hand), m);
+  batch.keypoints = torch::tensor(std::vector<int64_t>(hand.keypoint_vertex.begin(), hand.keypoint_vertex.end()))
+                        .unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
+  batch.contacts = torch::arange(kNumKeypoints, torch::kLong).mul(7).unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
+  batch.labels = torch::zeros({b, n, kNumKeypoints});
+  batch.labels.narrow(1, 0, 20).fill_(1);
+  batch = batch.To(device);
+  const std::vector<torch::Tensor> params = net->parameters();
+  std::vector<double> times;
+  auto train_step = [&] {
+    const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
+    optimizer.zero_grad();
+    loss.total.backward();
+    torch::nn::utils::clip_grad_value_(params, c.clip);
+    optimizer.step();
+  };
+  for (int s = 0; s < a.steps + 1; ++s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    train_step();
+    if (s > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (a.profile) PrintProfile("training step", train_step);
+  std::sort(times.begin(), times.end());
+  const double step = times[times.size() / 2];
+  // Dense multiply-adds of one sample's forward pass; backward is about twice that.
+  const double h = c.hidden, e = c.embedding, p = c.projection, r = c.ar_hidden;
+  double macs = (n + m) * (3 * h + 3 * h * h + h * e) + n * e * p + kNumKeypoints * e * p + n * kNumKeypoints * e;
+  // Each AR module's first layer runs as a per-vertex [P + 3] -> R product (GeoMatchNetImpl::ArLogits).
+  for (int k = 1; k < kNumKeypoints; ++k) macs += n * ((p + 3) * r + 2 * r * r + r);
+  const double flops = 3 * 2 * macs * b;
+  // The machine's matrix-multiply peak, measured here on the encoder's widest shape.
+  const torch::Tensor x = torch::randn({8192, static_cast<int64_t>(h)}), w = torch::randn({static_cast<int64_t>(h), static_cast<int64_t>(h)});
+  std::vector<double> mm;
+  torch::Tensor y = torch::empty({8192, static_cast<int64_t>(h)});  // preallocated: times the product, not page faults
+  for (int s = 0; s < 6; ++s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    torch::mm_out(y, x, w.t());
+    if (s > 0) mm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(mm.begin(), mm.end());
+  const double peak = 2.0 * 8192 * h * h / mm[mm.size() / 2];
+  std::printf("training step on %s, preset %s, batch %d, %d threads: median %.3f s per step, %.3f s per sample; "
+              "%.1f GFLOP/s = %.0f%% of the measured matmul peak (%.1f GFLOP/s)\n",
+              device.str().c_str(), c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
+              100 * flops / step / peak, peak / 1e9);
+  // Inference: encode once, 4 grasps (network only; IK is timed by predict).
+  NetObject single = object;
+  std::vector<double> infer;
+  for (int s = 0; s < a.steps + 1; ++s) {
+    const Prediction pr = PredictContacts(net, hand, single, {0, 20, 50, 100});
+    if (s > 0) infer.push_back(pr.seconds);
+  }
+  if (a.profile) PrintProfile("inference", [&] { PredictContacts(net, hand, single, {0, 20, 50, 100}); });
+  std::sort(infer.begin(), infer.end());
+  std::printf("inference, preset %s: median %.1f ms for 4 grasps (encoder + 5 AR steps each)\n", c.preset.c_str(),
+              1000 * infer[infer.size() / 2]);
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  static BenchArgs b;
+  auto* bench = app.add_subcommand("bench", std::string(LearnHelp("learn-bench")));
+  bench->add_option("--preset", b.preset, "paper | cpu")->capture_default_str();
+  bench->add_option("--batch", b.batch, "batch size")->capture_default_str();
+  bench->add_option("--steps", b.steps, "timed steps (median reported)")->capture_default_str();
+  bench->add_flag("--profile", b.profile, "also print the operators that take the time (LibTorch profiler)");
+  bench->callback([] { RunBench(b); });
+}
+
+}  // namespace geomatch::app

@@ -1,0 +1,281 @@
+// geomatch predict: contacts from the network for a hand on an object (keypoint 0 at the given
+// ranks of P_F, then the AR modules), the shared pose step (IK per chain, the touch choice), and
+// the grasps file `geomatch eval` reads; --maps adds the likelihood maps the inspector shows.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <optional>
+
+#include "app/cli_util.h"
+#include "app/command_table.h"
+#include "app/learn/learn_commands.h"
+#include "app/shake_report.h"
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/common/rng.h"
+#include "core/data/grasp_dataset.h"
+#include "core/formats/contacts_file.h"
+#include "core/formats/grasps_file.h"
+#include "core/formats/likelihood_maps_file.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/surface_distance.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/ik/pose_step.h"
+#include "core/model/checkpoint.h"
+#include "core/model/predict.h"
+
+namespace geomatch::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PredictArgs {
+  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch";
+  double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
+  bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
+  int candidates = 1, sample_top = 0;
+  uint64_t seed = 0;
+};
+
+// The object's cloud as the network sees it at inference: 2048 seeded surface samples, then
+// the paper's robustness edits (noise, table-top cut), then the first N points.
+PointCloud InferenceCloud(const TriMesh& mesh, const PredictArgs& a, int points) {
+  PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
+  if (a.noise > 0) {
+    Rng rng(a.seed + 1);
+    for (int i = 0; i < cloud.Size(); ++i) {
+      for (int k = 0; k < 3; ++k) cloud.points(i, k) += a.noise * std::clamp(rng.Normal(), -1.0, 1.0);
+    }
+  }
+  if (a.partial) {
+    const double zmin = cloud.points.col(2).minCoeff(), zmax = cloud.points.col(2).maxCoeff();
+    const double cut = zmin + (zmax - zmin) / 6;
+    std::vector<int> keep;
+    for (int i = 0; i < cloud.Size(); ++i) {
+      if (cloud.points(i, 2) >= cut) keep.push_back(i);
+    }
+    PointCloud kept;
+    kept.points.resize(static_cast<Eigen::Index>(keep.size()), 3);
+    kept.normals.resize(static_cast<Eigen::Index>(keep.size()), 3);
+    for (size_t j = 0; j < keep.size(); ++j) {
+      kept.points.row(j) = cloud.points.row(keep[j]);
+      kept.normals.row(j) = cloud.normals.row(keep[j]);
+    }
+    // Refill to the size the model needs by repeating the kept points in order.
+    while (kept.Size() < points) {
+      const int extra = std::min(points - kept.Size(), static_cast<int>(keep.size()));
+      PointCloud grown;
+      grown.points.resize(kept.Size() + extra, 3);
+      grown.normals.resize(kept.Size() + extra, 3);
+      grown.points << kept.points, kept.points.topRows(extra);
+      grown.normals << kept.normals, kept.normals.topRows(extra);
+      kept = grown;
+    }
+    cloud = kept;
+  }
+  return cloud;
+}
+
+std::vector<int> ParseRanks(const std::string& topk) {
+  std::vector<int> ranks;
+  for (const std::string& r : SplitList(topk)) {
+    try {
+      ranks.push_back(std::stoi(r));
+    } catch (const std::exception&) {
+      throw Error("bad --topk '" + topk + "' (want ranks like 0,20,50,100)");
+    }
+  }
+  if (ranks.empty()) throw Error("--topk needs at least one rank");
+  return ranks;
+}
+
+// The hand's keypoints and their hash, checked against what the model was trained on.
+struct CheckedHand {
+  KeypointSet keypoints;
+  std::string hash;
+};
+CheckedHand CheckHandAgainstModel(const PredictArgs& a, const CheckpointHeader& header, const HandModel& hand) {
+  const bool known_hand = std::find(header.hands.begin(), header.hands.end(), hand.name()) != header.hands.end();
+  if (!known_hand && !a.unseen_hand) {
+    std::string known;
+    for (const auto& h : header.hands) known += (known.empty() ? "" : ", ") + h;
+    ThrowFileError(a.model, "was not trained on hand '" + hand.name() + "' (it knows: " + known +
+                                "; --unseen-hand predicts for it anyway)");
+  }
+  const fs::path keypoint_file = KeypointFileFor(hand, a.keypoints);
+  CheckedHand out{LoadKeypoints(keypoint_file, hand), HashText(ReadJsonFile(keypoint_file).dump())};
+  if (!known_hand) {
+    std::cerr << "predict: " << a.model << " never saw " << hand.name() << "; predicting zero-shot\n";
+  } else if (header.keypoint_hashes.at(hand.name()) != out.hash) {
+    ThrowFileError(a.model, "was trained with other keypoints of '" + hand.name() + "' than " + keypoint_file.string() +
+                                " (hash " + header.keypoint_hashes.at(hand.name()) + " vs " + out.hash + ")");
+  }
+  return out;
+}
+
+// The grasps file's entry for a predicted chain and its chosen pose.
+GraspEntry PredictedEntry(const std::string& hand, const std::string& object, const PredictedGrasp& g,
+                          const ChosenPose& pose) {
+  GraspEntry e;
+  e.hand = hand;
+  e.object = object;
+  e.q = pose.ik.q;
+  e.rank = g.rank;
+  e.candidate = g.candidate;
+  e.touch = TouchRecord{pose.touch.points, pose.touch.directions, pose.touch.surround, pose.touch.max_penetration};
+  e.contacts = g.contacts;
+  e.normals = g.normals;
+  e.flags = g.flag;
+  e.likelihoods = g.probability;
+  e.vertices = g.vertex;
+  e.reach_fallbacks = g.reach_fallbacks;
+  e.ik_max_error = pose.ik.max_error;
+  e.ik_approach = pose.ik.palm_approach ? "palm" : "centroid";
+  return e;
+}
+
+// The inspector's view of the prediction: the cloud, P_F per keypoint, each grasp's AR marginals.
+LikelihoodMaps MakeMaps(const std::string& hand, const std::string& object, const NetObject& net_object,
+                        const Prediction& p, const std::vector<const PredictedGrasp*>& picked,
+                        const std::vector<GraspEntry>& grasps) {
+  LikelihoodMaps maps;
+  maps.hand = hand;
+  maps.object = object;
+  maps.points = net_object.points;
+  for (int i = 0; i < kNumKeypoints; ++i) {
+    const Eigen::VectorXf col = p.likelihood.col(i);
+    maps.likelihood.emplace_back(col.data(), col.data() + col.size());
+  }
+  for (size_t g = 0; g < picked.size(); ++g) {
+    MapsGrasp m;
+    m.rank = picked[g]->rank;
+    std::copy(picked[g]->vertex.begin(), picked[g]->vertex.end(), m.vertex.begin());
+    for (const auto& marginal : picked[g]->marginals) m.marginals.emplace_back(marginal.data(), marginal.data() + marginal.size());
+    m.q.assign(grasps[g].q.data(), grasps[g].q.data() + grasps[g].q.size());
+    maps.grasps.push_back(std::move(m));
+  }
+  return maps;
+}
+
+void RunPredict(const PredictArgs& a, const DataRoot& root) {
+  const std::vector<int> ranks = ParseRanks(a.topk);
+  const CheckpointHeader header = ReadCheckpointHeader(a.model);
+  const HandModel hand = LoadHand(a.hand, root);
+  const CheckedHand checked = CheckHandAgainstModel(a, header, hand);
+  const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // The network: contact chains per rank (docs/PROTOCOL.md, "Inference and decoding").
+  GeoMatchNet net(header.config);
+  LoadCheckpoint(a.model, net);
+  net->to(TrainingDevice());
+  const NetHand net_hand = MakeNetHand(hand, checked.keypoints, checked.hash, header.config);
+  const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
+  PredictOptions options;
+  const std::optional<KeypointReach> reach =
+      a.reach ? std::optional<KeypointReach>(ComputeKeypointReach(hand, checked.keypoints)) : std::nullopt;
+  if (reach) options.reach = &*reach;
+  options.reach_slack = a.reach_slack;
+  options.candidates = a.candidates;
+  options.sample_top = a.sample_top;
+  options.seed = a.seed;
+  const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
+
+  // The pose step for each rank's chains (core/ik/pose_step.h); flagged contacts weigh 1 in IK.
+  const SurfaceDistance surface(mesh);
+  IkOptions ik_options;
+  ik_options.penetration = true;
+  ik_options.palm_starts = !a.no_palm_starts;
+  const IkSolver solver(hand, checked.keypoints, ik_options);
+  const TouchMeter touch_meter(hand, surface);
+  GraspsFile file;
+  file.model = a.model;
+  std::vector<const PredictedGrasp*> picked;
+  double ik_seconds = 0;
+  for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(a.candidates)) {
+    std::vector<ContactChain> chains;
+    for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
+      const PredictedGrasp& g = p.grasps[c];
+      ContactChain chain{g.contacts, g.normals};
+      for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
+      chains.push_back(std::move(chain));
+    }
+    const ChosenPose pose =
+        SolveAndChoose(solver, &touch_meter, chains, {&surface, Bounds(mesh).center()}, a.approach_choice == "touch");
+    ik_seconds += pose.ik_seconds;
+    picked.push_back(&p.grasps[first + pose.chain]);
+    file.grasps.push_back(PredictedEntry(hand.name(), a.object, *picked.back(), pose));
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WriteGraspsFile(a.out, file);
+  std::cout << "predicted " << file.grasps.size() << " grasps for " << hand.name() << " on " << a.object << ": network "
+            << std::lround(1000 * p.seconds) << " ms, IK " << std::lround(1000 * ik_seconds) << " ms, total "
+            << std::lround(1000 * total) << " ms -> " << a.out << "\n";
+  if (!a.maps.empty()) {
+    WriteLikelihoodMaps(a.maps, MakeMaps(hand.name(), a.object, net_object, p, picked, file.grasps));
+    std::cout << "likelihood maps -> " << a.maps << "\n";
+  }
+  if (a.eval) {
+    std::vector<Eigen::VectorXd> poses;
+    std::vector<std::string> labels;
+    for (size_t g = 0; g < file.grasps.size(); ++g) {
+      poses.push_back(file.grasps[g].q);
+      labels.push_back("rank " + std::to_string(picked[g]->rank));
+    }
+    ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);
+  }
+}
+
+}  // namespace
+
+void AddPredictCommand(CLI::App& app) {
+  static PredictArgs p;
+  auto* predict = app.add_subcommand("predict", std::string(LearnHelp("predict")));
+  std::string* predict_data = AddDataOption(predict);
+  predict->add_option("--model", p.model, "checkpoint (best.pt)")->required();
+  predict->add_option("--hand", p.hand, "hand")->required();
+  predict->add_option("--object", p.object, "object name or mesh")->required();
+  predict->add_option("--topk", p.topk, "ranks of keypoint 0's vertex, one grasp each")->capture_default_str();
+  predict->add_option("--keypoints", p.keypoints, "keypoint JSON (default: the hand's own)");
+  predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)");
+  predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
+  predict->add_option("--seed", p.seed, "seed of the cloud sampling and of --candidates' sampled chains")
+      ->capture_default_str();
+  predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
+  predict->add_flag("--reach", p.reach,
+                    "each AR step's arg-max only over vertices within the hand's keypoint reach of the earlier contacts");
+  predict->add_option("--reach-slack", p.reach_slack, "give on the --reach test (m)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  predict->add_option("--unflagged-weight", p.unflagged_weight,
+                      "IK weight of keypoints whose contact probability is below 0.5 (flagged ones weigh 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  predict->add_flag("--no-palm-starts", p.no_palm_starts,
+                    "IK starts only from the contacts' centroid approach (as before the palm-contact starts)");
+  predict->add_option("--approach-choice", p.approach_choice,
+                      "which IK approach's pose a chain keeps: cost (the lowest final cost of all starts) or "
+                      "touch (each approach's best start competes by touch, as --candidates' chains do)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cost", "touch"}));
+  predict->add_option("--candidates", p.candidates,
+                      "contact chains per rank: the arg-max one and C-1 that draw each AR step in proportion to "
+                      "the vertices' probability (over all, or the --sample-top likeliest); the grasp is the IK pose "
+                      "that touches the object best (see README)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  predict->add_option("--sample-top", p.sample_top,
+                      "--candidates' sampled chains draw each AR step in proportion to the vertices' probability, "
+                      "among this many most likely ones (0: among all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
+  predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
+  predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();
+  predict->callback([predict_data] { RunPredict(p, ResolveDataRoot(*predict_data)); });
+
+}
+
+}  // namespace geomatch::app

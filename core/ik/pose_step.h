@@ -1,0 +1,40 @@
+#pragma once
+// The pose step shared by GeoMatch's prediction and the random-contacts baseline (docs/PROTOCOL.md,
+// "Inverse kinematics" and "Touch choice"): IK for every contact chain of a grasp, then the pose
+// that touches the object best. With `each_approach`, every IK approach's best start competes
+// (IkSolver::SolveEachApproach); without it, each chain keeps IkSolver::Solve's lowest-cost pose.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "core/geometry/surface_distance.h"
+#include "core/ik/grasp_touch.h"
+#include "core/ik/ik_solver.h"
+
+namespace geomatch {
+
+// One chain of contacts to reach, in the object's frame (metres): one per keypoint.
+struct ContactChain {
+  Eigen::Matrix<double, kNumKeypoints, 3> contacts, normals;
+  std::vector<double> weights = std::vector<double>(kNumKeypoints, 1.0);  // IK weight per keypoint
+};
+
+struct PoseStepObject {
+  const SurfaceDistance* surface = nullptr;  // the penetration term and the touch choice
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the IK starts face it
+};
+
+struct ChosenPose {
+  size_t chain = 0;      // index into the chains
+  IkResult ik;           // the chosen pose's solve
+  GraspTouch touch;      // its touch (measured only when a TouchMeter was given)
+  double ik_seconds = 0; // summed over every chain's solve
+};
+
+// `chains` must not be empty. Without a TouchMeter, the first pose is kept (one chain, one
+// approach: nothing to choose between).
+ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const std::vector<ContactChain>& chains,
+                          const PoseStepObject& object, bool each_approach);
+
+}  // namespace geomatch

@@ -1,0 +1,322 @@
+#include "core/sim/shake_world.h"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "core/common/error.h"
+#include "core/hand/kinematics.h"
+
+namespace geomatch::sim_detail {
+namespace {
+
+// kg per rigid hand body, not the URDFs' inertials (they range from 1 g to 1 kg). Gravity is off,
+// so what the hand holds does not depend on it, but how well QuickStep solves the chain does: at
+// 0.1 kg, 1/240 s steps left chains of light links yielding under the push (of 53 sampled grasps
+// of the five hands, 13 failed that hold with 1/1920 s steps). At 0.5 kg all 53 verdicts match
+// the 1/1920 s ones, at the cost of the 1/240 s steps.
+constexpr double kLinkMass = 0.5;
+constexpr double kLinkInertiaRadius = 0.03;  // m: inertia of a finger whose mass sits ~3 cm out
+constexpr double kMaxDriveEffort = 10;       // N m (N for sliders): what one drive may exert
+constexpr double kMaxCorrectingSpeed = 0.2;  // m/s: how fast ODE may separate penetrating geoms
+constexpr double kBlowUpSpeed = 10;          // m/s
+constexpr double kBlowUpDistance = 1.0;      // m
+
+Eigen::Isometry3d BodyPose(dBodyID body) {
+  const dReal* p = dBodyGetPosition(body);
+  const dReal* q = dBodyGetQuaternion(body);  // w, x, y, z
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return T;
+}
+
+void SetBodyPose(dBodyID body, const Eigen::Isometry3d& T) {
+  dBodySetPosition(body, T.translation().x(), T.translation().y(), T.translation().z());
+  const Eigen::Quaterniond q(T.linear());
+  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(body, dq);
+}
+
+// Owns one ODE world for one test; destroyed on every path out.
+class World {
+ public:
+  World() {
+    world = dWorldCreate();
+    hand_space = dSimpleSpaceCreate(nullptr);
+    contacts = dJointGroupCreate(0);
+    mesh_data = dGeomTriMeshDataCreate();
+  }
+  ~World() {
+    dJointGroupDestroy(contacts);
+    if (object_geom) dGeomDestroy(object_geom);
+    dSpaceDestroy(hand_space);  // destroys the spheres it holds (cleanup mode on by default)
+    dGeomTriMeshDataDestroy(mesh_data);
+    dWorldDestroy(world);
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  dWorldID world;
+  dSpaceID hand_space;
+  dJointGroupID contacts;
+  dTriMeshDataID mesh_data;
+  dGeomID object_geom = nullptr;
+  dBodyID object_body = nullptr;
+  std::vector<double> vertices;
+  std::vector<dTriIndex> indices;
+  dSurfaceParameters surface{};
+  int contact_count = 0;
+};
+
+void NearCallback(void* data, dGeomID a, dGeomID b) {
+  auto* w = static_cast<World*>(data);
+  constexpr int kMax = 4;
+  dContact contact[kMax];
+  const int n = dCollide(a, b, kMax, &contact[0].geom, sizeof(dContact));
+  for (int i = 0; i < n; ++i) {
+    contact[i].surface = w->surface;
+    const dJointID j = dJointCreateContact(w->world, w->contacts, &contact[i]);
+    dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+  }
+  w->contact_count += n;
+}
+
+struct DofDrive {
+  dJointID joint;
+  bool slider;
+  double start;   // joint value at creation (ODE measures from there)
+  double target;  // PD target
+};
+
+double DriveValue(const DofDrive& d) {
+  return d.start + (d.slider ? dJointGetSliderPosition(d.joint) : dJointGetHingeAngle(d.joint));
+}
+
+}  // namespace
+
+void EnsureOde() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+struct ShakeWorld::Impl {
+  Impl(const HandModel& hand, const SimOptions& options, std::vector<ShakeFrame>* frames)
+      : hand(hand), o(options), frames(frames), dt(options.step / options.substeps) {}
+  void SetUpWorld();
+  void BuildObject(const SimObject& object);
+  void BuildHand(const HandCollision& collision, const std::vector<Eigen::Isometry3d>& T0);
+  void BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q, const Eigen::VectorXd& targets);
+  void Drive();
+  bool Healthy() const;
+  void Snapshot();
+  Eigen::Vector3d ObjectPosition() const {
+    const dReal* p = dBodyGetPosition(w.object_body);
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+
+  const HandModel& hand;
+  const SimOptions& o;
+  std::vector<ShakeFrame>* frames;
+  World w;
+  double dt;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // object centre of mass in its mesh frame
+  double mass = 0;
+  int num_links = 0;
+  std::vector<int> body_link;             // the link whose body carries each link
+  std::vector<dBodyID> bodies;            // per link that starts a body, else null
+  std::vector<Eigen::Isometry3d> T_body_link;
+  std::vector<DofDrive> drives;
+  Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
+  double time = 0;
+};
+
+void ShakeWorld::Impl::SetUpWorld() {
+  dWorldSetGravity(w.world, 0, 0, 0);
+  dWorldSetERP(w.world, 0.2);
+  dWorldSetCFM(w.world, 1e-6);
+  dWorldSetQuickStepNumIterations(w.world, o.solver_iterations);
+  dWorldSetContactMaxCorrectingVel(w.world, kMaxCorrectingSpeed);
+  dWorldSetContactSurfaceLayer(w.world, 0.0005);
+  dWorldSetAutoDisableFlag(w.world, 0);
+  w.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+  w.surface.mu = o.friction;
+  w.surface.soft_erp = 0.2;
+  w.surface.soft_cfm = 1e-5;
+}
+
+// The object: a trimesh body with its centre of mass at the body origin.
+void ShakeWorld::Impl::BuildObject(const SimObject& object) {
+  const TriMesh& mesh = object.mesh;
+  w.vertices.resize(3 * mesh.vertices.rows());
+  for (int v = 0; v < mesh.vertices.rows(); ++v) {
+    for (int k = 0; k < 3; ++k) w.vertices[3 * v + k] = mesh.vertices(v, k);
+  }
+  w.indices.resize(3 * mesh.faces.rows());
+  for (int f = 0; f < mesh.faces.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) w.indices[3 * f + k] = static_cast<dTriIndex>(mesh.faces(f, k));
+  }
+  dGeomTriMeshDataBuildDouble(w.mesh_data, w.vertices.data(), 3 * sizeof(double), static_cast<int>(mesh.vertices.rows()),
+                              w.indices.data(), static_cast<int>(w.indices.size()), 3 * sizeof(dTriIndex));
+  w.object_geom = dCreateTriMesh(nullptr, w.mesh_data, nullptr, nullptr, nullptr);
+  dMass m;
+  dMassSetTrimesh(&m, o.density, w.object_geom);
+  com = Eigen::Vector3d(m.c[0], m.c[1], m.c[2]);
+  dMassTranslate(&m, -com.x(), -com.y(), -com.z());
+  if (!dMassCheck(&m)) {
+    throw Error("object '" + object.name + "' has invalid mass properties (is the mesh closed and outward-facing?)");
+  }
+  w.object_body = dBodyCreate(w.world);
+  dBodySetMass(w.object_body, &m);
+  dGeomSetBody(w.object_geom, w.object_body);
+  dGeomSetOffsetPosition(w.object_geom, -com.x(), -com.y(), -com.z());
+  dBodySetPosition(w.object_body, com.x(), com.y(), com.z());
+  mass = m.mass;
+}
+
+// The hand: one body per link that a movable joint starts (fixed joints merge into the parent),
+// the root held kinematically where the grasp puts it, and the collision spheres.
+void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vector<Eigen::Isometry3d>& T0) {
+  num_links = static_cast<int>(hand.links().size());
+  body_link.assign(num_links, 0);
+  for (const Joint& joint : hand.joints()) {
+    body_link[joint.child_link] = joint.type == JointType::kFixed ? body_link[joint.parent_link] : joint.child_link;
+  }
+  bodies.assign(num_links, nullptr);
+  dMass link_mass;
+  dMassSetSphereTotal(&link_mass, kLinkMass, kLinkInertiaRadius);
+  for (int l = 0; l < num_links; ++l) {
+    if (body_link[l] != l) continue;
+    bodies[l] = dBodyCreate(w.world);
+    dBodySetMass(bodies[l], &link_mass);
+    SetBodyPose(bodies[l], T0[l]);
+  }
+  dBodySetKinematic(bodies[0]);
+  T_body_link.resize(num_links);
+  for (int l = 0; l < num_links; ++l) T_body_link[l] = T0[body_link[l]].inverse() * T0[l];
+  for (const HandCollision::Sphere& s : collision.spheres) {
+    const dGeomID g = dCreateSphere(w.hand_space, s.radius);
+    dGeomSetBody(g, bodies[body_link[s.link]]);
+    const Eigen::Vector3d c = T_body_link[s.link] * s.centre;
+    dGeomSetOffsetPosition(g, c.x(), c.y(), c.z());
+  }
+}
+
+// Every DOF a hinge or slider between its link's body and its parent's, limited, driven to `targets`.
+void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& targets) {
+  for (int d = 0; d < hand.NumDof(); ++d) {
+    const Joint& joint = hand.joints()[hand.DofJoint(d)];
+    const Eigen::Isometry3d& Tc = T0[joint.child_link];
+    const Eigen::Vector3d axis = Tc.linear() * joint.axis;
+    const bool slider = joint.type == JointType::kPrismatic;
+    const dJointID j = slider ? dJointCreateSlider(w.world, nullptr) : dJointCreateHinge(w.world, nullptr);
+    dJointAttach(j, bodies[joint.child_link], bodies[body_link[joint.parent_link]]);
+    const double start = q[kPoseJoints + d];
+    const double lo = joint.lower - start, hi = joint.upper - start;
+    if (slider) {
+      dJointSetSliderAxis(j, axis.x(), axis.y(), axis.z());
+      dJointSetSliderParam(j, dParamLoStop, lo);
+      dJointSetSliderParam(j, dParamHiStop, hi);
+    } else {
+      dJointSetHingeAnchor(j, Tc.translation().x(), Tc.translation().y(), Tc.translation().z());
+      dJointSetHingeAxis(j, axis.x(), axis.y(), axis.z());
+      if (joint.type == JointType::kRevolute) {
+        dJointSetHingeParam(j, dParamLoStop, lo);
+        dJointSetHingeParam(j, dParamHiStop, hi);
+      }
+    }
+    drives.push_back({j, slider, start, targets[kPoseJoints + d]});
+  }
+}
+
+// The PD drive k e - d v as an ODE motor (solved implicitly, so light links stay stable): it
+// steers towards the speed where the PD force vanishes, k/d e (capped at the speed limit), with
+// at most the force the PD gives now. A joint at its target pushes with no force, so contact
+// without the refinement's squeeze holds nothing, as in the protocol.
+void ShakeWorld::Impl::Drive() {
+  for (const DofDrive& d : drives) {
+    const double e = d.target - DriveValue(d);
+    const double v = d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
+    const double speed = std::clamp(o.stiffness / o.damping * e, -o.max_speed, o.max_speed);
+    const double effort = std::min(std::abs(o.stiffness * e - o.damping * v), kMaxDriveEffort);
+    if (d.slider) {
+      dJointSetSliderParam(d.joint, dParamVel, speed);
+      dJointSetSliderParam(d.joint, dParamFMax, effort);
+    } else {
+      dJointSetHingeParam(d.joint, dParamVel, speed);
+      dJointSetHingeParam(d.joint, dParamFMax, effort);
+    }
+  }
+}
+
+bool ShakeWorld::Impl::Healthy() const {
+  const Eigen::Vector3d p = ObjectPosition();
+  const dReal* v = dBodyGetLinearVel(w.object_body);
+  const Eigen::Vector3d vel(v[0], v[1], v[2]);
+  if (!p.allFinite() || !vel.allFinite() || vel.norm() > kBlowUpSpeed || (p - start_position).norm() > kBlowUpDistance) {
+    return false;
+  }
+  for (int l = 0; l < num_links; ++l) {
+    if (bodies[l] && !BodyPose(bodies[l]).matrix().allFinite()) return false;
+  }
+  return true;
+}
+
+void ShakeWorld::Impl::Snapshot() {
+  if (!frames) return;
+  ShakeFrame f;
+  f.time = time;
+  f.object = BodyPose(w.object_body) * Eigen::Translation3d(-com);
+  f.links.resize(num_links);
+  for (int l = 0; l < num_links; ++l) f.links[l] = BodyPose(bodies[body_link[l]]) * T_body_link[l];
+  frames->push_back(std::move(f));
+}
+
+ShakeWorld::ShakeWorld(const HandModel& hand, const HandCollision& collision, const SimObject& object,
+                       const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& targets, const SimOptions& options, std::vector<ShakeFrame>* frames) {
+  // QuickStep reorders constraints with ODE's process-wide generator: reseed it so a run
+  // depends only on its inputs (and run tests in parallel as processes, not threads).
+  dRandSetSeed(0);
+  impl_ = std::make_unique<Impl>(hand, options, frames);
+  impl_->SetUpWorld();
+  impl_->BuildObject(object);
+  impl_->BuildHand(collision, T0);
+  impl_->BuildDrives(T0, q, targets);
+  impl_->start_position = impl_->ObjectPosition();
+  impl_->Snapshot();
+}
+
+ShakeWorld::~ShakeWorld() = default;
+
+bool ShakeWorld::Step(const Eigen::Vector3d& force) {
+  Impl& m = *impl_;
+  World& w = m.w;
+  const double lin_keep = std::exp(-m.o.linear_damping * m.dt), ang_keep = std::exp(-m.o.angular_damping * m.dt);
+  for (int s = 0; s < m.o.substeps; ++s) {
+    dJointGroupEmpty(w.contacts);
+    w.contact_count = 0;
+    dSpaceCollide2(w.object_geom, reinterpret_cast<dGeomID>(w.hand_space), &w, &NearCallback);
+    m.Drive();
+    if (force.squaredNorm() > 0) dBodyAddForce(w.object_body, force.x(), force.y(), force.z());
+    dWorldQuickStep(w.world, m.dt);
+    const dReal* v = dBodyGetLinearVel(w.object_body);
+    const dReal* a = dBodyGetAngularVel(w.object_body);
+    dBodySetLinearVel(w.object_body, v[0] * lin_keep, v[1] * lin_keep, v[2] * lin_keep);
+    dBodySetAngularVel(w.object_body, a[0] * ang_keep, a[1] * ang_keep, a[2] * ang_keep);
+  }
+  m.time += m.o.step;
+  m.Snapshot();
+  return m.Healthy();
+}
+
+Eigen::Vector3d ShakeWorld::ObjectPosition() const { return impl_->ObjectPosition(); }
+Eigen::Vector3d ShakeWorld::StartPosition() const { return impl_->start_position; }
+double ShakeWorld::ObjectMass() const { return impl_->mass; }
+int ShakeWorld::contacts() const { return impl_->w.contact_count; }
+
+}  // namespace geomatch::sim_detail
