@@ -18,30 +18,46 @@ function(geomatch_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-geomatch_add_test(test_common LABEL unit SOURCES test_process_pool.cpp)
+# The style guide's size rules (no file over 500 lines, no function over 100 outside tests/).
+find_program(CTAGS ctags)
+if(CTAGS)
+  add_test(NAME Style.NoFileOver500LinesNoFunctionOver100 COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_size.sh)
+  set_tests_properties(Style.NoFileOver500LinesNoFunctionOver100 PROPERTIES LABELS unit)
+endif()
+
+# One test program per core library, its sources mirroring core/<folder>/ (test_<file>.cpp).
+geomatch_add_test(test_common LABEL unit SOURCES core/common/test_process_pool.cpp)
 geomatch_add_test(test_geometry LABEL unit SOURCES
-  test_tri_mesh.cpp test_mesh_io.cpp test_surface_sampler.cpp test_knn_graph.cpp
-  test_point_cloud_io.cpp test_surface_distance.cpp test_sdf_grid.cpp)
+  core/geometry/test_tri_mesh.cpp core/geometry/test_mesh_io.cpp core/geometry/test_surface_sampler.cpp
+  core/geometry/test_knn_graph.cpp core/geometry/test_point_cloud_io.cpp core/geometry/test_surface_distance.cpp
+  core/geometry/test_sdf_grid.cpp)
 geomatch_add_test(test_hand LABEL unit SOURCES
-  test_rotation6d.cpp test_kinematics.cpp test_hand_model.cpp test_keypoints.cpp
-  test_hand_cloud.cpp test_catalog.cpp test_hand_connectivity.cpp test_grasp_dataset.cpp
-  test_multidex.cpp)
-geomatch_add_test(test_sim LABEL unit SOURCES test_sim.cpp LIBS geomatch_sim)
+  core/hand/test_rotation6d.cpp core/hand/test_kinematics.cpp core/hand/test_hand_model.cpp
+  core/hand/test_keypoints.cpp core/hand/test_hand_cloud.cpp core/hand/test_hand_connectivity.cpp)
+geomatch_add_test(test_formats LABEL unit SOURCES
+  core/formats/test_grasps_file.cpp core/formats/test_likelihood_maps_file.cpp core/formats/test_pose_file.cpp
+  core/formats/test_contacts_file.cpp LIBS geomatch_formats)
+geomatch_add_test(test_data LABEL unit SOURCES
+  core/data/test_catalog.cpp core/data/test_grasp_dataset.cpp core/data/test_multidex.cpp)
+geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp LIBS geomatch_eval)
+geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/test_pose_step.cpp LIBS geomatch_ik)
+geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake_test.cpp LIBS geomatch_sim)
+geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp LIBS geomatch_synth)
+geomatch_add_test(test_baselines LABEL unit SOURCES core/baselines/test_baselines.cpp LIBS geomatch_baselines geomatch_sim)
 # LibTorch tests: label "model" (the sanitizer run skips them: LibTorch is not built with ASan).
-geomatch_add_test(test_model LABEL model SOURCES test_model.cpp test_multidex_pickle.cpp LIBS geomatch_model geomatch_ik)
+geomatch_add_test(test_model LABEL model SOURCES core/model/test_model.cpp core/model/test_multidex_pickle.cpp
+  LIBS geomatch_model geomatch_ik)
 target_compile_definitions(test_model PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-geomatch_add_test(test_synth LABEL unit SOURCES test_synth.cpp LIBS geomatch_synth)
-geomatch_add_test(test_ik LABEL unit SOURCES test_ik.cpp test_contacts_io.cpp LIBS geomatch_ik)
-geomatch_add_test(test_baselines LABEL unit SOURCES test_baselines.cpp LIBS geomatch_baselines geomatch_sim)
+target_precompile_headers(test_model PRIVATE <torch/torch.h>)
 
 # Rendering runs on Mesa's llvmpipe JIT, which the sanitizers do not cover: label "render".
 if(NOT GEOMATCH_SANITIZE)
-  geomatch_add_test(test_inspector_state LABEL render SOURCES test_inspector_state.cpp
+  geomatch_add_test(test_inspector_state LABEL render SOURCES app/test_inspector_state.cpp
     LIBS geomatch_inspector_state)
   # The real app under a virtual display: start on a bundled hand, run frames, screenshot.
-  add_executable(check_png check_png.cpp)
+  add_executable(check_png render/check_png.cpp)
   target_link_libraries(check_png PRIVATE geomatch_render)
-  geomatch_add_test(test_render LABEL render SOURCES test_render.cpp LIBS geomatch_app_scene)
+  geomatch_add_test(test_render LABEL render SOURCES render/test_render.cpp LIBS geomatch_app_scene)
   target_compile_definitions(test_render PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
@@ -53,11 +69,11 @@ if(NOT GEOMATCH_SANITIZE)
     add_test(NAME Inspector.StartsRunsFramesAndScreenshots.xvfb
              COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DINSPECTOR=$<TARGET_FILE:geomatch-inspector>
                      -DCHECK=$<TARGET_FILE:check_png> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/inspector_shot.png
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_inspector_gui.cmake)
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_inspector_gui.cmake)
     set_tests_properties(Inspector.StartsRunsFramesAndScreenshots.xvfb PROPERTIES LABELS "e2e;render")
   endif()
 
-  geomatch_add_test(test_cli LABEL e2e SOURCES test_cli.cpp LIBS geomatch_render)
+  geomatch_add_test(test_cli LABEL e2e SOURCES app/test_cli.cpp LIBS geomatch_render)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli geomatch geomatch-learn)
 endif()

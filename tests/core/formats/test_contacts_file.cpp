@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
-#include "core/ik/contacts_io.h"
+#include "core/formats/contacts_file.h"
 #include "tests/test_util.h"
 
 namespace geomatch {

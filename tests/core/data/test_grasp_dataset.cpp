@@ -62,7 +62,7 @@ TEST(GraspDataset, ManifestMergesHandsAndRefusesOtherSettings) {
 TEST(GraspDataset, AKilledWriterLeavesATornLineThatResumingCutsOff) {
   TempDir dir;
   UpdateManifest(dir.path(), OneHand("gripper2", 2));
-  const auto file = GraspsFile(dir.path(), "gripper2");
+  const auto file = DatasetGraspsPath(dir.path(), "gripper2");
   {
     RecordWriter w(file);
     EXPECT_TRUE(w.existing().empty());
@@ -97,7 +97,7 @@ TEST(GraspDataset, MismatchedRecordsAreRefusedWithFileAndLine) {
     TempDir dir;
     UpdateManifest(dir.path(), OneHand("gripper2", 2));
     std::filesystem::create_directories(dir / "grasps");
-    AppendText(GraspsFile(dir.path(), "gripper2"), ToJson(Record("gripper2", 0, 11)).dump() + "\n" + line + "\n");
+    AppendText(DatasetGraspsPath(dir.path(), "gripper2"), ToJson(Record("gripper2", 0, 11)).dump() + "\n" + line + "\n");
     try {
       GraspDataset::Open(dir.path());
     } catch (const Error& e) {

@@ -251,7 +251,7 @@ TEST(InspectorState, BrowsesADataSetWithItsContactLabels) {
   r.q = (Eigen::VectorXd(11) << 0, 0, -0.06, 1, 0, 0, 0, 1, 0, 0.0148, 0.0148).finished();
   r.metrics = {{"test", {{"success", true}, {"displacement_m", {0.001, 0, 0, 0, 0, 0}}}}};
   {
-    RecordWriter w(GraspsFile(dir.path(), "gripper2"));
+    RecordWriter w(DatasetGraspsPath(dir.path(), "gripper2"));
     w.Append(r);
     r.attempt = 1;
     r.kept = false;  // rejected attempts are not browsed

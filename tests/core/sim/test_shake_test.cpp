@@ -93,9 +93,7 @@ TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.translation() = Eigen::Vector3d(0.5, 0, 0);
     const Eigen::VectorXd q = MakePose(hand, base, hand.RestJoints());
-    const ShakeResult r = RunShakeTest(hand, MakeHandCollision(hand),
-                                       SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed), box, q,
-                                       {}, true);
+    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, {}, true);
     EXPECT_FALSE(r.blew_up) << info.name;
     EXPECT_EQ(r.contacts_after_settle, 0) << info.name;
     const auto T = LinkTransforms(hand, q);
@@ -122,13 +120,12 @@ TEST(ShakeTest, AShadowhandGraspGetsTheSameVerdictWithAnEightTimesFinerStep) {
       1.570794327995904,    0.020306859085966744, 0.1465724220832052,   0.17762658607091644, 1.0429655076063347,
       0.04492585957783019,  -0.19030105418044732, 0.8949875715405067};
   const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<int>(values.size()));
-  const HandCollision collision = MakeHandCollision(hand);
-  const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  const SimHand sim_hand = PrepareSimHand(hand);
   const SimObject sphere = MakeSimObject("contactdb+sphere_medium", LoadMesh(ResolveObject("contactdb+sphere_medium", root)));
   SimOptions fine;
   fine.substeps *= 8;
-  const ShakeResult coarse_result = RunShakeTest(hand, collision, cloud, sphere, q);
-  const ShakeResult fine_result = RunShakeTest(hand, collision, cloud, sphere, q, fine);
+  const ShakeResult coarse_result = RunShakeTest(sim_hand, sphere, q);
+  const ShakeResult fine_result = RunShakeTest(sim_hand, sphere, q, fine);
   const auto worst = [](const ShakeResult& r) { return *std::max_element(r.displacement.begin(), r.displacement.end()); };
   EXPECT_TRUE(fine_result.success) << fine_result.failure;
   EXPECT_TRUE(coarse_result.success) << coarse_result.failure;

@@ -65,7 +65,7 @@ void MakeDataset(const std::filesystem::path& dir, int per_object) {
   Rng rng(3);
   for (size_t h = 0; h < hands.size(); ++h) {
     const IkSolver solver(models[h], LoadKeypoints(*DefaultKeypointFile(models[h]), models[h]));
-    RecordWriter writer(GraspsFile(dir, hands[h]));
+    RecordWriter writer(DatasetGraspsPath(dir, hands[h]));
     for (const std::string& o : objects) {
       const TriMesh mesh = LoadMesh(ResolveObject(o, std::nullopt));
       if (h == 0) WritePointCloud(dir / ("clouds/" + o + ".ply"), SampleSurface(mesh, 2048, 7).cloud);

@@ -1,0 +1,86 @@
+// Batch evaluation: success and the two diversity measures on hand-computed numbers, reports that
+// read back what was written, and files that are not reports.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/eval/grasp_eval.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+using testing::TempDir;
+
+GraspOutcome Outcome(int index, const std::string& object, bool success, std::vector<double> joints) {
+  GraspOutcome o;
+  o.index = index;
+  o.hand = "h";
+  o.object = object;
+  o.success = success;
+  o.failure = success ? "" : "object moved 3.0 cm during the +x push";
+  o.initial_penetration = 0.001 * (index + 1);
+  o.displacement = {0.001, 0.002, 0.003, 0.004, 0.005, success ? 0.006 : std::numeric_limits<double>::infinity()};
+  o.q = Eigen::VectorXd::Zero(9 + static_cast<int>(joints.size()));
+  for (size_t j = 0; j < joints.size(); ++j) o.q[9 + j] = joints[j];
+  return o;
+}
+
+std::vector<GraspOutcome> Outcomes() {
+  return {Outcome(0, "o1", true, {0, 0}), Outcome(1, "o1", true, {2, 2}), Outcome(2, "o2", true, {1, 3}),
+          Outcome(3, "o2", false, {5, 5})};
+}
+
+TEST(GraspEval, SuccessAndDiversityMatchHandComputedValues) {
+  const auto summary = Summarise(Outcomes());
+  ASSERT_EQ(summary.count("h"), 1u);
+  const HandSummary& h = summary.at("h");
+  EXPECT_EQ(h.grasps, 4);
+  EXPECT_EQ(h.successes, 3);
+  EXPECT_DOUBLE_EQ(h.success_rate, 75.0);
+  EXPECT_DOUBLE_EQ(h.mean_penetration, (0.001 + 0.002 + 0.003 + 0.004) / 4);
+  // (a): o1's joints each have population std 1, o2 has one grasp (0); mean over objects 0.5.
+  EXPECT_DOUBLE_EQ(h.diversity_object, 0.5);
+  // (b): sample std of {0, 0, 2, 2, 1, 3} (the failed grasp does not count).
+  const double m = 8.0 / 6, ss = 2 * m * m + 2 * (2 - m) * (2 - m) + (1 - m) * (1 - m) + (3 - m) * (3 - m);
+  EXPECT_NEAR(h.diversity_pooled, std::sqrt(ss / 5), 1e-12);
+  EXPECT_EQ(h.per_object.at("o1"), std::make_pair(2, 2));
+  EXPECT_EQ(h.per_object.at("o2"), std::make_pair(1, 2));
+}
+
+TEST(GraspEval, AReportReadsBackItsOutcomes) {
+  TempDir dir;
+  const auto outcomes = Outcomes();
+  WriteJsonFileAtomically(dir / "r.json", ReportJson(outcomes, "0/1"));
+  const auto back = ReadReportOutcomes(dir / "r.json");
+  ASSERT_EQ(back.size(), outcomes.size());
+  for (size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].index, outcomes[i].index);
+    EXPECT_EQ(back[i].success, outcomes[i].success);
+    EXPECT_EQ(back[i].failure, outcomes[i].failure);
+    EXPECT_EQ(back[i].displacement, outcomes[i].displacement);  // infinity survives as null
+    EXPECT_TRUE(back[i].q.isApprox(outcomes[i].q, 0));
+  }
+  const std::string md = ReportMarkdown(outcomes);
+  EXPECT_NE(md.find("75.00"), std::string::npos) << md;
+  EXPECT_NE(md.find("| h | o2 | 1 | 2 |"), std::string::npos) << md;
+}
+
+TEST(GraspEval, AFileThatIsNotAReportIsAOneLineError) {
+  TempDir dir;
+  const auto grasps = dir.Write("g.json", R"({"grasps": [{"hand": "h"}]})");
+  const auto other = dir.Write("o.json", R"({"hands": {}})");
+  for (const auto& path : {grasps, other}) {
+    try {
+      ReadReportOutcomes(path);
+      ADD_FAILURE() << path << " was read as a report";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace geomatch

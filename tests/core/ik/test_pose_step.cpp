@@ -1,0 +1,76 @@
+// The pose step that GeoMatch's predictions and the random-contacts baseline share: IK for each
+// chain, then the pose that touches best.
+#include <gtest/gtest.h>
+
+#include "core/common/error.h"
+#include "core/data/catalog.h"
+#include "core/geometry/mesh_io.h"
+#include "core/hand/kinematics.h"
+#include "core/ik/pose_step.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+struct Scene {
+  HandModel hand = LoadHand("gripper3", std::nullopt);
+  KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  TriMesh mesh = LoadMesh(ResolveObject("sphere", std::nullopt));
+  SurfaceDistance surface{mesh};
+  IkOptions Options() const {
+    IkOptions o;
+    o.penetration = true;
+    return o;
+  }
+};
+
+// Six contacts spread round the sphere's equator (a chain a gripper can wrap), or all six
+// bunched at one point of it (one it cannot).
+ContactChain Chain(const Scene& s, bool spread) {
+  ContactChain c;
+  const double r = Bounds(s.mesh).sizes().maxCoeff() / 2;
+  for (int i = 0; i < kNumKeypoints; ++i) {
+    const double a = spread ? 2 * M_PI * i / kNumKeypoints : 0.01 * i;
+    const Eigen::Vector3d n(std::cos(a), std::sin(a), 0);
+    c.contacts.row(i) = (Bounds(s.mesh).center() + r * n).transpose();
+    c.normals.row(i) = n.transpose();
+  }
+  return c;
+}
+
+TEST(PoseStep, KeepsThePoseThatTouchesBestAndSaysWhichChainItCameFrom) {
+  const Scene s;
+  const IkSolver solver(s.hand, s.keypoints, s.Options());
+  const TouchMeter touch(s.hand, s.surface);
+  const PoseStepObject object{&s.surface, Bounds(s.mesh).center()};
+  const std::vector<ContactChain> chains = {Chain(s, false), Chain(s, true)};
+  const ChosenPose chosen = SolveAndChoose(solver, &touch, chains, object, /*each_approach=*/true);
+  ASSERT_LT(chosen.chain, chains.size());
+  EXPECT_GT(chosen.ik_seconds, 0);
+  EXPECT_EQ(chosen.ik.q.size(), PoseSize(s.hand));
+  // The recorded touch is the chosen pose's, and no chain's own poses touch better.
+  const GraspTouch measured = touch.Measure(chosen.ik.q);
+  EXPECT_EQ(measured.points, chosen.touch.points);
+  EXPECT_EQ(measured.surround, chosen.touch.surround);
+  for (size_t c = 0; c < chains.size(); ++c) {
+    const ChosenPose alone = SolveAndChoose(solver, &touch, {chains[c]}, object, true);
+    EXPECT_FALSE(TouchesBetter(alone.touch, chosen.touch)) << "chain " << c << " alone touches better";
+  }
+}
+
+TEST(PoseStep, WithoutATouchMeterTheFirstChainsLowestCostPoseIsKept) {
+  const Scene s;
+  const IkSolver solver(s.hand, s.keypoints, s.Options());
+  const PoseStepObject object{&s.surface, Bounds(s.mesh).center()};
+  const ContactChain first = Chain(s, true);
+  const ChosenPose chosen = SolveAndChoose(solver, nullptr, {first}, object, /*each_approach=*/false);
+  EXPECT_EQ(chosen.chain, 0u);
+  IkProblem problem = ContactProblem(first.contacts, first.normals);
+  problem.object_centre = object.centre;
+  problem.object_surface = object.surface;
+  EXPECT_TRUE(chosen.ik.q.isApprox(solver.Solve(problem).q, 1e-12));  // deterministic, same problem
+  EXPECT_THROW(SolveAndChoose(solver, nullptr, {}, object, false), Error);
+}
+
+}  // namespace
+}  // namespace geomatch
