@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "app/shake_report.h"
 #include "core/baselines/baselines.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/formats/grasps_file.h"
 #include "core/geometry/mesh_io.h"
@@ -22,6 +23,7 @@ struct BaselineArgs {
 };
 
 void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out);
   const BaselineMethod method = BaselineMethodFromName(a.method);
   if (a.count < 1 || a.count > 10000) throw Error("--count must be within 1..10000");
   const HandModel hand = LoadHand(a.hand, root);

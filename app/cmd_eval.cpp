@@ -119,6 +119,8 @@ void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, 
 }
 
 void RunEval(const EvalArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out);  // before any physics: a path that cannot be written fails now
+  if (!a.markdown.empty()) PrepareOutput(a.markdown);
   if (!a.merge.empty()) {
     std::vector<GraspOutcome> all;
     std::map<int, std::string> seen;
@@ -161,6 +163,11 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     if (g.q.size() != PoseSize(hand)) {
       ThrowFileError(a.grasps, "grasp " + std::to_string(i) + " has " + std::to_string(g.q.size()) + " values, hand '" +
                                    g.hand + "' needs " + std::to_string(PoseSize(hand)));
+    }
+    try {  // before any physics: a degenerate pose is the file's fault, not a failed grasp
+      CheckPose(hand, g.q);
+    } catch (const Error& e) {
+      ThrowFileError(a.dataset.empty() ? a.grasps : a.dataset, "grasp " + std::to_string(i) + ": " + e.what());
     }
     if (!loaded.objects.count(g.object)) {
       loaded.objects.emplace(g.object, MakeSimObject(g.object, LoadMesh(ResolveObject(g.object, root))));

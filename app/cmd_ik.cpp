@@ -5,6 +5,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/geometry/mesh_io.h"
@@ -31,21 +32,14 @@ nlohmann::json Rows(const Eigen::Matrix<double, Eigen::Dynamic, 3>& m) {
   return out;
 }
 
-// The --keypoints file, else the hand's bundled one.
-std::filesystem::path KeypointFile(const HandModel& hand, const std::string& flag) {
-  if (!flag.empty()) return flag;
-  const auto def = DefaultKeypointFile(hand);
-  if (!def) throw Error("hand '" + hand.name() + "' has no keypoint file; pass --keypoints");
-  return *def;
-}
-
 void RunIk(const IkArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out);
   const HandModel hand = LoadHand(a.hand, root);
   const ContactSet contacts = ReadContacts(a.contacts);
   if (!contacts.hand.empty() && contacts.hand != hand.name()) {
     ThrowFileError(a.contacts, "contacts are for hand '" + contacts.hand + "', not '" + hand.name() + "'");
   }
-  const std::filesystem::path keypoint_file = KeypointFile(hand, a.keypoints);
+  const std::filesystem::path keypoint_file = KeypointFileFor(hand, a.keypoints);
   const KeypointSet keypoints = LoadKeypoints(keypoint_file, hand);
   IkOptions options;
   options.restarts = a.restarts;
@@ -110,8 +104,9 @@ struct ContactsArgs {
 // Contacts a hand could be asked to reach: its keypoints at a pose (given, or the IK start
 // facing the object from `direction`), each snapped to the nearest object surface point.
 void MakeContacts(const ContactsArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out);
   const HandModel hand = LoadHand(a.hand, root);
-  const KeypointSet keypoints = LoadKeypoints(KeypointFile(hand, a.keypoints), hand);
+  const KeypointSet keypoints = LoadKeypoints(KeypointFileFor(hand, a.keypoints), hand);
   const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
   const SurfaceDistance surface(mesh);
   const Eigen::Vector3d centre = Bounds(mesh).center();

@@ -8,6 +8,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/scene_builder.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/point_cloud_io.h"
@@ -87,6 +88,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
   if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty()) throw Error("--q and --keypoints need --hand");
   const std::filesystem::path out(o.out);
   if (out.extension() != ".png") ThrowFileError(out, "output must be a .png file");
+  PrepareOutput(out);
   const bool shake = o.shake_time >= 0;
   if (shake && (o.hand.empty() || o.object.empty())) throw Error("--shake-time needs --hand and --object");
   const DataRoot data = ResolveDataRoot(data_flag);

@@ -21,6 +21,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/progress.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/common/process_pool.h"
@@ -148,6 +149,7 @@ class SynthJob {
   }
 
   void Run() {
+    PrepareOutput(out_, /*is_folder=*/true);
     WriteManifest();
     RecordWriter writer(DatasetGraspsPath(out_, hand_.name(), shard_i_, shard_n_));
     Resume(writer);

@@ -12,6 +12,7 @@
 #include "app/command_table.h"
 #include "app/learn/learn_commands.h"
 #include "app/shake_report.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/common/rng.h"
@@ -160,6 +161,8 @@ LikelihoodMaps MakeMaps(const std::string& hand, const std::string& object, cons
 }
 
 void RunPredict(const PredictArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out);
+  if (!a.maps.empty()) PrepareOutput(a.maps);
   const std::vector<int> ranks = ParseRanks(a.topk);
   const CheckpointHeader header = ReadCheckpointHeader(a.model);
   const HandModel hand = LoadHand(a.hand, root);
@@ -239,7 +242,7 @@ void AddPredictCommand(CLI::App& app) {
   predict->add_option("--object", p.object, "object name or mesh")->required();
   predict->add_option("--topk", p.topk, "ranks of keypoint 0's vertex, one grasp each")->capture_default_str();
   predict->add_option("--keypoints", p.keypoints, "keypoint JSON (default: the hand's own)");
-  predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)");
+  predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)")->check(CLI::Range(0.0, 0.1));
   predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
   predict->add_option("--seed", p.seed, "seed of the cloud sampling and of --candidates' sampled chains")
       ->capture_default_str();

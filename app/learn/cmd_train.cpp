@@ -9,6 +9,7 @@
 #include "app/command_table.h"
 #include "app/learn/learn_commands.h"
 #include "app/progress.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/model/training.h"
 #include "render/plot.h"
@@ -37,6 +38,7 @@ struct TrainArgs {
 };
 
 void RunTrain(const TrainArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out, /*is_folder=*/true);
   ModelConfig config = PresetConfig(a.preset);
   if (a.epochs > 0) config.epochs = a.epochs;
   if (a.batch > 0) config.batch = a.batch;
@@ -90,8 +92,8 @@ void AddTrainCommand(CLI::App& app) {
   train->add_option("--preset", t.preset, "paper | cpu")->capture_default_str();
   train->add_option("--hands", t.hands, "train on these hands only (a,b,c)");
   train->add_option("--val-objects", t.val_objects, "validation objects (a,b); default every fifth object");
-  train->add_option("--epochs", t.epochs, "epochs (default: the preset's)");
-  train->add_option("--batch", t.batch, "batch size (default: the preset's)");
+  train->add_option("--epochs", t.epochs, "epochs (default: the preset's)")->check(CLI::PositiveNumber);
+  train->add_option("--batch", t.batch, "batch size (default: the preset's)")->check(CLI::PositiveNumber);
   train->add_option("--seed", t.seed, "seed of the weights, shuffles and augmentation (default: the preset's, 42)");
   train->add_option("--per-object", t.per_object, "use the first N grasps of each hand and object only (training and validation)");
   train->add_option("--init", t.init, "start from this checkpoint's weights (fine-tuning; same preset)")

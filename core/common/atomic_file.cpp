@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 
@@ -56,6 +57,22 @@ void WriteFileAtomically(const std::filesystem::path& path,
 
 void WriteTextAtomically(const std::filesystem::path& path, std::string_view text) {
   WriteFileAtomically(path, [&](std::ostream& out) { out.write(text.data(), text.size()); });
+}
+
+void PrepareOutput(const std::filesystem::path& path, bool is_folder) {
+  namespace fs = std::filesystem;
+  const fs::path folder = is_folder ? path : (path.has_parent_path() ? path.parent_path() : fs::path("."));
+  std::error_code ec;
+  if (!is_folder && fs::is_directory(path, ec)) ThrowFileError(path, "is a folder, not a file to write");
+  fs::create_directories(folder, ec);
+  if (ec) ThrowFileError(path, "cannot create the folder " + folder.string() + " (" + ec.message() + ")");
+  if (!fs::is_directory(folder, ec)) ThrowFileError(path, folder.string() + " is not a folder");
+  const fs::path probe = folder / (".geomatch-write-probe-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(probe);
+    if (!out) ThrowFileError(path, "cannot write in " + folder.string() + " (" + std::strerror(errno) + ")");
+  }
+  fs::remove(probe, ec);
 }
 
 }  // namespace geomatch

@@ -16,4 +16,9 @@ void WriteFileAtomically(const std::filesystem::path& path,
 
 void WriteTextAtomically(const std::filesystem::path& path, std::string_view text);
 
+// Checks before any work that a file can be written at `path` (a folder for `is_folder`): creates
+// the missing folders and a probe file, then removes the probe. Throws geomatch::Error naming the
+// path and the reason (read-only folder, a regular file in the way, ...).
+void PrepareOutput(const std::filesystem::path& path, bool is_folder = false);
+
 }  // namespace geomatch

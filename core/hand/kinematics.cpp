@@ -31,6 +31,24 @@ Eigen::Isometry3d BaseTransform(const Eigen::VectorXd& q) {
   return T;
 }
 
+void CheckPose(const HandModel& hand, const Eigen::VectorXd& q) {
+  LinkTransforms(hand, q);  // size and finite values
+  if (q.head<3>().cwiseAbs().maxCoeff() > kMaxPoseTranslation) {
+    throw Error("hand '" + hand.name() + "': pose translation is over " + std::to_string(int(kMaxPoseTranslation)) +
+                " m from the origin");
+  }
+  const Eigen::Vector3d a = q.segment<3>(kPoseRotation), b = q.segment<3>(kPoseRotation + 3);
+  for (const Eigen::Vector3d* c : {&a, &b}) {
+    if (!(c->norm() >= 1e-6 && c->norm() <= 1e6)) {
+      throw Error("hand '" + hand.name() + "': pose rotation (q[3..8]) has a column of length " + std::to_string(c->norm()) +
+                  " (want 1e-6..1e6)");
+    }
+  }
+  if (a.normalized().cross(b.normalized()).norm() < 1e-6) {
+    throw Error("hand '" + hand.name() + "': pose rotation (q[3..8]) has parallel columns");
+  }
+}
+
 std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q) {
   if (q.size() != PoseSize(hand)) {
     throw Error("hand '" + hand.name() + "': pose has " + std::to_string(q.size()) +

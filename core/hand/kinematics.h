@@ -24,6 +24,11 @@ Eigen::Isometry3d BaseTransform(const Eigen::VectorXd& q);
 // T_world_link for every link (HandModel::links() order). Throws geomatch::Error if q has the
 // wrong size or non-finite entries.
 std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q);
+// What a pose must be before physics or rendering trusts it: the hand's size, finite, a
+// translation within kMaxPoseTranslation of the origin, and two rotation columns of length
+// 1e-6..1e6 that are not parallel. Throws geomatch::Error saying which.
+inline constexpr double kMaxPoseTranslation = 100;  // m
+void CheckPose(const HandModel& hand, const Eigen::VectorXd& q);
 
 // d p_world / d q (3 x PoseSize) of the point `p_link` fixed in link `link`, given the link
 // transforms at q. Mimic joints count as independent DOFs, as in the data set.

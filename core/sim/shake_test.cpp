@@ -168,7 +168,8 @@ ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eig
 ShakeResult RunShakeTest(const HandModel& hand, const HandCollision& collision, const HandCloud& cloud,
                          const SimObject& object, const Eigen::VectorXd& q, const SimOptions& o, bool record) {
   const auto wall_start = std::chrono::steady_clock::now();
-  const auto T0 = LinkTransforms(hand, q);  // validates q
+  CheckPose(hand, q);
+  const auto T0 = LinkTransforms(hand, q);
   sim_detail::EnsureOde();
   ShakeResult result;
   result.initial_penetration = DeepestPenetration(cloud, T0, *object.distance);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -333,6 +334,33 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
   ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + dir.Write("list.json", "[1, 2]").string() +
                               " -o " + (dir / "mixed.json").string()),
                      "not an evaluation report");
+}
+
+// Issue 27's families 5-7: a degenerate pose never reaches the physics, an output that cannot be
+// written fails before any work, and counts that make no sense are refused.
+TEST(Cli, BadPosesUnwritableOutputsAndNonsenseCountsFailBeforeAnyWork) {
+  TempDir dir;
+  const std::string rest = "[0,0,0.2, 1,0,0, 0,1,0, 0.01,0.01]";
+  const std::string flat = "[0,0,0.2, 0,0,0, 0,1,0, 0.01,0.01]", huge = "[0,0,0.2, 1e300,0,0, 0,1,0, 0.01,0.01]",
+                    parallel = "[0,0,0.2, 1,0,0, 2,0,0, 0.01,0.01]";
+  for (const std::string& q : {flat, huge, parallel}) {
+    const auto grasps = dir.Write("bad.json", R"({"grasps": [{"hand": "gripper2", "object": "box", "q": )" + rest +
+                                                   R"(}, {"hand": "gripper2", "object": "box", "q": )" + q + "}]}");
+    ExpectOneLineError(Geomatch("eval --grasps " + grasps.string() + " -j 1 -o " + (dir / "r.json").string()),
+                       "grasp 1: hand 'gripper2': pose rotation");
+    EXPECT_FALSE(std::filesystem::exists(dir / "r.json"));
+  }
+  const auto good = dir.Write("good.json", R"({"grasps": [{"hand": "gripper2", "object": "box", "q": )" + rest + "}]}");
+  const auto plain = dir.Write("plain", "a regular file");
+  const std::string through = (plain / "r.json").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  ExpectOneLineError(Geomatch("eval --grasps " + good.string() + " -j 1 -o " + through), through);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);  // no physics ran
+  ExpectOneLineError(Geomatch("baseline --hand gripper2 --object box -o " + through), through);
+  ExpectOneLineError(Geomatch("synth --hand gripper2 --objects box -o " + (plain / "ds").string()), "plain");
+  ExpectOneLineError(Geomatch("train --dataset " + dir.path().string() + " --epochs 0 -o " + (dir / "run").string()),
+                     "--epochs");
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
 }
 
 TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {
