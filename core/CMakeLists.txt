@@ -101,6 +101,8 @@ add_library(geomatch_model
 find_library(GEOMATCH_OPENBLAS NAMES libopenblas.so.0 openblas REQUIRED)
 target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES} ${GEOMATCH_OPENBLAS})
 target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")
-# Every LibTorch translation unit parses torch/torch.h (~20 s each here); a precompiled header
-# parses it once per target.
+# Every LibTorch translation unit parses torch/torch.h; a precompiled header parses it once per
+# target (measured here: a TU in 73 s without it, 36 s with it, on a loaded machine), and debug
+# information for LibTorch's templates costs another 40% (24 s with -g0), so these TUs go without.
 target_precompile_headers(geomatch_model PRIVATE <torch/torch.h>)
+target_compile_options(geomatch_model PRIVATE -g0)

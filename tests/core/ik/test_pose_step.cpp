@@ -20,6 +20,7 @@ struct Scene {
   IkOptions Options() const {
     IkOptions o;
     o.penetration = true;
+    o.restarts = 1;  // one start per approach: the choice is under test, not the solver
     return o;
   }
 };
