@@ -15,6 +15,8 @@ PACKAGES=(
   libglfw3-dev libosmesa6-dev libgl-dev libimgui-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
+  # the Python module and its tests
+  pybind11-dev python3-dev python3-pytest python3-numpy
   # the size check of the style guide (scripts/check_size.sh)
   universal-ctags
 )

@@ -49,6 +49,7 @@ geomatch_add_test(test_model LABEL model SOURCES core/model/test_model.cpp core/
   LIBS geomatch_model geomatch_ik)
 target_compile_definitions(test_model PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(test_model PRIVATE <torch/torch.h>)
+target_compile_options(test_model PRIVATE -g0)
 
 # Rendering runs on Mesa's llvmpipe JIT, which the sanitizers do not cover: label "render".
 if(NOT GEOMATCH_SANITIZE)
@@ -76,4 +77,13 @@ if(NOT GEOMATCH_SANITIZE)
   geomatch_add_test(test_cli LABEL e2e SOURCES app/test_cli.cpp LIBS geomatch_render)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli geomatch geomatch-learn)
+endif()
+
+# The Python module against the command line (pytest; tests/python).
+if(TARGET geomatch_python)
+  add_test(NAME Python.pytest
+           COMMAND ${GEOMATCH_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.pytest PROPERTIES LABELS "python;e2e"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GEOMATCH_CLI=$<TARGET_FILE:geomatch>;PYTHONDONTWRITEBYTECODE=1")
+  add_dependencies(geomatch_python geomatch)
 endif()
