@@ -282,6 +282,7 @@ void BindObject(py::module_& m) {
 }  // namespace
 
 void BindDataset(py::module_& m);  // py_dataset.cpp
+void BindPredict(py::module_& m);  // py_predict.cpp
 
 }  // namespace geomatch::python
 
@@ -311,4 +312,5 @@ PYBIND11_MODULE(geomatch, m) {
         py::arg("view") = "iso", py::arg("size") = std::make_pair(640, 480),
         "an RGB image (height, width, 3) of the hand at q and the object, rendered offscreen (OSMesa)");
   BindDataset(m);
+  BindPredict(m);
 }

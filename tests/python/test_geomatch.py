@@ -105,6 +105,21 @@ def test_object_samples_and_data_set_reader(tmp_path):
     assert all(r["kept"] for r in records)
 
 
+def test_predict_matches_geomatch_predict(tmp_path):
+    cli("demo", "--quick", "-j", "1", "-o", "d", cwd=tmp_path)  # a small model in a few seconds
+    model = str(tmp_path / "d" / "model" / "best.pt")
+    cli("predict", "--model", model, "--hand", "gripper2", "--object", "box", "--topk", "0,3", "-o", "p.json", cwd=tmp_path)
+    want = json.loads((tmp_path / "p.json").read_text())["grasps"]
+    got = geomatch.predict(model, "gripper2", "box", ranks=[0, 3])
+    assert [g["rank"] for g in got] == [w["rank"] for w in want] == [0, 3]
+    for g, w in zip(got, want):
+        np.testing.assert_array_equal(g["q"], np.array(w["q"]))
+        np.testing.assert_array_equal(g["contacts"], np.array(w["contacts"]))
+    with pytest.raises(geomatch.Error) as e:
+        geomatch.predict(str(tmp_path / "none.pt"), "gripper2", "box")
+    assert "none.pt" in str(e.value) and "\n" not in str(e.value)
+
+
 @pytest.mark.parametrize("call, message", [
     (lambda h, o: geomatch.Hand("no_such_hand"), "unknown hand 'no_such_hand'"),
     (lambda h, o: geomatch.Object("no_such_object"), "no_such_object"),
