@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -47,7 +48,7 @@ struct SynthArgs {
   double keypoint_radius = 0;
 };
 
-// Object names from a list file (one per line, '#' comments) or a comma-separated list.
+// Object names from a list file (one per line, '#' comments), a comma-separated list, or one mesh file.
 std::vector<std::string> ReadObjectList(const std::string& text) {
   std::vector<std::string> names;
   auto add = [&](std::string name) {
@@ -58,6 +59,12 @@ std::vector<std::string> ReadObjectList(const std::string& text) {
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   };
   std::error_code ec;  // a long a,b,c list is no file name (ENAMETOOLONG), not an error
+  std::string ext = fs::path(text).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool mesh_ext = ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".off" || ext == ".dae";
+  if (mesh_ext && text.find(',') == std::string::npos && fs::is_regular_file(text, ec)) {
+    return {text};  // one mesh file is one object, not a list of names
+  }
   if (fs::is_regular_file(text, ec)) {
     std::ifstream in(text);
     for (std::string line; std::getline(in, line);) add(line.substr(0, line.find('#')));

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/common/sanity.h"
 #include "core/common/json_io.h"
 
 namespace geomatch {
@@ -27,6 +28,9 @@ Eigen::Matrix<double, kNumKeypoints, 3> ReadRows(const std::filesystem::path& pa
     }
   }
   if (!out.allFinite()) ThrowFileError(path, "\"" + key + "\" has non-finite values");
+  if (!SaneCoordinates(out)) {
+    ThrowFileError(path, "\"" + key + "\" has values over " + std::to_string(int(kMaxCoordinate)) + " m");
+  }
   return out;
 }
 

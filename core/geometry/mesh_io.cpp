@@ -14,6 +14,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/sanity.h"
 
 namespace geomatch {
 namespace {
@@ -96,6 +97,10 @@ TriMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& optio
   CollectNode(scene, scene->mRootNode, aiMatrix4x4(), mesh);
   if (mesh.Empty()) ThrowFileError(path, "mesh has no triangles");
   if (!mesh.vertices.allFinite()) ThrowFileError(path, "mesh has non-finite (NaN/Inf) vertices");
+  if (!SaneCoordinates(mesh.vertices)) {
+    ThrowFileError(path, "mesh has vertices over " + std::to_string(int(kMaxCoordinate)) + " m from the origin");
+  }
+  if (!(SurfaceArea(mesh) > 0)) ThrowFileError(path, "mesh has no triangle with area");
   return options.merge_vertices ? MergeIdenticalVertices(mesh) : mesh;
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/sanity.h"
 
 namespace geomatch {
 namespace {
@@ -25,10 +26,14 @@ void CheckFinite(const std::filesystem::path& path, const PointCloud& cloud) {
   if (!cloud.points.allFinite() || !cloud.normals.allFinite()) {
     ThrowFileError(path, "point cloud has non-finite (NaN/Inf) values");
   }
+  if (!SaneCoordinates(cloud.points)) {
+    ThrowFileError(path, "point cloud has points over " + std::to_string(int(kMaxCoordinate)) + " m from the origin");
+  }
 }
 
 struct PlyHeader {
   bool binary = false;
+  bool more_elements = false;  // elements after the vertices (faces, ...): data follows them
   long vertex_count = -1;
   std::vector<std::pair<std::string, int>> properties;  // name, byte size (binary)
 };
@@ -65,6 +70,8 @@ PlyHeader ReadPlyHeader(const std::filesystem::path& path, std::istream& in) {
         header.vertex_count = count;
       } else if (header.vertex_count < 0) {
         ThrowFileError(path, "PLY elements before 'vertex' are not supported");
+      } else {
+        header.more_elements = true;
       }
     } else if (key == "property" && in_vertex) {
       std::string type, name;
@@ -116,6 +123,14 @@ PointCloud ReadPly(const std::filesystem::path& path) {
     }
     cloud.points.row(v) << row[column["x"]], row[column["y"]], row[column["z"]];
     if (has_normals) cloud.normals.row(v) << row[column["nx"]], row[column["ny"]], row[column["nz"]];
+  }
+  // More data than the header counts is a file the header misdescribes, not points to drop.
+  if (!header.more_elements) {
+    if (!header.binary) in >> std::ws;
+    if (in.peek() != std::char_traits<char>::eof()) {
+      ThrowFileError(path, "PLY has data after the " + std::to_string(header.vertex_count) +
+                               " vertices its header counts");
+    }
   }
   return cloud;
 }

@@ -84,6 +84,41 @@ std::map<std::string, size_t> JointDocumentOrder(const std::string& xml) {
   return order;
 }
 
+// A joint of the URDF as the model keeps it (its dof and child link are set by the walk).
+Joint MakeJoint(const urdf::Joint& uj, int parent_link, const fs::path& urdf_path) {
+  Joint joint;
+  joint.name = uj.name;
+  joint.parent_link = parent_link;
+  joint.T_parent_joint = ToIsometry(uj.parent_to_joint_origin_transform);
+  const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+  switch (uj.type) {
+    case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
+    case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
+    case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
+    case urdf::Joint::FIXED: joint.type = JointType::kFixed; break;
+    default:
+      ThrowFileError(urdf_path, "joint '" + uj.name + "' has an unsupported type (floating/planar)");
+  }
+  if (joint.type != JointType::kFixed) {
+    if (!(axis.norm() > 1e-9)) ThrowFileError(urdf_path, "joint '" + uj.name + "' has a zero axis");
+    joint.axis = axis.normalized();
+    if (joint.type == JointType::kContinuous) {
+      joint.lower = -M_PI;
+      joint.upper = M_PI;
+    } else if (uj.limits) {
+      joint.lower = uj.limits->lower;
+      joint.upper = uj.limits->upper;
+    }
+    if (!(joint.lower <= joint.upper)) {
+      ThrowFileError(urdf_path, "joint '" + uj.name + "' has lower limit above upper limit");
+    }
+  }
+  if (uj.mimic) {
+    joint.mimic = {uj.mimic->joint_name, uj.mimic->multiplier, uj.mimic->offset};
+  }
+  return joint;
+}
+
 class VisualLoader {
  public:
   VisualLoader(const fs::path& urdf, const HandProfile& profile,
@@ -174,7 +209,15 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
   hand.profile_ = profile;
   VisualLoader loader(urdf_path, profile, mesh_roots);
 
-  std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& link, int parent_joint) {
+  // Depth first, children in document order, with an explicit stack: a chain of thousands of
+  // links must not overflow the call stack.
+  struct Frame {
+    int link_index;
+    std::vector<urdf::JointSharedPtr> children;
+    size_t next = 0;
+  };
+  std::vector<Frame> stack;
+  auto enter = [&](const urdf::Link& link, int parent_joint) {
     const int link_index = static_cast<int>(hand.links_.size());
     Link out;
     out.name = link.name;
@@ -193,47 +236,27 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     std::stable_sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
       return position(a->name) < position(b->name);
     });
-    for (const auto& uj : children) {
-      Joint joint;
-      joint.name = uj->name;
-      joint.parent_link = link_index;
-      joint.T_parent_joint = ToIsometry(uj->parent_to_joint_origin_transform);
-      const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-      switch (uj->type) {
-        case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
-        case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
-        case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
-        case urdf::Joint::FIXED: joint.type = JointType::kFixed; break;
-        default:
-          ThrowFileError(urdf_path, "joint '" + uj->name + "' has an unsupported type (floating/planar)");
-      }
-      if (joint.type != JointType::kFixed) {
-        if (!(axis.norm() > 1e-9)) ThrowFileError(urdf_path, "joint '" + uj->name + "' has a zero axis");
-        joint.axis = axis.normalized();
-        if (joint.type == JointType::kContinuous) {
-          joint.lower = -M_PI;
-          joint.upper = M_PI;
-        } else if (uj->limits) {
-          joint.lower = uj->limits->lower;
-          joint.upper = uj->limits->upper;
-        }
-        if (!(joint.lower <= joint.upper)) {
-          ThrowFileError(urdf_path, "joint '" + uj->name + "' has lower limit above upper limit");
-        }
-        joint.dof = static_cast<int>(hand.dof_joints_.size());
-        hand.dof_joints_.push_back(static_cast<int>(hand.joints_.size()));
-      }
-      if (uj->mimic) {
-        joint.mimic = {uj->mimic->joint_name, uj->mimic->multiplier, uj->mimic->offset};
-      }
-      const int joint_index = static_cast<int>(hand.joints_.size());
-      hand.joints_.push_back(joint);
-      const urdf::LinkConstSharedPtr child = model->getLink(uj->child_link_name);
-      if (!child) ThrowFileError(urdf_path, "joint '" + uj->name + "' names a missing child link");
-      visit(*child, joint_index);
-    }
+    stack.push_back({link_index, std::move(children)});
   };
-  visit(*model->getRoot(), -1);
+  enter(*model->getRoot(), -1);
+  while (!stack.empty()) {
+    if (stack.back().next == stack.back().children.size()) {
+      stack.pop_back();
+      continue;
+    }
+    const int link_index = stack.back().link_index;
+    const urdf::JointSharedPtr uj = stack.back().children[stack.back().next++];
+    Joint joint = MakeJoint(*uj, link_index, urdf_path);
+    if (joint.type != JointType::kFixed) {
+      joint.dof = static_cast<int>(hand.dof_joints_.size());
+      hand.dof_joints_.push_back(static_cast<int>(hand.joints_.size()));
+    }
+    const int joint_index = static_cast<int>(hand.joints_.size());
+    hand.joints_.push_back(joint);
+    const urdf::LinkConstSharedPtr child = model->getLink(uj->child_link_name);
+    if (!child) ThrowFileError(urdf_path, "joint '" + uj->name + "' names a missing child link");
+    enter(*child, joint_index);
+  }
   for (const std::string& name : profile.ignore_visuals) {
     if (hand.LinkIndex(name) < 0) {
       ThrowFileError(profile.source, "ignore_visuals names link '" + name + "', which " +

@@ -1,6 +1,7 @@
 #include "core/hand/keypoints.h"
 
 #include "core/common/error.h"
+#include "core/common/sanity.h"
 #include "core/common/json_io.h"
 
 namespace geomatch {
@@ -31,6 +32,7 @@ void ValidateLinkPoint(const LinkPoint& lp, const HandModel& hand, const std::st
     throw Error(where + ": unknown link '" + lp.link + "' for hand '" + hand.name() + "'");
   }
   if (!lp.p_link.allFinite()) throw Error(where + ": point has non-finite coordinates");
+  if (!SaneCoordinates(lp.p_link)) throw Error(where + ": point is over 10 km from its link's origin");
 }
 
 }  // namespace

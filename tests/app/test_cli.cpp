@@ -361,6 +361,11 @@ TEST(Cli, BadPosesUnwritableOutputsAndNonsenseCountsFailBeforeAnyWork) {
   ExpectOneLineError(Geomatch("train --dataset " + dir.path().string() + " --epochs 0 -o " + (dir / "run").string()),
                      "--epochs");
   EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+  // One mesh file given as --objects is that object, not a list of names read from the file.
+  const std::string mesh = std::string(GEOMATCH_SOURCE_DIR) + "/assets/objects/box.obj";
+  const CliRun synth = Geomatch("synth --hand gripper2 --objects " + mesh + " --per-object 1 -j 1 -o " + (dir / "ds").string());
+  EXPECT_EQ(synth.code, 0) << synth.output;
+  EXPECT_NE(Geomatch("dataset info " + (dir / "ds").string()).output.find("box"), std::string::npos);
 }
 
 TEST(Cli, RenderDrawsAGraspAtATimeOfItsShakeTest) {

@@ -20,6 +20,15 @@ std::string ErrorOf(const std::filesystem::path& path) {
   return "";
 }
 
+TEST(Contacts, HugeCoordinatesAreRejected) {
+  TempDir dir;
+  const auto path =
+      dir.Write("huge.json", R"({"contacts": [[0,0,0],[1e300,0,0],[0,0.01,0],[0,0,0.01],[0.01,0.01,0],[0,0.01,0.01]]})");
+  const std::string error = ErrorOf(path);
+  EXPECT_NE(error.find(path.string()), std::string::npos) << error;
+  EXPECT_NE(error.find("10000 m"), std::string::npos) << error;
+}
+
 TEST(Contacts, RoundTripKeepsPointsNormalsFlagsAndWeights) {
   TempDir dir;
   ContactSet c;

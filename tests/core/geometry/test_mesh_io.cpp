@@ -71,6 +71,13 @@ TEST(MeshIo, GarbageIsUnreadable) {
   ExpectLoadError(dir.Write("junk.obj", "this is not \x01\x02 a mesh\n"), "junk.obj");
 }
 
+// Issue 27: what passes isfinite but no computation survives, and a mesh with nothing to touch.
+TEST(MeshIo, HugeCoordinatesAndAreaFreeMeshesAreRejected) {
+  TempDir dir;
+  ExpectLoadError(dir.Write("huge.obj", "v 0 0 0\nv 1e6 0 0\nv 0 1 0\nf 1 2 3\n"), "10000 m");
+  ExpectLoadError(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), "no triangle with area");
+}
+
 TEST(MeshIo, NanVerticesAreRejected) {
   TempDir dir;
   ExpectLoadError(dir.Write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), "non-finite");

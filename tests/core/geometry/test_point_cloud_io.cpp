@@ -53,6 +53,11 @@ TEST(PointCloudIo, BadFilesGiveNamedErrors) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
   ExpectReadError(dir.Write("cut.ply", bytes.substr(0, bytes.size() - 10)), "truncated");
   ExpectReadError(dir.Write("nan.xyz", "0 0 0\nnan 1 2\n"), "non-finite");
+  ExpectReadError(dir.Write("huge.xyz", "0 0 0\n1e300 1 2\n"), "10000 m");
+  // A header that counts fewer points than the file has (they used to be dropped silently).
+  ExpectReadError(dir.Write("short.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                         "property float y\nproperty float z\nend_header\n0 0 0\n1 1 1\n"),
+                  "after the 1 vertices");
   ExpectReadError(dir.Write("word.xyz", "0 0 zero\n"), "line 1");
   ExpectReadError(dir.Write("mixed.xyz", "0 0 0\n0 0 0 1 0 0\n"), "line 2");
   ExpectReadError(dir.Write("empty.xyz", "# nothing\n"), "empty");

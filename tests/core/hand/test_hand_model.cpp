@@ -143,6 +143,24 @@ TEST(HandModel, ASingleChainHasNoWristDofs) {
   EXPECT_EQ(hand.WristDofs(), std::vector<bool>(2, false));
 }
 
+// A chain of 20000 links (issue 27: 10k overflowed the stack in the recursive tree walk) loads,
+// in chain order.
+TEST(HandModel, AVeryDeepChainLoadsWithoutOverflowingTheStack) {
+  testing::TempDir dir;
+  constexpr int kLinks = 20000;
+  std::string xml = "<robot name=\"deep\"><link name=\"l0\"/>";
+  for (int i = 1; i < kLinks; ++i) {
+    xml += "<link name=\"l" + std::to_string(i) + "\"/><joint name=\"j" + std::to_string(i) +
+           "\" type=\"revolute\"><parent link=\"l" + std::to_string(i - 1) + "\"/><child link=\"l" +
+           std::to_string(i) + "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
+  }
+  const HandModel hand = HandModel::Load(dir.Write("deep.urdf", xml + "</robot>"), "deep");
+  ASSERT_EQ(static_cast<int>(hand.links().size()), kLinks);
+  EXPECT_EQ(hand.NumDof(), kLinks - 1);
+  EXPECT_EQ(hand.links().back().name, "l" + std::to_string(kLinks - 1));
+  EXPECT_EQ(hand.joints()[hand.DofJoint(kLinks - 2)].name, "j" + std::to_string(kLinks - 1));
+}
+
 TEST(HandModel, MimicJointsAreRecordedButStayIndependent) {
   GEOMATCH_REQUIRE_DATA(data);
   const HandModel ez = LoadHand("ezgripper", data);
