@@ -6,7 +6,8 @@ add_library(geomatch_common
   common/json_io.cpp
   common/rng.cpp
   common/xml_check.cpp
-  common/process_pool.cpp)
+  common/process_pool.cpp
+  common/subprocess.cpp)
 target_include_directories(geomatch_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(geomatch_common PUBLIC nlohmann_json::nlohmann_json)
 target_compile_definitions(geomatch_common PRIVATE

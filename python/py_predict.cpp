@@ -1,10 +1,6 @@
 // geomatch.predict: GeoMatch's grasps from a trained model, run by geomatch-learn in a child
 // process so that importing geomatch never loads LibTorch (~0.5 s and 160 MB).
 #include <dlfcn.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -16,10 +12,9 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/subprocess.h"
 #include "core/formats/grasps_file.h"
 #include "python/py_arrays.h"
-
-extern char** environ;
 
 namespace geomatch::python {
 namespace {
@@ -41,25 +36,13 @@ fs::path LearnProgram(const std::string& program) {
 
 // Runs the program with `args`; on failure throws its last line of output.
 void Run(const fs::path& program, const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> all = {program.string()};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = program.has_parent_path()
-                     ? posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ)
-                     : posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw Error("cannot run " + program.string() + " (" + std::strerror(rc) + "; set GEOMATCH_LEARN)");
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  bool ok = false;
+  try {
+    ok = RunProgram(program, args, log, /*stderr_to_log=*/true).ok();
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (set GEOMATCH_LEARN)");
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  if (ok) return;
   std::ifstream in(log);
   std::string line, last;
   while (std::getline(in, line)) {

@@ -193,6 +193,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, checked.keypoints, ik_options);
   const TouchMeter touch_meter(hand, surface);
+  const PoseStepObject object{&surface, Bounds(mesh).center()};
   GraspsFile file;
   file.model = a.model;
   std::vector<const PredictedGrasp*> picked;
@@ -206,7 +207,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       chains.push_back(std::move(chain));
     }
     const ChosenPose pose =
-        SolveAndChoose(solver, &touch_meter, chains, {&surface, Bounds(mesh).center()}, a.approach_choice == "touch");
+        SolveAndChoose(solver, &touch_meter, chains, object, a.approach_choice == "touch");
     ik_seconds += pose.ik_seconds;
     picked.push_back(&p.grasps[first + pose.chain]);
     file.grasps.push_back(PredictedEntry(hand.name(), a.object, *picked.back(), pose));

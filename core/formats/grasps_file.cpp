@@ -200,8 +200,4 @@ void WriteGraspsFile(const fs::path& path, const GraspsFile& file, int indent) {
 
 std::vector<GraspEntry> ReadGrasps(const fs::path& path) { return ReadGraspsFile(path).grasps; }
 
-void WriteGrasps(const fs::path& path, const std::vector<GraspEntry>& grasps) {
-  WriteGraspsFile(path, GraspsFile{std::nullopt, std::nullopt, std::nullopt, grasps});
-}
-
 }  // namespace geomatch

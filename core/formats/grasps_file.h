@@ -59,6 +59,5 @@ void WriteGraspsFile(const std::filesystem::path& path, const GraspsFile& file, 
 
 // The entries alone, for callers that need nothing of the header.
 std::vector<GraspEntry> ReadGrasps(const std::filesystem::path& path);
-void WriteGrasps(const std::filesystem::path& path, const std::vector<GraspEntry>& grasps);
 
 }  // namespace geomatch

@@ -31,8 +31,22 @@ Eigen::Isometry3d BaseTransform(const Eigen::VectorXd& q) {
   return T;
 }
 
+namespace {
+
+// The hand's pose size and finite values (what FK itself needs).
+void CheckPoseValues(const HandModel& hand, const Eigen::VectorXd& q) {
+  if (q.size() != PoseSize(hand)) {
+    throw Error("hand '" + hand.name() + "': pose has " + std::to_string(q.size()) +
+                " values, expected " + std::to_string(PoseSize(hand)) + " (3 + 6 + " +
+                std::to_string(hand.NumDof()) + " joints)");
+  }
+  if (!q.allFinite()) throw Error("hand '" + hand.name() + "': pose has non-finite values");
+}
+
+}  // namespace
+
 void CheckPose(const HandModel& hand, const Eigen::VectorXd& q) {
-  LinkTransforms(hand, q);  // size and finite values
+  CheckPoseValues(hand, q);
   if (q.head<3>().cwiseAbs().maxCoeff() > kMaxPoseTranslation) {
     throw Error("hand '" + hand.name() + "': pose translation is over " + std::to_string(int(kMaxPoseTranslation)) +
                 " m from the origin");
@@ -50,12 +64,7 @@ void CheckPose(const HandModel& hand, const Eigen::VectorXd& q) {
 }
 
 std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q) {
-  if (q.size() != PoseSize(hand)) {
-    throw Error("hand '" + hand.name() + "': pose has " + std::to_string(q.size()) +
-                " values, expected " + std::to_string(PoseSize(hand)) + " (3 + 6 + " +
-                std::to_string(hand.NumDof()) + " joints)");
-  }
-  if (!q.allFinite()) throw Error("hand '" + hand.name() + "': pose has non-finite values");
+  CheckPoseValues(hand, q);
   const auto& links = hand.links();
   std::vector<Eigen::Isometry3d> T(links.size());
   T[0] = BaseTransform(q);
