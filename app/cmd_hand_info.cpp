@@ -1,6 +1,9 @@
-// geomatch hand-info: what a hand is made of (links, joints, limits, rest pose) and how far apart
-// its keypoints can get.
+// geomatch hand-info: what a hand is made of (links, joints, limits, couplings, rest pose), how
+// narrow and wide it closes, how far apart its keypoints can get, and warnings for what would
+// stop it from being annotated or grasping.
+#include <cmath>
 #include <iomanip>
+#include <optional>
 #include <iostream>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -9,18 +12,32 @@
 #include "app/commands.h"
 #include "core/data/catalog.h"
 #include "core/geometry/tri_mesh.h"
+#include "core/hand/hand_checks.h"
 #include "core/hand/keypoint_reach.h"
 #include "core/hand/kinematics.h"
 
 namespace geomatch::app {
 namespace {
 
-nlohmann::json HandJson(const HandModel& hand) {
+std::optional<KeypointSet> Keypoints(const HandModel& hand, const std::string& given) {
+  if (!given.empty()) return LoadKeypoints(given, hand);
+  if (const auto file = DefaultKeypointFile(hand)) return LoadKeypoints(*file, hand);
+  return std::nullopt;
+}
+
+nlohmann::json HandJson(const HandModel& hand, const HandCheck& check) {
   nlohmann::json j;
   j["name"] = hand.name();
   j["urdf"] = hand.urdf_path().string();
   j["num_links"] = hand.links().size();
   j["num_dof"] = hand.NumDof();
+  j["num_coupled"] = check.coupled;
+  j["min_aperture_m"] = check.min_aperture_m;
+  j["max_aperture_m"] = check.max_aperture_m;
+  if (check.aperture_links.first >= 0) {
+    j["aperture_links"] = {hand.links()[check.aperture_links.first].name, hand.links()[check.aperture_links.second].name};
+  }
+  j["warnings"] = check.warnings;
   j["rest_fraction"] = hand.profile().rest_fraction;
   j["links"] = nlohmann::json::array();
   for (const Link& link : hand.links()) {
@@ -42,6 +59,13 @@ nlohmann::json HandJson(const HandModel& hand) {
       jj["upper"] = joint.upper;
       jj["rest"] = rest[joint.dof];
       jj["wrist"] = static_cast<bool>(wrist[joint.dof]);
+      jj["urdf_lower"] = joint.urdf_lower;
+      jj["urdf_upper"] = joint.urdf_upper;
+    }
+    if (joint.Coupled()) {
+      jj["coupled"] = {{"joint", hand.joints()[hand.DofJoint(joint.coupling.dof)].name},
+                       {"multiplier", joint.coupling.multiplier},
+                       {"offset", joint.coupling.offset}};
     }
     if (!joint.mimic.joint.empty()) {
       jj["mimic"] = {{"joint", joint.mimic.joint},
@@ -55,10 +79,12 @@ nlohmann::json HandJson(const HandModel& hand) {
   return j;
 }
 
-void PrintHand(const HandModel& hand) {
+void PrintHand(const HandModel& hand, const HandCheck& check, const std::optional<KeypointSet>& keypoints,
+               const std::string& keypoint_source) {
   std::cout << "hand " << hand.name() << "  (" << hand.urdf_path().string() << ")\n"
             << "  links " << hand.links().size() << ", joints " << hand.joints().size()
-            << ", DOF " << hand.NumDof() << ", pose size " << PoseSize(hand) << "\n";
+            << ", DOF " << hand.NumDof() << " actuated + " << check.coupled << " coupled, pose size " << PoseSize(hand)
+            << "\n";
   std::cout << "  actuated joints (MultiDex order):\n";
   const Eigen::VectorXd rest = hand.RestJoints();
   const std::vector<bool> wrist = hand.WristDofs();
@@ -73,16 +99,35 @@ void PrintHand(const HandModel& hand) {
     if (wrist[d]) std::cout << "  wrist (the shake test's refinement leaves it)";
     std::cout << "\n";
   }
+  if (check.coupled > 0) {
+    std::cout << "  coupled joints (mimic; they follow their actuated joint and are not in the pose):\n";
+    for (const Joint& joint : hand.joints()) {
+      if (!joint.Coupled()) continue;
+      std::cout << "        " << std::left << std::setw(28) << joint.name << std::right << " = " << joint.coupling.multiplier
+                << " x " << hand.joints()[hand.DofJoint(joint.coupling.dof)].name << " + " << joint.coupling.offset << "\n";
+    }
+  }
+  if (std::isfinite(check.min_aperture_m)) {
+    std::cout << std::setprecision(1) << "  aperture (" << hand.links()[check.aperture_links.first].name << " to "
+              << hand.links()[check.aperture_links.second].name << ", over the joint space): " << 1000 * check.min_aperture_m << " to " << 1000 * check.max_aperture_m << " mm\n"
+              << std::setprecision(4);
+  }
+  if (!check.independent_mimics.empty()) {
+    std::cout << "  mimic joints kept as independent DOFs (the data set's pose layout; a profile with \"mimic\": "
+                 "\"coupled\" couples them):";
+    for (int d : check.independent_mimics) std::cout << " " << hand.joints()[hand.DofJoint(d)].name;
+    std::cout << "\n";
+  }
+  for (const std::string& w : check.warnings) std::cout << "  warning: " << w << "\n";
   TriMesh merged;
   for (const Link& link : hand.links()) {
     for (const Visual& v : link.visuals) Append(merged, v.mesh);
   }
   std::cout << "  visual triangles " << merged.NumFaces() << "\n";
-  const auto keypoint_file = DefaultKeypointFile(hand);
-  if (!keypoint_file) return;
+  if (!keypoints) return;
   // What prediction's reach test uses: how near and how far apart each pair of keypoints can be.
-  const KeypointReach reach = ComputeKeypointReach(hand, LoadKeypoints(*keypoint_file, hand));
-  std::cout << "  keypoint reach, cm (min-max over the joint space; " << keypoint_file->string() << "):\n     ";
+  const KeypointReach reach = ComputeKeypointReach(hand, *keypoints);
+  std::cout << "  keypoint reach, cm (min-max over the joint space; " << keypoint_source << "):\n     ";
   for (int j = 0; j < kNumKeypoints; ++j) std::cout << std::setw(11) << j;
   std::cout << std::setprecision(1) << "\n";
   for (int i = 0; i < kNumKeypoints; ++i) {
@@ -102,15 +147,21 @@ void AddHandInfoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("hand-info", "Show a hand's links, joints, limits and rest pose");
   static std::string hand;
   static bool json = false;
+  static std::string keypoint_file;
   cmd->add_option("hand", hand, "hand name (see 'geomatch hands') or URDF file")->required();
   cmd->add_flag("--json", json, "print JSON instead of text");
+  cmd->add_option("--keypoints", keypoint_file, "keypoint file to check (default: the hand's own, if it has one)")
+      ->check(CLI::ExistingFile);
   std::string* data = AddDataOption(cmd);
   cmd->callback([data] {
     const HandModel model = LoadHand(hand, ResolveDataRoot(*data));
+    const std::optional<KeypointSet> keypoints = Keypoints(model, keypoint_file);
+    const HandCheck check = CheckHand(model, keypoints);
     if (json) {
-      std::cout << HandJson(model).dump(2) << "\n";
+      std::cout << HandJson(model, check).dump(2) << "\n";
     } else {
-      PrintHand(model);
+      const auto file = DefaultKeypointFile(model);
+      PrintHand(model, check, keypoints, !keypoint_file.empty() ? keypoint_file : file ? file->string() : "");
     }
   });
 }

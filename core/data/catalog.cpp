@@ -88,7 +88,10 @@ HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data) {
     if (name != name_or_urdf) continue;
     std::vector<fs::path> roots;
     if (!hand.meshes.empty()) roots.push_back(hand.meshes);
-    return {name, hand.urdf, roots, FindHandProfile(name)};
+    HandProfile profile = FindHandProfile(name);
+    // The data set's poses hold every movable joint, mimic joints included (MultiDex layout).
+    if (profile.mimic == HandProfile::Mimic::kDefault) profile.mimic = HandProfile::Mimic::kIndependent;
+    return {name, hand.urdf, roots, profile};
   }
   std::string hint = data ? "" : " (set GEOMATCH_DATA or --data for the data-set hands)";
   throw Error("unknown hand '" + name_or_urdf + "' (known: " + Join(KnownHands(data)) + ")" + hint);

@@ -113,10 +113,84 @@ Joint MakeJoint(const urdf::Joint& uj, int parent_link, const fs::path& urdf_pat
       ThrowFileError(urdf_path, "joint '" + uj.name + "' has lower limit above upper limit");
     }
   }
+  joint.urdf_lower = joint.lower;
+  joint.urdf_upper = joint.upper;
   if (uj.mimic) {
     joint.mimic = {uj.mimic->joint_name, uj.mimic->multiplier, uj.mimic->offset};
+    if (!std::isfinite(joint.mimic.multiplier) || !std::isfinite(joint.mimic.offset)) {
+      ThrowFileError(urdf_path, "joint '" + uj.name + "' has a non-finite mimic multiplier or offset");
+    }
   }
   return joint;
+}
+
+// The joint a mimic names, checked: it exists, is not the joint itself and moves.
+int MimicTarget(const std::vector<Joint>& joints, int j, const fs::path& urdf_path) {
+  const Joint& joint = joints[j];
+  if (joint.mimic.joint == joint.name) ThrowFileError(urdf_path, "joint '" + joint.name + "' mimics itself");
+  for (size_t t = 0; t < joints.size(); ++t) {
+    if (joints[t].name != joint.mimic.joint) continue;
+    if (!joints[t].Moves()) {
+      ThrowFileError(urdf_path, "joint '" + joint.name + "' mimics '" + joint.mimic.joint + "', a fixed joint");
+    }
+    return static_cast<int>(t);
+  }
+  ThrowFileError(urdf_path, "joint '" + joint.name + "' mimics '" + joint.mimic.joint + "', which the URDF does not have");
+}
+
+// Couples each movable mimic joint to the actuated joint at the end of its mimic chain, then
+// numbers the actuated joints and narrows their limits so that every coupled joint stays within
+// its own. Throws naming the file for a mimic cycle or limits no value can meet.
+void ResolveMimics(std::vector<Joint>& joints, bool couple, const fs::path& urdf_path, std::vector<int>* dof_joints) {
+  const int n = static_cast<int>(joints.size());
+  std::vector<int> root(n, -1);
+  for (int j = 0; j < n; ++j) {
+    if (!joints[j].Moves() || joints[j].mimic.joint.empty()) continue;
+    const int target = MimicTarget(joints, j, urdf_path);  // checked in either mode
+    if (!couple) continue;
+    double multiplier = joints[j].mimic.multiplier, offset = joints[j].mimic.offset;
+    int at = target;
+    for (int hops = 0; !joints[at].mimic.joint.empty(); ++hops) {
+      if (hops > n) ThrowFileError(urdf_path, "joint '" + joints[j].name + "' is in a cycle of mimic joints");
+      // value(at) = m_at * value(next) + o_at
+      offset += multiplier * joints[at].mimic.offset;
+      multiplier *= joints[at].mimic.multiplier;
+      at = MimicTarget(joints, at, urdf_path);
+    }
+    root[j] = at;
+    joints[j].coupling = {-1, multiplier, offset};
+  }
+  dof_joints->clear();
+  for (int j = 0; j < n; ++j) {
+    if (joints[j].Moves() && root[j] < 0) {
+      joints[j].dof = static_cast<int>(dof_joints->size());
+      dof_joints->push_back(j);
+    } else {
+      joints[j].dof = -1;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    if (root[j] < 0) continue;
+    Joint& parent = joints[root[j]];
+    Coupling& c = joints[j].coupling;
+    c.dof = parent.dof;
+    if (joints[j].type == JointType::kContinuous) continue;
+    const Joint& child = joints[j];
+    if (c.multiplier == 0) {
+      if (c.offset < child.lower || c.offset > child.upper) {
+        ThrowFileError(urdf_path, "joint '" + child.name + "' mimics with multiplier 0 at an offset outside its limits");
+      }
+      continue;
+    }
+    double lo = (child.lower - c.offset) / c.multiplier, hi = (child.upper - c.offset) / c.multiplier;
+    if (lo > hi) std::swap(lo, hi);
+    parent.lower = std::max(parent.lower, lo);
+    parent.upper = std::min(parent.upper, hi);
+    if (!(parent.lower <= parent.upper)) {
+      ThrowFileError(urdf_path, "joint '" + child.name + "' mimics '" + parent.name + "', but no value of '" +
+                                    parent.name + "' within its limits keeps '" + child.name + "' within its own");
+    }
+  }
 }
 
 class VisualLoader {
@@ -247,10 +321,6 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     const int link_index = stack.back().link_index;
     const urdf::JointSharedPtr uj = stack.back().children[stack.back().next++];
     Joint joint = MakeJoint(*uj, link_index, urdf_path);
-    if (joint.type != JointType::kFixed) {
-      joint.dof = static_cast<int>(hand.dof_joints_.size());
-      hand.dof_joints_.push_back(static_cast<int>(hand.joints_.size()));
-    }
     const int joint_index = static_cast<int>(hand.joints_.size());
     hand.joints_.push_back(joint);
     const urdf::LinkConstSharedPtr child = model->getLink(uj->child_link_name);
@@ -267,7 +337,12 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     ThrowFileError(urdf_path, "links not connected to the root: " +
                                   std::to_string(model->links_.size() - hand.links_.size()));
   }
+  ResolveMimics(hand.joints_, profile.mimic != HandProfile::Mimic::kIndependent, urdf_path, &hand.dof_joints_);
   return hand;
+}
+
+int HandModel::NumCoupled() const {
+  return static_cast<int>(std::count_if(joints_.begin(), joints_.end(), [](const Joint& j) { return j.Coupled(); }));
 }
 
 int HandModel::LinkIndex(const std::string& link_name) const {

@@ -34,6 +34,14 @@ struct Mimic {
   double offset = 0;
 };
 
+// A coupled joint moves with an actuated one: value = multiplier * q_joints[dof] + offset. A mimic
+// of a mimic is resolved to the actuated joint at the end of the chain, the factors composed.
+struct Coupling {
+  int dof = -1;  // -1: not coupled
+  double multiplier = 1;
+  double offset = 0;
+};
+
 struct Joint {
   std::string name;
   JointType type = JointType::kFixed;
@@ -42,9 +50,17 @@ struct Joint {
   Eigen::Isometry3d T_parent_joint = Eigen::Isometry3d::Identity();  // origin, parent frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                   // unit, joint frame
   double lower = 0, upper = 0;  // radians or metres; continuous joints get [-pi, pi]
-  int dof = -1;                 // index among the actuated joints, -1 for fixed joints
-  // Recorded from the URDF; the data set (MultiDex) treats mimic joints as independent DOFs.
+  int dof = -1;                 // index among the actuated joints; -1 for fixed and coupled joints
+  // As the URDF says it. A hand's profile decides whether it couples the joint (see
+  // HandProfile::mimic): then `coupling` is set and dof is -1; otherwise the joint is a DOF.
   Mimic mimic;
+  Coupling coupling;
+  // The URDF's limits. `lower`/`upper` are narrower where a coupled joint would otherwise leave
+  // its own limits within the actuated joint's range.
+  double urdf_lower = 0, urdf_upper = 0;
+
+  bool Moves() const { return type != JointType::kFixed; }
+  bool Coupled() const { return coupling.dof >= 0; }
 };
 
 class HandModel {
@@ -61,11 +77,14 @@ class HandModel {
   // Links in topological order: index 0 is the root, a parent comes before its children.
   const std::vector<Link>& links() const { return links_; }
   // Joints in depth-first order from the root, children in URDF document order; the actuated
-  // ones among them, in this order, are the pose's joint angles (MultiDex order).
+  // ones among them (movable and not coupled), in this order, are the pose's joint angles
+  // (MultiDex order).
   const std::vector<Joint>& joints() const { return joints_; }
   int NumDof() const { return static_cast<int>(dof_joints_.size()); }
   // Joint index of actuated joint `dof`.
   int DofJoint(int dof) const { return dof_joints_[dof]; }
+  // Joints coupled to an actuated one (mimic joints the profile couples), in joint order.
+  int NumCoupled() const;
   // -1 when no link has that name.
   int LinkIndex(const std::string& link_name) const;
 

@@ -21,6 +21,15 @@ HandProfile LoadHandProfile(const std::filesystem::path& path) {
         profile.ignore_visuals = value.get<std::vector<std::string>>();
       } else if (key == "keypoints") {
         profile.keypoints = value.get<std::string>();
+      } else if (key == "mimic") {
+        const std::string mode = value.get<std::string>();
+        if (mode == "coupled") {
+          profile.mimic = HandProfile::Mimic::kCoupled;
+        } else if (mode == "independent") {
+          profile.mimic = HandProfile::Mimic::kIndependent;
+        } else {
+          ThrowFileError(path, "mimic must be \"coupled\" or \"independent\", not \"" + mode + "\"");
+        }
       } else if (key != "comment") {
         ThrowFileError(path, "unknown key '" + key + "'");
       }

@@ -16,6 +16,11 @@ struct HandProfile {
   // Links whose visual geometry is not part of the hand (e.g. an arm-mount post): they stay in
   // the kinematic tree but get no meshes, so they are neither drawn nor sampled.
   std::vector<std::string> ignore_visuals;
+  // What the URDF's <mimic> joints are. kCoupled: they follow their actuated joint and are not
+  // part of the pose. kIndependent: each is a DOF of its own, as in the MultiDex data set's
+  // poses (its ezgripper and barrett). kDefault: coupled, except for the data set's hands.
+  enum class Mimic { kDefault, kCoupled, kIndependent };
+  Mimic mimic = Mimic::kDefault;
   // Keypoint file (relative to the profile's folder), empty if the hand has none yet.
   std::string keypoints;
   std::filesystem::path source;  // the profile file, empty for defaults

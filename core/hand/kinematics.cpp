@@ -63,6 +63,12 @@ void CheckPose(const HandModel& hand, const Eigen::VectorXd& q) {
   }
 }
 
+double JointValue(const Joint& joint, const Eigen::VectorXd& q) {
+  if (joint.dof >= 0) return q[kPoseJoints + joint.dof];
+  if (joint.Coupled()) return joint.coupling.multiplier * q[kPoseJoints + joint.coupling.dof] + joint.coupling.offset;
+  return 0;
+}
+
 std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q) {
   CheckPoseValues(hand, q);
   const auto& links = hand.links();
@@ -71,8 +77,8 @@ std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen
   for (size_t i = 1; i < links.size(); ++i) {
     const Joint& joint = hand.joints()[links[i].parent_joint];
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-    if (joint.dof >= 0) {
-      const double value = q[kPoseJoints + joint.dof];
+    if (joint.Moves()) {
+      const double value = JointValue(joint, q);
       if (joint.type == JointType::kPrismatic) {
         motion.translation() = value * joint.axis;
       } else {
@@ -104,12 +110,15 @@ void JointJacobian(const HandModel& hand, const std::vector<Eigen::Isometry3d>& 
   J_joints.setZero();
   for (int l = link; l > 0;) {
     const Joint& joint = hand.joints()[hand.links()[l].parent_joint];
-    if (joint.dof >= 0) {
+    // A coupled joint adds its motion to its actuated joint's column, times the multiplier.
+    const int column = joint.Coupled() ? joint.coupling.dof : joint.dof;
+    if (column >= 0) {
+      const double factor = joint.Coupled() ? joint.coupling.multiplier : 1.0;
       const Eigen::Vector3d axis_world = T_world_links[l].linear() * joint.axis;
       if (joint.type == JointType::kPrismatic) {
-        J_joints.col(joint.dof) = axis_world;
+        J_joints.col(column) += factor * axis_world;
       } else {
-        J_joints.col(joint.dof) = axis_world.cross(p_world - T_world_links[l].translation());
+        J_joints.col(column) += factor * axis_world.cross(p_world - T_world_links[l].translation());
       }
     }
     l = joint.parent_link;

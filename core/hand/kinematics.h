@@ -21,6 +21,10 @@ Eigen::VectorXd MakePose(const HandModel& hand, const Eigen::Isometry3d& T_world
 Eigen::VectorXd RestPose(const HandModel& hand);
 Eigen::Isometry3d BaseTransform(const Eigen::VectorXd& q);
 
+// The value (rad or m) of any joint at pose q: its own entry for an actuated joint, the
+// coupling applied to its actuated joint's entry for a coupled one, 0 for a fixed joint.
+double JointValue(const Joint& joint, const Eigen::VectorXd& q);
+
 // T_world_link for every link (HandModel::links() order). Throws geomatch::Error if q has the
 // wrong size or non-finite entries.
 std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q);
@@ -31,7 +35,7 @@ inline constexpr double kMaxPoseTranslation = 100;  // m
 void CheckPose(const HandModel& hand, const Eigen::VectorXd& q);
 
 // d p_world / d q (3 x PoseSize) of the point `p_link` fixed in link `link`, given the link
-// transforms at q. Mimic joints count as independent DOFs, as in the data set.
+// transforms at q. A coupled joint's motion counts towards its actuated joint (chain rule).
 Eigen::Matrix<double, 3, Eigen::Dynamic> PointJacobian(
     const HandModel& hand, const std::vector<Eigen::Isometry3d>& T_world_links,
     const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_link);

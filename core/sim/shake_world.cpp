@@ -20,6 +20,10 @@ namespace {
 constexpr double kLinkMass = 0.5;
 constexpr double kLinkInertiaRadius = 0.03;  // m: inertia of a finger whose mass sits ~3 cm out
 constexpr double kMaxDriveEffort = 10;       // N m (N for sliders): what one drive may exert
+// A coupled joint's motor is a linkage, not an actuator: strong enough that contact never moves
+// it off its coupling (the tests hold it within 1e-3 rad), bounded so a wedged linkage cannot
+// blow the world up.
+constexpr double kMaxCouplingEffort = 1000;
 constexpr double kMaxCorrectingSpeed = 0.2;  // m/s: how fast ODE may separate penetrating geoms
 constexpr double kBlowUpSpeed = 10;          // m/s
 constexpr double kBlowUpDistance = 1.0;      // m
@@ -89,6 +93,10 @@ struct DofDrive {
   bool slider;
   double start;   // joint value at creation (ODE measures from there)
   double target;  // PD target
+  // A coupled joint follows drive `follows` (an actuated joint's): value = multiplier * that
+  // value + offset. -1 for an actuated joint.
+  int follows = -1;
+  double multiplier = 1, offset = 0;
 };
 
 double DriveValue(const DofDrive& d) {
@@ -205,17 +213,22 @@ void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vect
   }
 }
 
-// Every DOF a hinge or slider between its link's body and its parent's, limited, driven to `targets`.
+// Every movable joint a hinge or slider between its link's body and its parent's, limited. An
+// actuated joint is driven to `targets`; a coupled joint follows its actuated joint (Drive()).
 void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q,
                                    const Eigen::VectorXd& targets) {
-  for (int d = 0; d < hand.NumDof(); ++d) {
-    const Joint& joint = hand.joints()[hand.DofJoint(d)];
+  std::vector<int> drive_of_dof(hand.NumDof(), -1);
+  std::vector<const Joint*> order;  // actuated joints first: a coupled joint's drive refers to one
+  for (const Joint& joint : hand.joints()) if (joint.Moves() && !joint.Coupled()) order.push_back(&joint);
+  for (const Joint& joint : hand.joints()) if (joint.Coupled()) order.push_back(&joint);
+  for (const Joint* joint_ptr : order) {
+    const Joint& joint = *joint_ptr;
     const Eigen::Isometry3d& Tc = T0[joint.child_link];
     const Eigen::Vector3d axis = Tc.linear() * joint.axis;
     const bool slider = joint.type == JointType::kPrismatic;
     const dJointID j = slider ? dJointCreateSlider(w.world, nullptr) : dJointCreateHinge(w.world, nullptr);
     dJointAttach(j, bodies[joint.child_link], bodies[body_link[joint.parent_link]]);
-    const double start = q[kPoseJoints + d];
+    const double start = JointValue(joint, q);
     const double lo = joint.lower - start, hi = joint.upper - start;
     if (slider) {
       dJointSetSliderAxis(j, axis.x(), axis.y(), axis.z());
@@ -229,7 +242,13 @@ void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, con
         dJointSetHingeParam(j, dParamHiStop, hi);
       }
     }
-    drives.push_back({j, slider, start, targets[kPoseJoints + d]});
+    if (joint.Coupled()) {
+      const int follows = drive_of_dof[joint.coupling.dof];
+      drives.push_back({j, slider, start, 0, follows, joint.coupling.multiplier, joint.coupling.offset});
+    } else {
+      drive_of_dof[joint.dof] = static_cast<int>(drives.size());
+      drives.push_back({j, slider, start, targets[kPoseJoints + joint.dof]});
+    }
   }
 }
 
@@ -237,8 +256,27 @@ void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, con
 // steers towards the speed where the PD force vanishes, k/d e (capped at the speed limit), with
 // at most the force the PD gives now. A joint at its target pushes with no force, so contact
 // without the refinement's squeeze holds nothing, as in the protocol.
+//
+// A coupled joint tracks its actuated joint as a velocity constraint: the actuated joint's rate
+// times the multiplier, plus the remaining error closed within one ODE step, with up to
+// kMaxCouplingEffort. This is a PD target from the parent each step (ODE has no constraint that
+// couples two hinges of different bodies), one-way: the linkage does not load the actuator.
 void ShakeWorld::Impl::Drive() {
   for (const DofDrive& d : drives) {
+    if (d.follows >= 0) {
+      const DofDrive& p = drives[d.follows];
+      const double parent_rate = p.slider ? dJointGetSliderPositionRate(p.joint) : dJointGetHingeAngleRate(p.joint);
+      const double e = d.multiplier * DriveValue(p) + d.offset - DriveValue(d);
+      const double speed = d.multiplier * parent_rate + e / dt;
+      if (d.slider) {
+        dJointSetSliderParam(d.joint, dParamVel, speed);
+        dJointSetSliderParam(d.joint, dParamFMax, kMaxCouplingEffort);
+      } else {
+        dJointSetHingeParam(d.joint, dParamVel, speed);
+        dJointSetHingeParam(d.joint, dParamFMax, kMaxCouplingEffort);
+      }
+      continue;
+    }
     const double e = d.target - DriveValue(d);
     const double v = d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
     const double speed = std::clamp(o.stiffness / o.damping * e, -o.max_speed, o.max_speed);

@@ -162,7 +162,7 @@ int FindFingers(const HandModel& hand, int palm, std::vector<int>* finger, std::
     const int pj = hand.links()[l].parent_joint;
     if (pj < 0) continue;
     const Joint& j = hand.joints()[pj];
-    const bool movable = j.dof >= 0;
+    const bool movable = j.Moves();
     if ((*finger)[j.parent_link] >= 0) {
       (*finger)[l] = (*finger)[j.parent_link];
       (*depth)[l] = (*depth)[j.parent_link] + (movable ? 1 : 0);

@@ -83,8 +83,9 @@ TEST(Kinematics, RevoluteFingerFlexesTowardsThePalmAxis) {
   EXPECT_LT(radial(closed), radial(open));
 }
 
+// The mimic hands too: a coupled joint's motion lands in its actuated joint's column.
 TEST(Kinematics, JacobiansMatchFiniteDifferencesOnBuiltinHands) {
-  for (const char* name : {"gripper2", "gripper3"}) {
+  for (const char* name : {"gripper2", "gripper3", "fourbar_gripper", "mimic_slider"}) {
     ExpectJacobiansMatchFiniteDifferences(LoadHand(name, std::nullopt), 11);
   }
 }

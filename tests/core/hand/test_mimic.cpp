@@ -1,0 +1,172 @@
+// Mimic joints (issue 26): coupled to their actuated joint in the model, FK and the checks, and
+// refused with a one-line error when the URDF's coupling cannot work.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/hand/hand_checks.h"
+#include "core/hand/kinematics.h"
+#include "tests/test_util.h"
+
+namespace geomatch {
+namespace {
+
+HandModel Builtin(const std::string& name, HandProfile::Mimic mode = HandProfile::Mimic::kDefault) {
+  HandSource source = ResolveHand(name, std::nullopt);
+  source.profile.mimic = mode;
+  return HandModel::Load(source.urdf, source.name, source.profile, source.mesh_roots);
+}
+
+TEST(Mimic, FourBarGripperHasOneActuatedJointAndFiveCoupled) {
+  const HandModel hand = Builtin("fourbar_gripper");
+  EXPECT_EQ(hand.NumDof(), 1);
+  EXPECT_EQ(hand.NumCoupled(), 5);
+  EXPECT_EQ(PoseSize(hand), 10);
+  EXPECT_EQ(hand.joints()[hand.DofJoint(0)].name, "finger_joint");
+  for (const Joint& j : hand.joints()) {
+    if (j.name == "right_inner_finger_joint") {
+      // A mimic of a mimic (of finger_joint, -1 x 1): resolved to the actuated joint.
+      EXPECT_EQ(j.coupling.dof, 0);
+      EXPECT_DOUBLE_EQ(j.coupling.multiplier, -1);
+    }
+  }
+}
+
+// FK of the coupled hand equals FK of the same URDF with every joint free and the coupling
+// applied by hand (value = multiplier x parent + offset, chains composed).
+TEST(Mimic, ForwardKinematicsEqualsTheCouplingWrittenOut) {
+  for (const char* name : {"fourbar_gripper", "mimic_slider"}) {
+    const HandModel coupled = Builtin(name);
+    const HandModel free = Builtin(name, HandProfile::Mimic::kIndependent);
+    ASSERT_EQ(free.NumDof(), coupled.NumDof() + coupled.NumCoupled()) << name;
+    for (const double f : {0.0, 0.3, 0.7, 1.0}) {
+      const double value = coupled.LowerLimits()[0] + f * (coupled.UpperLimits()[0] - coupled.LowerLimits()[0]);
+      Eigen::VectorXd written(free.NumDof());
+      for (int d = 0; d < free.NumDof(); ++d) {
+        const Joint& j = free.joints()[free.DofJoint(d)];
+        if (j.mimic.joint.empty()) {
+          written[d] = value;
+          continue;
+        }
+        // Walk the mimic chain by name.
+        double m = 1, o = 0;
+        const Joint* at = &j;
+        while (!at->mimic.joint.empty()) {
+          o += m * at->mimic.offset;
+          m *= at->mimic.multiplier;
+          for (const Joint& k : free.joints()) {
+            if (k.name == at->mimic.joint) at = &k;
+          }
+        }
+        written[d] = m * value + o;
+      }
+      Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+      base.translation() << 0.1, -0.2, 0.3;
+      base.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+      const Eigen::VectorXd one(Eigen::VectorXd::Constant(1, value));
+      const auto Tc = LinkTransforms(coupled, MakePose(coupled, base, one));
+      const auto Tf = LinkTransforms(free, MakePose(free, base, written));
+      ASSERT_EQ(Tc.size(), Tf.size());
+      for (size_t l = 0; l < Tc.size(); ++l) {
+        EXPECT_TRUE(Tc[l].isApprox(Tf[l], 1e-12)) << name << " link " << coupled.links()[l].name << " at " << value;
+      }
+    }
+  }
+}
+
+TEST(Mimic, FourBarPadsStayParallelAndAPositiveAngleOpens) {
+  const HandModel hand = Builtin("fourbar_gripper");
+  const HandCheck check = CheckHand(hand, std::nullopt);
+  EXPECT_NEAR(check.min_aperture_m, 0.002, 0.001);
+  EXPECT_NEAR(check.max_aperture_m, 0.0737, 0.002);
+  EXPECT_EQ(hand.links()[check.aperture_links.first].name, "left_inner_finger");
+  EXPECT_TRUE(check.warnings.empty()) << check.warnings.front();
+  const int pad = hand.LinkIndex("left_inner_finger");
+  for (const double v : {0.0, 0.4, 0.8}) {
+    const auto T = LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Constant(1, v)));
+    EXPECT_TRUE(T[pad].linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9)) << v;  // parallel jaws
+  }
+}
+
+// A URDF around one mimic joint `child` of `parent`; `extra` goes inside the child's joint.
+std::string MimicUrdf(const std::string& mimic_tag, const std::string& child_limits = "lower=\"-1\" upper=\"1\"",
+                      const std::string& parent_type = "revolute") {
+  return R"(<robot name="m"><link name="base"/><link name="a"><visual><geometry><box size="0.01 0.01 0.01"/></geometry></visual></link>
+<link name="b"><visual><geometry><box size="0.01 0.01 0.01"/></geometry></visual></link>
+<joint name="pj" type=")" + parent_type + R"("><parent link="base"/><child link="a"/><origin xyz="-0.02 0 0"/><axis xyz="0 1 0"/>
+<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="cj" type="revolute"><parent link="base"/><child link="b"/><origin xyz="0.02 0 0"/><axis xyz="0 1 0"/>
+<limit )" + child_limits + R"( effort="1" velocity="1"/>)" + mimic_tag + "</joint></robot>";
+}
+
+void ExpectLoadError(const std::string& xml, const std::string& fragment) {
+  testing::TempDir dir;
+  const auto path = dir.Write("m.urdf", xml);
+  try {
+    HandModel::Load(path, "m");
+    ADD_FAILURE() << "loaded; expected an error containing: " << fragment;
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+    EXPECT_NE(what.find("m.urdf"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(Mimic, BadCouplingsAreRefusedNamingTheFileAndJoint) {
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="cj"/>)"), "joint 'cj' mimics itself");
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="nope"/>)"), "joint 'cj' mimics 'nope', which the URDF does not have");
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj"/>)", "lower=\"-1\" upper=\"1\"", "fixed"), "a fixed joint");
+  // Within pj's [-1, 1], 2 x pj + 3.5 never enters cj's [-1, 1].
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="2" offset="3.5"/>)"), "no value of 'pj'");
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="0" offset="5"/>)"), "multiplier 0");
+}
+
+TEST(Mimic, AMimicCycleIsRefused) {
+  std::string xml = MimicUrdf(R"(<mimic joint="pj"/>)");
+  const std::string pj_limit = R"(<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)";
+  xml.replace(xml.find(pj_limit), pj_limit.size(), R"(<limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="cj"/></joint>)");
+  ExpectLoadError(xml, "cycle of mimic joints");
+}
+
+// The actuated joint's range shrinks so the coupled joint stays within its own limits, and
+// hand-info says so.
+TEST(Mimic, ACoupledJointsLimitsNarrowTheActuatedJoint) {
+  testing::TempDir dir;
+  const HandModel hand =
+      HandModel::Load(dir.Write("m.urdf", MimicUrdf(R"(<mimic joint="pj" multiplier="2" offset="0.5"/>)")), "m");
+  ASSERT_EQ(hand.NumDof(), 1);
+  // 2 pj + 0.5 within [-1, 1]  <=>  pj within [-0.75, 0.25].
+  EXPECT_DOUBLE_EQ(hand.LowerLimits()[0], -0.75);
+  EXPECT_DOUBLE_EQ(hand.UpperLimits()[0], 0.25);
+  EXPECT_DOUBLE_EQ(hand.joints()[hand.DofJoint(0)].urdf_lower, -1);
+  const HandCheck check = CheckHand(hand, std::nullopt);
+  ASSERT_FALSE(check.warnings.empty());
+  EXPECT_NE(check.warnings.front().find("joint 'pj' is limited to [-0.75, 0.25]"), std::string::npos) << check.warnings.front();
+}
+
+// A hand whose limits keep the jaws apart gets a warning naming the narrowest opening.
+TEST(Mimic, AHandThatCannotCloseIsWarnedAbout) {
+  testing::TempDir dir;
+  std::string xml = MimicUrdf(R"(<mimic joint="pj" multiplier="-1"/>)");
+  // Both boxes turn about y at x = -+2 cm: their gap never drops below ~3 cm.
+  const HandModel hand = HandModel::Load(dir.Write("m.urdf", xml), "m");
+  const HandCheck check = CheckHand(hand, std::nullopt);
+  EXPECT_GT(check.min_aperture_m, kWarnMinAperture);
+  bool warned = false;
+  for (const std::string& w : check.warnings) warned = warned || w.find("never come closer than") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST(Mimic, DataSetHandsKeepTheirMimicJointsAsDofs) {
+  GEOMATCH_REQUIRE_DATA(data);
+  for (const char* name : {"ezgripper", "barrett"}) {
+    const HandModel hand = LoadHand(name, data);
+    EXPECT_EQ(hand.NumCoupled(), 0) << name;
+    EXPECT_FALSE(CheckHand(hand, std::nullopt).independent_mimics.empty()) << name;
+  }
+}
+
+}  // namespace
+}  // namespace geomatch
