@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <mutex>
 
 #include "core/common/error.h"
@@ -97,6 +98,7 @@ struct DofDrive {
   // value + offset. -1 for an actuated joint.
   int follows = -1;
   double multiplier = 1, offset = 0;
+  const Joint* model = nullptr;  // the hand's joint
 };
 
 double DriveValue(const DofDrive& d) {
@@ -105,9 +107,16 @@ double DriveValue(const DofDrive& d) {
 
 }  // namespace
 
+// ODE's non-fatal messages, e.g. the direct solver's "LCP internal error, s <= 0" when it drops
+// a degenerate contact row: the step still completes, and the blow-up check judges the outcome.
+static void IgnoreOdeMessage(int, const char*, va_list) {}
+
 void EnsureOde() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&IgnoreOdeMessage);
+  });
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
 
@@ -119,6 +128,8 @@ struct ShakeWorld::Impl {
   void BuildHand(const HandCollision& collision, const std::vector<Eigen::Isometry3d>& T0);
   void BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q, const Eigen::VectorXd& targets);
   void Drive();
+  void ProjectCouplings();
+  void JointState(const Joint& joint, double* value, double* rate) const;
   bool Healthy() const;
   void Snapshot();
   Eigen::Vector3d ObjectPosition() const {
@@ -138,6 +149,9 @@ struct ShakeWorld::Impl {
   std::vector<dBodyID> bodies;            // per link that starts a body, else null
   std::vector<Eigen::Isometry3d> T_body_link;
   std::vector<DofDrive> drives;
+  bool direct_solver = false;  // dWorldStep instead of QuickStep: for hands with coupled joints
+  // Per link that starts a body: the links starting bodies in its subtree, itself first.
+  std::vector<std::vector<int>> subtree_bodies;
   Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
   double time = 0;
 };
@@ -203,6 +217,13 @@ void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vect
     SetBodyPose(bodies[l], T0[l]);
   }
   dBodySetKinematic(bodies[0]);
+  subtree_bodies.assign(num_links, {});
+  for (int l = 0; l < num_links; ++l) {
+    if (!bodies[l]) continue;
+    for (int at = l; at >= 0; at = at > 0 ? hand.joints()[hand.links()[at].parent_joint].parent_link : -1) {
+      if (bodies[at]) subtree_bodies[at].push_back(l);
+    }
+  }
   T_body_link.resize(num_links);
   for (int l = 0; l < num_links; ++l) T_body_link[l] = T0[body_link[l]].inverse() * T0[l];
   for (const HandCollision::Sphere& s : collision.spheres) {
@@ -244,10 +265,10 @@ void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, con
     }
     if (joint.Coupled()) {
       const int follows = drive_of_dof[joint.coupling.dof];
-      drives.push_back({j, slider, start, 0, follows, joint.coupling.multiplier, joint.coupling.offset});
+      drives.push_back({j, slider, start, 0, follows, joint.coupling.multiplier, joint.coupling.offset, &joint});
     } else {
       drive_of_dof[joint.dof] = static_cast<int>(drives.size());
-      drives.push_back({j, slider, start, targets[kPoseJoints + joint.dof]});
+      drives.push_back({j, slider, start, targets[kPoseJoints + joint.dof], -1, 1, 0, &joint});
     }
   }
 }
@@ -257,10 +278,15 @@ void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, con
 // at most the force the PD gives now. A joint at its target pushes with no force, so contact
 // without the refinement's squeeze holds nothing, as in the protocol.
 //
-// A coupled joint tracks its actuated joint as a velocity constraint: the actuated joint's rate
-// times the multiplier, plus the remaining error closed within one ODE step, with up to
-// kMaxCouplingEffort. This is a PD target from the parent each step (ODE has no constraint that
-// couples two hinges of different bodies), one-way: the linkage does not load the actuator.
+// A coupled joint tracks its actuated joint with its motor (the actuated joint's rate times the
+// multiplier, plus the remaining error closed within one ODE step, up to kMaxCouplingEffort),
+// and ProjectCouplings() then puts it exactly on its coupling after each ODE step. ODE has no
+// constraint that couples two hinges of different bodies. The motor alone lags when contact
+// jolts the actuated joint (the four-bar gripper squeezing a box): by 0.03-0.09 rad with
+// QuickStep, 0.0017 rad with ODE's direct solver, which hands with coupled joints therefore use.
+// The projection on top of QuickStep's lag ratchets the box out of the jaws; on top of the direct
+// solver's it is a correction of a few 1e-3 rad. The coupling is one-way: a coupled link's
+// contact loads its motor, not the actuator.
 void ShakeWorld::Impl::Drive() {
   for (const DofDrive& d : drives) {
     if (d.follows >= 0) {
@@ -287,6 +313,75 @@ void ShakeWorld::Impl::Drive() {
     } else {
       dJointSetHingeParam(d.joint, dParamVel, speed);
       dJointSetHingeParam(d.joint, dParamFMax, effort);
+    }
+  }
+}
+
+// A joint's value and rate as its bodies' poses and velocities show them (ODE's own hinge angle
+// differs by up to 0.007 rad when contact loads the hinge off its axis; the recording and the
+// coupling must agree with the poses).
+void ShakeWorld::Impl::JointState(const Joint& joint, double* value, double* rate) const {
+  const dBodyID parent = bodies[body_link[joint.parent_link]], child = bodies[joint.child_link];
+  const Eigen::Isometry3d T_joint = BodyPose(parent) * T_body_link[joint.parent_link] * joint.T_parent_joint;
+  const Eigen::Isometry3d motion = T_joint.inverse() * BodyPose(child);
+  const Eigen::Vector3d axis = T_joint.linear() * joint.axis;
+  const dReal* wp = dBodyGetAngularVel(parent);
+  const dReal* wc = dBodyGetAngularVel(child);
+  const Eigen::Vector3d w_parent(wp[0], wp[1], wp[2]), w_child(wc[0], wc[1], wc[2]);
+  if (joint.type == JointType::kPrismatic) {
+    *value = joint.axis.dot(motion.translation());
+    const dReal* vp = dBodyGetLinearVel(parent);
+    const dReal* vc = dBodyGetLinearVel(child);
+    const Eigen::Vector3d r = BodyPose(child).translation() - BodyPose(parent).translation();
+    const Eigen::Vector3d v_rel = Eigen::Vector3d(vc[0], vc[1], vc[2]) - Eigen::Vector3d(vp[0], vp[1], vp[2]) - w_parent.cross(r);
+    *rate = axis.dot(v_rel);
+    return;
+  }
+  const Eigen::Matrix3d& R = motion.linear();
+  const Eigen::Vector3d vee(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  *value = std::atan2(0.5 * joint.axis.dot(vee), 0.5 * (R.trace() - 1));
+  *rate = axis.dot(w_child - w_parent);
+}
+
+// Each coupled joint's child body (and every body below it) moved rigidly so that the joint sits
+// at multiplier x its actuated joint's value + offset, its velocity the coupling's rate on top of
+// its parent body's motion. Drives are in joint order after the actuated ones, and joint order
+// has parents first, so a body is placed after the bodies above it.
+void ShakeWorld::Impl::ProjectCouplings() {
+  for (const DofDrive& d : drives) {
+    if (d.follows < 0) continue;
+    const DofDrive& p = drives[d.follows];
+    const Joint& joint = *d.model;
+    const dBodyID parent = bodies[body_link[joint.parent_link]], child = bodies[joint.child_link];
+    double actuated = 0, actuated_rate = 0, current = 0, current_rate = 0;
+    JointState(*p.model, &actuated, &actuated_rate);
+    JointState(joint, &current, &current_rate);
+    const double error = d.multiplier * actuated + d.offset - current;
+    const double rate_error = d.multiplier * actuated_rate - current_rate;
+    // Along the joint's own motion only: what ODE's hinge or slider constraint holds stays as it is.
+    const Eigen::Isometry3d T_joint = BodyPose(parent) * T_body_link[joint.parent_link] * joint.T_parent_joint;
+    const Eigen::Vector3d axis = T_joint.linear() * joint.axis, anchor = BodyPose(child) * Eigen::Vector3d::Zero();
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    if (d.slider) {
+      delta.translation() = error * axis;
+    } else {
+      delta = Eigen::Translation3d(anchor) * Eigen::AngleAxisd(error, axis) * Eigen::Translation3d(-anchor);
+    }
+    for (const int l : subtree_bodies[joint.child_link]) {
+      const dBodyID b = bodies[l];
+      SetBodyPose(b, delta * BodyPose(b));
+      // The rate correction as a rigid motion of the subtree about the joint.
+      const dReal* wb = dBodyGetAngularVel(b);
+      const dReal* vb = dBodyGetLinearVel(b);
+      Eigen::Vector3d w(wb[0], wb[1], wb[2]), v(vb[0], vb[1], vb[2]);
+      if (d.slider) {
+        v += rate_error * axis;
+      } else {
+        w += rate_error * axis;
+        v += (rate_error * axis).cross(BodyPose(b).translation() - anchor);
+      }
+      dBodySetAngularVel(b, w.x(), w.y(), w.z());
+      dBodySetLinearVel(b, v.x(), v.y(), v.z());
     }
   }
 }
@@ -325,6 +420,7 @@ ShakeWorld::ShakeWorld(const HandModel& hand, const HandCollision& collision, co
   impl_->BuildObject(object);
   impl_->BuildHand(collision, T0);
   impl_->BuildDrives(T0, q, targets);
+  impl_->direct_solver = hand.NumCoupled() > 0;
   impl_->start_position = impl_->ObjectPosition();
   impl_->Snapshot();
 }
@@ -341,7 +437,12 @@ bool ShakeWorld::Step(const Eigen::Vector3d& force) {
     dSpaceCollide2(w.object_geom, reinterpret_cast<dGeomID>(w.hand_space), &w, &NearCallback);
     m.Drive();
     if (force.squaredNorm() > 0) dBodyAddForce(w.object_body, force.x(), force.y(), force.z());
-    dWorldQuickStep(w.world, m.dt);
+    if (m.direct_solver) {
+      dWorldStep(w.world, m.dt);
+      m.ProjectCouplings();
+    } else {
+      dWorldQuickStep(w.world, m.dt);
+    }
     const dReal* v = dBodyGetLinearVel(w.object_body);
     const dReal* a = dBodyGetAngularVel(w.object_body);
     dBodySetLinearVel(w.object_body, v[0] * lin_keep, v[1] * lin_keep, v[2] * lin_keep);

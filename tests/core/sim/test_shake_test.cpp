@@ -1,6 +1,10 @@
 // The physics test on canonical cases whose outcome is known without a simulator.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
+#include <tuple>
+
 #include "core/common/error.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/primitives.h"
@@ -81,6 +85,42 @@ TEST(ShakeTest, SameGraspSameResult) {
   ASSERT_EQ(a.frames.size(), b.frames.size());
   EXPECT_EQ(a.frames.size(), 1u + 200u + 300u);
   EXPECT_TRUE(a.frames.back().object.isApprox(b.frames.back().object, 0.0));
+}
+
+// A joint's value as a recorded frame shows it: the child link's motion relative to its parent.
+double RecordedJointValue(const Joint& joint, const ShakeFrame& frame) {
+  const Eigen::Isometry3d motion =
+      joint.T_parent_joint.inverse() * frame.links[joint.parent_link].inverse() * frame.links[joint.child_link];
+  if (joint.type == JointType::kPrismatic) return joint.axis.dot(motion.translation());
+  const Eigen::Matrix3d& R = motion.linear();
+  const Eigen::Vector3d vee(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  return std::atan2(0.5 * joint.axis.dot(vee), 0.5 * (R.trace() - 1));
+}
+
+// Issue 26: the mimic hands squeeze the box (jaws 0.45 mm inside each face) and hold it, and
+// every coupled joint stays on multiplier x actuated + offset throughout the recording.
+TEST(ShakeTest, MimicHandsHoldABoxWithTheirLinkagesIntact) {
+  const SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
+  // fourbar_gripper: gap 2 mm + 0.1 sin(angle); mimic_slider: gap 4 mm + 2 q.
+  for (const auto& [name, jaw, tolerance] : {std::tuple{"fourbar_gripper", 0.49, 1e-3}, std::tuple{"mimic_slider", 0.0225, 1e-4}}) {
+    const HandModel hand = LoadHand(name, std::nullopt);
+    ASSERT_EQ(hand.NumDof(), 1);
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.translation() = Eigen::Vector3d(0, 0, -0.09);
+    const Eigen::VectorXd q = MakePose(hand, base, Eigen::VectorXd::Constant(1, jaw));
+    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, {}, true);
+    EXPECT_TRUE(r.success) << name << ": " << r.failure << " (refined target " << r.refined_q.tail(1)[0] << ")";
+    double worst = 0;
+    for (const ShakeFrame& frame : r.frames) {
+      const double actuated = RecordedJointValue(hand.joints()[hand.DofJoint(0)], frame);
+      for (const Joint& joint : hand.joints()) {
+        if (!joint.Coupled()) continue;
+        const double want = joint.coupling.multiplier * actuated + joint.coupling.offset;
+        worst = std::max(worst, std::abs(RecordedJointValue(joint, frame) - want));
+      }
+    }
+    EXPECT_LT(worst, tolerance) << name;
+  }
 }
 
 TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
