@@ -45,7 +45,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   double seconds = 0;
   for (size_t g = 0; g < grasps.size(); ++g) {
     GraspEntry e;
-    e.hand = hand.name();
+    e.hand = HandRefFor(hand, a.out);
     e.object = a.object;
     e.method = file.method;
     e.index = static_cast<int>(g);

@@ -99,7 +99,8 @@ std::vector<GraspEntry> DatasetGrasps(const std::string& dir, const std::string&
   for (const GraspRecord& r : dataset.records()) {
     if (!r.kept || (!hand.empty() && r.hand != hand)) continue;
     GraspEntry g;
-    g.hand = r.hand;
+    const std::string& source = dataset.manifest().hands.at(r.hand).source;  // a URDF hand's path
+    g.hand = source.empty() ? r.hand : ResolveHandRef(source, std::filesystem::path(dir) / "manifest.json");
     g.object = dataset.manifest().objects.at(r.object).source;
     g.q = r.q;
     grasps.push_back(std::move(g));
@@ -155,7 +156,8 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     if (static_cast<int>(i % shard_n) != shard_i) continue;
     indices.push_back(static_cast<int>(i));
     if (!loaded.hands.count(g.hand)) {
-      auto hand = std::make_unique<HandModel>(LoadHand(g.hand, root));
+      // A URDF path in a grasps file is relative to that file.
+      auto hand = std::make_unique<HandModel>(LoadHand(a.dataset.empty() ? ResolveHandRef(g.hand, a.grasps) : g.hand, root));
       loaded.sim[g.hand] = PrepareSimHand(*hand);
       loaded.hands[g.hand] = std::move(hand);
     }

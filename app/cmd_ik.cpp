@@ -36,7 +36,7 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
   PrepareOutput(a.out);
   const HandModel hand = LoadHand(a.hand, root);
   const ContactSet contacts = ReadContacts(a.contacts);
-  if (!contacts.hand.empty() && contacts.hand != hand.name()) {
+  if (!contacts.hand.empty() && !HandMatches(contacts.hand, a.contacts, hand)) {
     ThrowFileError(a.contacts, "contacts are for hand '" + contacts.hand + "', not '" + hand.name() + "'");
   }
   const std::filesystem::path keypoint_file = KeypointFileFor(hand, a.keypoints);
@@ -84,7 +84,7 @@ void RunIk(const IkArgs& a, const DataRoot& root) {
              {"keypoints", Rows(reached)},
              {"keypoint_file", keypoint_file.string()}};
   if (!a.object.empty()) extra["object"] = a.object;
-  WritePose(a.out, hand.name(), r.q, extra);
+  WritePose(a.out, HandRefFor(hand, a.out), r.q, extra);
 
   std::cout << std::fixed << std::setprecision(2) << "ik " << hand.name() << ": rms " << 1000 * r.rms_error
             << " mm, max " << 1000 * r.max_error << " mm";
@@ -120,7 +120,7 @@ void MakeContacts(const ContactsArgs& a, const DataRoot& root) {
             .FacingPose(surface, centre, centre + d.normalized() * Bounds(mesh).diagonal().norm(), a.roll_deg * M_PI / 180);
   }
   ContactSet c;
-  c.hand = hand.name();
+  c.hand = HandRefFor(hand, a.out);
   c.object = a.object;
   c.has_normals = true;
   const Eigen::Matrix<double, Eigen::Dynamic, 3> at = KeypointPositions(hand, keypoints, LinkTransforms(hand, q));

@@ -205,6 +205,7 @@ void SynthJob::WriteManifest() {
   Manifest update;
   update.generator = GeneratorSettings(options_, sim_, a_.seed);
   ManifestHand mh;
+  if (IsUrdfPath(hand_.ref())) mh.source = HandRefFor(hand_, out_ / "manifest.json");
   mh.dof = hand_.NumDof();
   for (int d = 0; d < hand_.NumDof(); ++d) mh.joints.push_back(hand_.joints()[hand_.DofJoint(d)].name);
   mh.keypoints = ReadJsonFile(keypoint_file_);

@@ -38,7 +38,8 @@ add_library(geomatch_hand
   hand/hand_cloud.cpp
   hand/keypoint_suggest.cpp
   hand/keypoint_reach.cpp
-  hand/hand_checks.cpp)
+  hand/hand_checks.cpp
+  hand/hand_ref.cpp)
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
 
 # File formats: one reader and one writer per file the commands exchange (grasps, likelihood

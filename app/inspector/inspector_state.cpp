@@ -107,7 +107,7 @@ std::vector<Eigen::Isometry3d> InspectorState::Transforms() const {
 void InspectorState::OpenContacts(const fs::path& path) {
   if (!hand_) throw Error("load a hand before contacts");
   const ContactSet c = ReadContacts(path);
-  if (!c.hand.empty() && c.hand != hand_->name()) {
+  if (!c.hand.empty() && !HandMatches(c.hand, path, *hand_)) {
     ThrowFileError(path, "contacts are for hand '" + c.hand + "', not '" + hand_->name() + "'");
   }
   if (!c.object.empty() && c.object != object_name_) LoadObject(c.object);
@@ -210,7 +210,10 @@ void InspectorState::ShowDatasetGrasp(const std::string& hand, const std::string
   if (kept.empty()) throw Error("the data set has no kept grasps of '" + hand + "' on '" + object + "'");
   index = std::clamp(index, 0, static_cast<int>(kept.size()) - 1);
   const GraspRecord& r = *kept[index];
-  if (!hand_ || hand_->name() != hand) LoadHand(hand);
+  if (!hand_ || hand_->name() != hand) {
+    const std::string& source = dataset_->manifest().hands.at(hand).source;
+    LoadHand(source.empty() ? hand : ResolveHandRef(source, dataset_->dir() / "manifest.json"));
+  }
   const std::string& source = dataset_->manifest().objects.at(object).source;
   if (object_name_ != source) LoadObject(source);
   SetPoseJson(nlohmann::json({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())}}).dump());
@@ -244,7 +247,7 @@ void InspectorState::OpenPrediction(const fs::path& path) {
     s.q = std::move(g.q);
     grasps.push_back(std::move(s));
   }
-  if (!hand_ || hand_->name() != maps.hand) LoadHand(maps.hand);
+  if (!hand_ || !HandMatches(maps.hand, path, *hand_)) LoadHand(ResolveHandRef(maps.hand, path));
   if (object_name_ != maps.object) LoadObject(maps.object);
   prediction_points_ = maps.points;
   prediction_likelihood_ = std::move(maps.likelihood);

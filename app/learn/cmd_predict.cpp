@@ -210,7 +210,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
         SolveAndChoose(solver, &touch_meter, chains, object, a.approach_choice == "touch");
     ik_seconds += pose.ik_seconds;
     picked.push_back(&p.grasps[first + pose.chain]);
-    file.grasps.push_back(PredictedEntry(hand.name(), a.object, *picked.back(), pose));
+    file.grasps.push_back(PredictedEntry(HandRefFor(hand, a.out), a.object, *picked.back(), pose));
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteGraspsFile(a.out, file);
@@ -218,7 +218,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
             << std::lround(1000 * p.seconds) << " ms, IK " << std::lround(1000 * ik_seconds) << " ms, total "
             << std::lround(1000 * total) << " ms -> " << a.out << "\n";
   if (!a.maps.empty()) {
-    WriteLikelihoodMaps(a.maps, MakeMaps(hand.name(), a.object, net_object, p, picked, file.grasps));
+    WriteLikelihoodMaps(a.maps, MakeMaps(HandRefFor(hand, a.maps), a.object, net_object, p, picked, file.grasps));
     std::cout << "likelihood maps -> " << a.maps << "\n";
   }
   if (a.eval) {

@@ -77,7 +77,7 @@ std::vector<std::string> KnownHands(const DataRoot& data) {
 
 HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data) {
   const fs::path as_path(name_or_urdf);
-  if (as_path.extension() == ".urdf" || name_or_urdf.find('/') != std::string::npos) {
+  if (IsUrdfPath(name_or_urdf)) {
     if (!fs::is_regular_file(as_path)) ThrowFileError(as_path, "URDF not found");
     const std::string name = as_path.stem().string();
     return {name, as_path, {}, FindHandProfile(name)};
@@ -99,7 +99,9 @@ HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data) {
 
 HandModel LoadHand(const std::string& name_or_urdf, const DataRoot& data) {
   const HandSource source = ResolveHand(name_or_urdf, data);
-  return HandModel::Load(source.urdf, source.name, source.profile, source.mesh_roots);
+  HandModel hand = HandModel::Load(source.urdf, source.name, source.profile, source.mesh_roots);
+  if (IsUrdfPath(name_or_urdf)) hand.set_ref(fs::absolute(source.urdf).lexically_normal().string());
+  return hand;
 }
 
 std::optional<fs::path> DefaultKeypointFile(const HandModel& hand) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/hand/hand_model.h"
+#include "core/hand/hand_ref.h"
 
 namespace geomatch {
 
@@ -26,6 +27,8 @@ using DataRoot = std::optional<std::filesystem::path>;
 HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data);
 HandModel LoadHand(const std::string& name_or_urdf, const DataRoot& data);
 std::vector<std::string> KnownHands(const DataRoot& data);
+
+// Hand references in files (HandRefFor, ResolveHandRef, HandMatches): core/hand/hand_ref.h.
 
 // The hand's keypoint file: its profile's "keypoints" entry, else assets/keypoints/<name>.json;
 // nullopt when neither exists.

@@ -69,6 +69,7 @@ nlohmann::json ManifestToJson(const Manifest& m) {
   for (const auto& [name, h] : m.hands) {
     j["hands"][name] = {{"dof", h.dof}, {"joints", h.joints}, {"keypoints", h.keypoints},
                         {"keypoints_hash", h.keypoints_hash}};
+    if (!h.source.empty()) j["hands"][name]["source"] = h.source;
   }
   j["objects"] = nlohmann::json::object();
   for (const auto& [name, o] : m.objects) {
@@ -90,6 +91,7 @@ Manifest ManifestFromJson(const nlohmann::json& j, const fs::path& path) {
     m.generator = j.at("generator");
     for (const auto& [name, h] : j.at("hands").items()) {
       ManifestHand hand;
+      hand.source = h.value("source", "");
       hand.dof = h.at("dof").get<int>();
       hand.joints = h.at("joints").get<std::vector<std::string>>();
       hand.keypoints = h.at("keypoints");

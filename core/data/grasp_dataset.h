@@ -44,6 +44,9 @@ nlohmann::json ToJson(const GraspRecord& r);
 GraspRecord RecordFromJson(const nlohmann::json& j, const std::string& where);
 
 struct ManifestHand {
+  // What resolves the hand (core/hand/hand_ref.h), relative to the data-set folder: empty (the
+  // key is the hand's name) or a URDF path, for hands given as URDF files.
+  std::string source;
   int dof = 0;
   std::vector<std::string> joints;
   nlohmann::json keypoints;

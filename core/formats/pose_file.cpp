@@ -2,6 +2,7 @@
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
+#include "core/hand/hand_ref.h"
 #include "core/hand/kinematics.h"
 
 namespace geomatch {
@@ -10,7 +11,7 @@ Eigen::VectorXd ReadPose(const std::filesystem::path& path, const HandModel& han
   const nlohmann::json j = ReadJsonFile(path);
   const nlohmann::json* values = &j;
   if (j.is_object()) {
-    if (j.contains("hand") && j["hand"].is_string() && j["hand"].get<std::string>() != hand.name()) {
+    if (j.contains("hand") && j["hand"].is_string() && !HandMatches(j["hand"].get<std::string>(), path, hand)) {
       ThrowFileError(path, "pose is for hand '" + j["hand"].get<std::string>() + "', not '" + hand.name() + "'");
     }
     if (!j.contains("q")) ThrowFileError(path, "pose needs a \"q\" array");
@@ -35,7 +36,7 @@ Eigen::VectorXd ReadPose(const std::filesystem::path& path, const HandModel& han
 }
 
 void WritePose(const std::filesystem::path& path, const HandModel& hand, const Eigen::VectorXd& q) {
-  WritePose(path, hand.name(), q);
+  WritePose(path, HandRefFor(hand, path), q);
 }
 
 void WritePose(const std::filesystem::path& path, const std::string& hand, const Eigen::VectorXd& q,

@@ -72,6 +72,10 @@ class HandModel {
                         const std::vector<std::filesystem::path>& mesh_roots = {});
 
   const std::string& name() const { return name_; }
+  // What resolves this hand again (LoadHand): its name when found by name, else its URDF's
+  // absolute path. Files record it through HandRefFor (core/data/catalog.h).
+  const std::string& ref() const { return ref_.empty() ? name_ : ref_; }
+  void set_ref(std::string ref) { ref_ = std::move(ref); }
   const std::filesystem::path& urdf_path() const { return urdf_path_; }
   const HandProfile& profile() const { return profile_; }
   // Links in topological order: index 0 is the root, a parent comes before its children.
@@ -99,6 +103,7 @@ class HandModel {
 
  private:
   std::string name_;
+  std::string ref_;
   std::filesystem::path urdf_path_;
   HandProfile profile_;
   std::vector<Link> links_;

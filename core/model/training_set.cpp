@@ -38,7 +38,8 @@ TrainingSet::TrainingSet(const GraspDataset& dataset, const DataRoot& root, cons
   std::vector<KeypointSet> keypoint_sets;
   for (const auto& [name, mh] : dataset.manifest().hands) {
     if (!hands.empty() && std::find(hands.begin(), hands.end(), name) == hands.end()) continue;
-    models_.push_back(std::make_unique<HandModel>(LoadHand(name, root)));
+    const std::string ref = mh.source.empty() ? name : ResolveHandRef(mh.source, dataset.dir() / "manifest.json");
+    models_.push_back(std::make_unique<HandModel>(LoadHand(ref, root)));
     keypoint_sets.push_back(KeypointsFromJson(mh.keypoints, *models_.back(), dataset.dir().string() + " manifest"));
     hand_index[name] = static_cast<int>(hands_.size());
     hands_.push_back(MakeNetHand(*models_.back(), keypoint_sets.back(), mh.keypoints_hash, config));

@@ -260,6 +260,55 @@ TEST(Cli, IkSolvesContactsAndWritesARenderablePose) {
   EXPECT_TRUE(std::filesystem::exists(png));
 }
 
+// Issue 26: a new hand given only as a URDF file outside the project, with a four-bar linkage of
+// mimic joints. Its files name it by path, relative to themselves, and ik -> eval -> render take
+// them as they are.
+TEST(Cli, AMimicHandGivenAsAUrdfPathRoundTripsThroughIkEvalAndRender) {
+  TempDir dir;
+  const std::filesystem::path source = std::filesystem::path(GEOMATCH_SOURCE_DIR) / "assets/hands/fourbar_gripper";
+  std::filesystem::create_directories(dir / "hand");
+  std::filesystem::copy(source / "meshes", dir / "hand/meshes", std::filesystem::copy_options::recursive);
+  std::filesystem::copy(source / "fourbar_gripper.urdf", dir / "hand/my_gripper.urdf");
+  const std::string urdf = (dir / "hand/my_gripper.urdf").string();
+  const HandModel hand = LoadHand(urdf, std::nullopt);
+  ASSERT_EQ(hand.NumDof(), 1);
+  // The bundled four-bar keypoints, renamed for the new hand.
+  std::ifstream kin(std::filesystem::path(GEOMATCH_SOURCE_DIR) / "assets/keypoints/fourbar_gripper.json");
+  nlohmann::json kj = nlohmann::json::parse(kin);
+  kj["hand"] = "my_gripper";
+  const auto keypoint_file = dir.Write("hand/keypoints.json", kj.dump());
+  // Contacts: the keypoints of the jaws squeezing the bundled box (as the shake test's own case).
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = Eigen::Vector3d(0, 0, -0.09);
+  const KeypointSet keypoints = LoadKeypoints(keypoint_file, hand);
+  const auto p = KeypointPositions(hand, keypoints, LinkTransforms(hand, MakePose(hand, base, Eigen::VectorXd::Constant(1, 0.49))));
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < p.rows(); ++i) rows.push_back({p(i, 0), p(i, 1), p(i, 2)});
+  const auto contacts = dir.Write("contacts.json", nlohmann::json({{"contacts", rows}}).dump());
+  std::filesystem::create_directories(dir / "out");
+  const auto pose = dir / "out/pose.json";
+  const CliRun ik = Geomatch("ik --hand " + urdf + " --object box --keypoints " + keypoint_file.string() + " --contacts " +
+                             contacts.string() + " -o " + pose.string());
+  ASSERT_EQ(ik.code, 0) << ik.output;
+  std::ifstream pin(pose);
+  const auto pj = nlohmann::json::parse(pin);
+  EXPECT_EQ(pj["hand"], "../hand/my_gripper.urdf");  // relative to the pose file: shorter
+  EXPECT_EQ(pj["q"].size(), 10u);                     // 9 + the one actuated joint
+  EXPECT_LT(pj["ik"]["max_error_m"].get<double>(), 0.002);
+  // eval runs in the test's folder, not the pose file's: the recorded path resolves against the file.
+  const CliRun eval = Geomatch("eval --grasps " + pose.string() + " -o " + (dir / "out/report.json").string());
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  std::ifstream rin(dir / "out/report.json");
+  const auto report = nlohmann::json::parse(rin);
+  ASSERT_EQ(report["grasps"].size(), 1u);
+  EXPECT_TRUE(report["grasps"][0]["success"].get<bool>()) << report["grasps"][0].dump();
+  const auto png = dir / "out/pose.png";
+  const CliRun render = Geomatch("render --hand " + urdf + " --q " + pose.string() + " --object box --size 160x120 -o " +
+                                 png.string());
+  EXPECT_EQ(render.code, 0) << render.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+}
+
 TEST(Cli, IkRejectsBadInputWithoutWritingAnything) {
   TempDir dir;
   const auto out = dir / "q.json";

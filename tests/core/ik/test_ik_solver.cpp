@@ -80,6 +80,18 @@ TEST(Ik, RoundTripOnTheBundledGripper) {
   EXPECT_EQ(rt.worst_bound_violation, 0.0);
 }
 
+// Issue 26: one actuated DOF drives the whole linkage; IK solves it through the coupling.
+TEST(Ik, RoundTripOnTheMimicHandsWithOneActuatedJoint) {
+  for (const char* name : {"fourbar_gripper", "mimic_slider"}) {
+    const HandModel hand = LoadHand(name, std::nullopt);
+    ASSERT_EQ(hand.NumDof(), 1) << name;
+    const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+    const RoundTrip rt = RunRoundTrip(hand, keypoints, 40, 3);
+    EXPECT_GE(rt.solved, 0.95 * rt.trials) << name << ": " << rt.solved << "/" << rt.trials;
+    EXPECT_EQ(rt.worst_bound_violation, 0.0) << name;
+  }
+}
+
 TEST(Ik, RoundTripOnTheFiveDataHands) {
   GEOMATCH_REQUIRE_DATA(root);
   for (const auto& info : testing::kDataHands) {
