@@ -29,6 +29,7 @@ target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch
 add_library(geomatch_inspector_state
   inspector/keypoint_editor.cpp
   inspector/inspector_state.cpp
+  inspector/inspector_annotation.cpp
   inspector/recent_files.cpp)
 target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik geomatch_sim)
 

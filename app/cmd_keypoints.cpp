@@ -51,14 +51,19 @@ render::Image Snapshot(render::Renderer& renderer, const HandModel& hand, const 
 void AddKeypointsCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("keypoints", "Suggest, check, or picture hand keypoint files");
   cmd->require_subcommand(1);
-  std::string* data = AddDataOption(cmd);
+  // --data before or after the subcommand (geomatch keypoints --data D check ... or ... check --data D).
+  std::string* parent_data = AddDataOption(cmd);
+  auto data_of = [parent_data](CLI::App* sub) {
+    std::string* own = AddDataOption(sub);
+    return [parent_data, own] { return ResolveDataRoot(own->empty() ? *parent_data : *own); };
+  };
 
   auto* suggest = cmd->add_subcommand("suggest", "Suggest 6 keypoints and a palm centre for a hand");
   static std::string hand_name, out, file;
   suggest->add_option("hand", hand_name, "hand name or URDF")->required();
   suggest->add_option("-o,--out", out, "write the keypoint JSON here (default: print it)");
-  suggest->callback([data] {
-    const HandModel hand = LoadHand(hand_name, ResolveDataRoot(*data));
+  suggest->callback([root = data_of(suggest)] {
+    const HandModel hand = LoadHand(hand_name, root());
     const KeypointSet set =
         SuggestKeypoints(hand, SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed));
     if (out.empty()) {
@@ -72,20 +77,25 @@ void AddKeypointsCommand(CLI::App& app) {
   auto* check = cmd->add_subcommand("check", "Validate a keypoint file against a hand");
   check->add_option("hand", hand_name, "hand name or URDF")->required();
   check->add_option("file", file, "keypoint JSON")->required();
-  check->callback([data] { Check(LoadHand(hand_name, ResolveDataRoot(*data)), file); });
+  check->callback([root = data_of(check)] { Check(LoadHand(hand_name, root()), file); });
 
   auto* sheet = cmd->add_subcommand("sheet", "Contact sheet: each hand at rest with numbered keypoints");
-  static std::vector<std::string> hands;
-  sheet->add_option("hands", hands, "hands (their keypoint files come from assets/keypoints)")->required();
+  static std::vector<std::string> hands, keypoint_files;
+  sheet->add_option("hands", hands, "hand names or URDF files")->required();
+  sheet->add_option("--keypoints", keypoint_files,
+                    "keypoint file per hand, in the same order (default: each hand's own, e.g. assets/keypoints/<hand>.json)")
+      ->check(CLI::ExistingFile);
   sheet->add_option("-o,--out", out, "output PNG")->required();
-  sheet->callback([data] {
-    const DataRoot root = ResolveDataRoot(*data);
+  sheet->callback([root_of = data_of(sheet)] {
+    const DataRoot root = root_of();
+    if (!keypoint_files.empty() && keypoint_files.size() != hands.size()) {
+      throw Error("keypoints sheet: " + std::to_string(keypoint_files.size()) + " --keypoints files for " +
+                  std::to_string(hands.size()) + " hands (give one per hand, or none)");
+    }
     std::vector<std::pair<HandModel, KeypointSet>> items;
-    for (const auto& name : hands) {
-      HandModel hand = LoadHand(name, root);
-      const auto file = DefaultKeypointFile(hand);
-      if (!file) throw Error("hand '" + name + "' has no keypoint file in assets/keypoints");
-      KeypointSet set = LoadKeypoints(*file, hand);
+    for (size_t i = 0; i < hands.size(); ++i) {
+      HandModel hand = LoadHand(hands[i], root);
+      KeypointSet set = LoadKeypoints(KeypointFileFor(hand, keypoint_files.empty() ? "" : keypoint_files[i]), hand);
       items.emplace_back(std::move(hand), std::move(set));
     }
     // Two hands per row, each from two sides, so no keypoint hides behind a finger.

@@ -81,6 +81,18 @@ void Viewport(Gui& gui) {
   } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
     s.camera.Orbit(-io.MouseDelta.x * 0.01f, io.MouseDelta.y * 0.01f);
   }
+  // The hover marker: the vertex and link a click would pick (ray cast only when the mouse moves).
+  if (!ImGui::IsAnyMouseDown() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
+    const auto hover = s.HoverPixel(gui.view_w, gui.view_h, io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+    char text[160] = "";
+    if (hover) {
+      std::snprintf(text, sizeof text, "%s (%.1f, %.1f, %.1f) mm -> %s", hover->link.c_str(), 1000 * hover->p_link.x(),
+                    1000 * hover->p_link.y(), 1000 * hover->p_link.z(),
+                    s.pick_palm ? "palm centre" : ("keypoint " + std::to_string(s.selected_slot)).c_str());
+    }
+    gui.hover_text = text;
+  }
+  if (!gui.hover_text.empty() && !ImGui::IsAnyMouseDown()) ImGui::SetTooltip("%s", gui.hover_text.c_str());
   // A click (press and release without dragging) places the selected keypoint.
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !io.KeyShift) {
     const ImVec2 drag = ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 0);
@@ -120,6 +132,36 @@ void CloseDialog(Gui& gui) {
   ImGui::SameLine();
   if (ImGui::Button("Quit without saving")) {
     gui.want_quit = true;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+}
+
+// Load hand while the keypoints have unsaved edits: save them (to the save path) or discard them.
+void LoadDialog(Gui& gui) {
+  if (gui.confirm_load) {
+    ImGui::OpenPopup("Unsaved keypoints before loading");
+    gui.confirm_load = false;
+  }
+  if (!ImGui::BeginPopupModal("Unsaved keypoints before loading", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::Text("The keypoints of %s have unsaved changes.", gui.state.hand() ? gui.state.hand()->name().c_str() : "");
+  auto load = [&](bool discard) {
+    Try(gui, [&] {
+      gui.state.LoadHand(gui.hand_input, discard);
+      gui.recent.Add(gui.hand_input);
+      gui.fit_pending = true;
+    });
+  };
+  if (ImGui::Button("Save, then load")) {
+    Try(gui, [&] { gui.state.SaveKeypoints(gui.save_path); });
+    if (!gui.error) load(false);
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Discard and load")) {
+    load(true);
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
@@ -169,6 +211,7 @@ void Frame(Gui& gui, int width, int height) {
   ImGui::End();
   Shortcuts(gui);
   CloseDialog(gui);
+  LoadDialog(gui);
 }
 
 // Loads what the command line names before the window opens, so bad arguments fail fast with

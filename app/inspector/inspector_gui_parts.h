@@ -25,6 +25,9 @@ struct Gui {
   int dataset_hand = 0, dataset_object = 0;
   bool error = false;
   bool confirm_close = false;
+  bool confirm_load = false;     // Load hand with unsaved keypoints: ask first
+  std::string save_path_hand;    // the hand (ref) save_path was chosen for
+  std::string hover_text;        // what a click would pick, updated when the mouse moves
   bool want_quit = false;
   int view_w = 0, view_h = 0;
   std::string last_signature;

@@ -28,7 +28,8 @@ void FilesPanel(Gui& gui) {
   ImGui::InputTextWithHint("##hand", "hand name or URDF", &gui.hand_input);
   ImGui::SameLine();
   if (ImGui::Button("Load hand")) {
-    Try(gui, [&] {
+    if (gui.state.editor().Dirty()) gui.confirm_load = true;  // LoadDialog asks, then loads
+    else Try(gui, [&] {
       gui.state.LoadHand(gui.hand_input);
       gui.recent.Add(gui.hand_input);
       gui.fit_pending = true;
@@ -95,8 +96,13 @@ void KeypointPanel(Gui& gui) {
   ImGui::BeginDisabled(!s.editor().CanRedo());
   if (ImGui::Button("Redo")) s.editor().Redo();
   ImGui::EndDisabled();
-  if (gui.save_path.empty()) gui.save_path = s.keypoint_file().string();
+  // Each hand its own save path, never a bundled file unless typed in.
+  if (s.hand() && gui.save_path_hand != s.hand()->ref()) {
+    gui.save_path = s.DefaultSavePath().string();
+    gui.save_path_hand = s.hand()->ref();
+  }
   ImGui::InputTextWithHint("##save", "keypoint file (.json)", &gui.save_path);
+  if (ImGui::IsItemHovered() && !gui.save_path.empty()) ImGui::SetTooltip("%s", gui.save_path.c_str());
   if (ImGui::Button(s.editor().Dirty() ? "Save *" : "Save")) Try(gui, [&] { s.SaveKeypoints(gui.save_path); });
   ImGui::SameLine();
   if (ImGui::Button("Open")) Try(gui, [&] { s.OpenKeypoints(gui.save_path); });

@@ -16,7 +16,10 @@ namespace fs = std::filesystem;
 
 InspectorState::InspectorState(DataRoot data) : data_(std::move(data)) {}
 
-void InspectorState::LoadHand(const std::string& name_or_urdf) {
+void InspectorState::LoadHand(const std::string& name_or_urdf, bool discard_edits) {
+  if (hand_ && editor_.Dirty() && !discard_edits) {
+    throw Error("unsaved keypoint edits for " + hand_->name() + ": save them first, or discard them");
+  }
   HandModel hand = geomatch::LoadHand(name_or_urdf, data_);
   HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
   hand_ = std::move(hand);
@@ -75,29 +78,6 @@ void InspectorState::OpenFile(const fs::path& path) {
   }
 }
 
-void InspectorState::OpenKeypoints(const fs::path& path) {
-  if (!hand_) throw Error("load a hand before its keypoints");
-  const KeypointSet set = LoadKeypoints(path, *hand_);
-  editor_.Reset(KeypointEditor::FromSet(set));
-  keypoint_file_ = path;
-  message_ = "opened " + path.string();
-}
-
-void InspectorState::SaveKeypoints(const fs::path& path) {
-  if (!hand_) throw Error("no hand loaded");
-  const fs::path target = path.empty() ? keypoint_file_ : path;
-  if (target.empty()) throw Error("choose a file to save the keypoints to");
-  geomatch::SaveKeypoints(target, editor_.ToSet(hand_->name()), *hand_);
-  editor_.MarkSaved();
-  keypoint_file_ = target;
-  message_ = "saved " + target.string();
-}
-
-void InspectorState::SuggestKeypoints() {
-  if (!hand_) throw Error("no hand loaded");
-  editor_.ReplaceAll(KeypointEditor::FromSet(geomatch::SuggestKeypoints(*hand_, cloud_)));
-  message_ = "suggested keypoints: review and edit them, then save";
-}
 
 std::vector<Eigen::Isometry3d> InspectorState::Transforms() const {
   if (ShowingShake()) return FrameAt(*shake_, shake_time).links;
@@ -321,37 +301,6 @@ Eigen::VectorXd InspectorState::IkErrors() const {
   return (p - *ik_targets_).rowwise().norm();
 }
 
-bool InspectorState::Pick(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
-  if (!hand_) return false;
-  const auto T = Transforms();
-  const TriMesh mesh = HandMeshInWorld(*hand_, T);
-  const auto hit = IntersectRay(mesh, origin, direction);
-  if (!hit) return false;
-  const int vertex = NearestCloudVertex(cloud_, T, hit->point);
-  const LinkPoint point{hand_->links()[cloud_.link[vertex]].name, cloud_.p_link.row(vertex).transpose()};
-  if (pick_palm) {
-    editor_.SetPalm(point);
-    message_ = "palm centre on " + point.link;
-  } else {
-    editor_.Assign(selected_slot, point);
-    message_ = "keypoint " + std::to_string(selected_slot) + " on " + point.link;
-    // Move on to the next empty slot, as a person annotating in order expects.
-    for (int k = 1; k <= kNumKeypoints; ++k) {
-      const int s = (selected_slot + k) % kNumKeypoints;
-      if (!editor_.annotation().slots[s]) {
-        selected_slot = s;
-        break;
-      }
-    }
-  }
-  return true;
-}
-
-bool InspectorState::PickPixel(int width, int height, float px, float py) {
-  Eigen::Vector3f origin, direction;
-  render::PixelRay(camera.ToCamera(), width, height, px, py, &origin, &direction);
-  return Pick(origin.cast<double>(), direction.cast<double>());
-}
 
 void InspectorState::SetJoint(int dof, double value) {
   if (!hand_ || dof < 0 || dof >= hand_->NumDof()) return;
@@ -467,7 +416,7 @@ render::Scene InspectorState::BuildScene() const {
       if (!a.slots[i]) continue;
       const bool selected = !pick_palm && i == selected_slot;
       marker(*a.slots[i], std::to_string(i), selected ? Eigen::Vector4f(1, 0.8f, 0.1f, 1) : Eigen::Vector4f(0.92f, 0.18f, 0.15f, 1),
-             selected ? 0.016f : 0.012f);
+             selected ? 1.33f * kKeypointMarkerRadius : kKeypointMarkerRadius);
     }
     if (a.palm) marker(*a.palm, "palm", Eigen::Vector4f(0.2f, 0.75f, 0.3f, 1), pick_palm ? 0.016f : 0.012f);
   }

@@ -23,12 +23,17 @@
 
 namespace geomatch::app {
 
+// Keypoint spheres' radius, as a fraction of the scene's diagonal (the selected one is larger).
+inline constexpr float kKeypointMarkerRadius = 0.012f;
+
 class InspectorState {
  public:
   explicit InspectorState(DataRoot data);
 
   // --- loading
-  void LoadHand(const std::string& name_or_urdf);
+  // Throws geomatch::Error, changing nothing, while the keypoint annotation has unsaved edits,
+  // unless `discard_edits` (the GUI asks first).
+  void LoadHand(const std::string& name_or_urdf, bool discard_edits = false);
   void LoadObject(const std::string& name_or_mesh);
   // Dispatches a dropped or opened file by its extension (.urdf, meshes, .json keypoints).
   void OpenFile(const std::filesystem::path& path);
@@ -38,10 +43,19 @@ class InspectorState {
   // Validates and writes atomically; `path` empty: the file the annotation came from.
   void SaveKeypoints(const std::filesystem::path& path = {});
   void SuggestKeypoints();
-  // Casts the ray (world) at the hand at its current pose; on a hit, snaps to the nearest
-  // hand-graph vertex and assigns it to the selected slot (or the palm centre when
-  // pick_palm). Returns whether it hit.
+  // Where Save writes for the loaded hand unless the user names a file: the file its keypoints
+  // came from when that is the user's own, never a bundled one (assets/): for a URDF hand,
+  // <hand>_keypoints.json beside the URDF if that folder is writable; otherwise that name in
+  // the working directory.
+  std::filesystem::path DefaultSavePath() const;
+  // Casts the ray (world) at the hand at its current pose. A ray that meets a keypoint's sphere
+  // before the hand selects that keypoint; otherwise, on a hit, it snaps to the nearest
+  // hand-graph vertex and assigns it to the selected slot (or the palm centre when pick_palm),
+  // then moves the selection to the next empty slot. Returns whether it hit anything.
   bool Pick(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
+  // The hand-graph vertex a click along the ray would pick, and its link (for the hover marker).
+  std::optional<LinkPoint> Hover(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  std::optional<LinkPoint> HoverPixel(int width, int height, float px, float py) const;
   // Casts the ray through pixel (px, py) of a width x height view of the current camera.
   bool PickPixel(int width, int height, float px, float py);
   KeypointEditor& editor() { return editor_; }

@@ -49,6 +49,17 @@ void ValidateKeypoints(const KeypointSet& set, const HandModel& hand, const std:
     ValidateLinkPoint(set.keypoints[i], hand, where + ": keypoint " + std::to_string(i));
   }
   if (set.palm_center) ValidateLinkPoint(*set.palm_center, hand, where + ": palm_center");
+  // Each keypoint is its own contact: two at one spot (a click on an existing keypoint's sphere
+  // used to stack a second one there) would make the network's two targets one.
+  for (size_t i = 0; i < set.keypoints.size(); ++i) {
+    for (size_t j = i + 1; j < set.keypoints.size(); ++j) {
+      if (set.keypoints[i].link == set.keypoints[j].link &&
+          (set.keypoints[i].p_link - set.keypoints[j].p_link).norm() < kMinKeypointSeparation) {
+        throw Error(where + ": keypoints " + std::to_string(i) + " and " + std::to_string(j) + " are the same point (on '" +
+                    set.keypoints[i].link + "', under 1 mm apart)");
+      }
+    }
+  }
 }
 
 KeypointSet KeypointsFromJson(const nlohmann::json& j, const HandModel& hand, const std::string& where) {

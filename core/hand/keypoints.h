@@ -16,6 +16,8 @@
 namespace geomatch {
 
 constexpr int kNumKeypoints = 6;
+// Two keypoints on one link closer than this are the same point (refused).
+constexpr double kMinKeypointSeparation = 0.001;  // m
 
 struct LinkPoint {
   std::string link;

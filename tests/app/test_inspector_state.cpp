@@ -109,6 +109,54 @@ TEST(InspectorState, AnnotateANewHandEndToEnd) {
   EXPECT_FALSE(reopened.editor().Dirty());
 }
 
+// Issue 26: annotation that cannot lose or misplace work.
+TEST(InspectorState, AnnotationCannotLoseOrMisplaceWork) {
+  TempDir dir;
+  InspectorState s(std::nullopt);
+  s.LoadHand("gripper3");
+  const HandModel& hand = *s.hand();
+  // The bundled keypoint file is never where Save writes by default.
+  ASSERT_FALSE(s.keypoint_file().empty());
+  EXPECT_NE(s.DefaultSavePath(), s.keypoint_file());
+  EXPECT_EQ(s.DefaultSavePath().filename(), "gripper3_keypoints.json");
+
+  // A click on keypoint 2's sphere selects it; nothing is added or moved.
+  const Annotation before = s.editor().annotation();
+  const auto T = LinkTransforms(hand, RestPose(hand));
+  const Eigen::Vector3d p2 = T[hand.LinkIndex(before.slots[2]->link)] * before.slots[2]->p_link;
+  s.selected_slot = 0;
+  ASSERT_TRUE(PickPoint(s, p2));
+  EXPECT_EQ(s.selected_slot, 2);
+  EXPECT_TRUE(s.editor().annotation() == before);
+  EXPECT_FALSE(s.editor().Dirty());
+  // The hover names what a click on the bare surface would pick.
+  const Eigen::Vector3d centre = LinkCentre(hand, "c_distal");
+  const auto hover = s.Hover(centre + Eigen::Vector3d(0, -0.3, 0.05), Eigen::Vector3d(0, 0.3, -0.05));
+  ASSERT_TRUE(hover);
+  EXPECT_EQ(hover->link, "c_distal");
+
+  // Two keypoints on one vertex: the app warns, Save refuses and writes nothing.
+  s.editor().Assign(1, *before.slots[0]);
+  const auto dup = dir / "dup.json";
+  EXPECT_THROW(s.SaveKeypoints(dup), Error);
+  EXPECT_FALSE(std::filesystem::exists(dup));
+  s.editor().Undo();
+
+  // Load hand refuses to drop unsaved edits; asked to discard them, it loads.
+  s.editor().Clear(4);
+  ASSERT_TRUE(s.editor().Dirty());
+  EXPECT_THROW(s.LoadHand("gripper2"), Error);
+  EXPECT_EQ(s.hand()->name(), "gripper3");
+  EXPECT_FALSE(s.editor().annotation().slots[4]) << "the edit survives the refused load";
+  s.LoadHand("gripper2", true);
+  EXPECT_EQ(s.hand()->name(), "gripper2");
+
+  // A hand given as a URDF in a writable folder saves beside it, under its own name.
+  std::filesystem::copy(std::filesystem::path(GEOMATCH_SOURCE_DIR) / "assets/hands/gripper2/gripper2.urdf", dir / "my_jaws.urdf");
+  s.LoadHand((dir / "my_jaws.urdf").string());
+  EXPECT_EQ(s.DefaultSavePath(), dir / "my_jaws_keypoints.json");
+}
+
 TEST(InspectorState, IncompleteOrBadInputIsRefusedWithAMessage) {
   TempDir dir;
   InspectorState s(std::nullopt);
