@@ -27,7 +27,7 @@ namespace geomatch::app {
 namespace {
 
 struct EvalArgs {
-  std::string grasps, dataset, hand, out, markdown, shard = "0/1";
+  std::string grasps, dataset, hand, out, markdown, shard = "0/1", protocol = "gendexgrasp";
   std::vector<std::string> merge;
   int jobs = 0;
 };
@@ -38,8 +38,8 @@ struct Loaded {
   std::map<std::string, SimObject> objects;
 };
 
-GraspOutcome Evaluate(const Loaded& l, const GraspEntry& g, int index) {
-  const ShakeResult r = RunShakeTest(l.sim.at(g.hand), l.objects.at(g.object), g.q);
+GraspOutcome Evaluate(const Loaded& l, const GraspEntry& g, int index, const SimOptions& options) {
+  const ShakeResult r = RunShakeTest(l.sim.at(g.hand), l.objects.at(g.object), g.q, options);
   GraspOutcome o;
   o.index = index;
   o.hand = g.hand;
@@ -50,6 +50,8 @@ GraspOutcome Evaluate(const Loaded& l, const GraspEntry& g, int index) {
   o.displacement = r.displacement;
   o.initial_penetration = r.initial_penetration;
   o.contacts = r.contacts_after_settle;
+  o.settle_displacement = r.settle_displacement;
+  o.settle_rotation = r.settle_rotation;
   o.seconds = r.seconds;
   o.q = g.q;
   return o;
@@ -57,7 +59,7 @@ GraspOutcome Evaluate(const Loaded& l, const GraspEntry& g, int index) {
 
 // Runs `indices` over `jobs` forked workers (ProcessPool); results come back as JSON lines.
 std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<GraspEntry>& grasps,
-                                     const std::vector<int>& indices, int jobs) {
+                                     const std::vector<int>& indices, int jobs, const SimOptions& options) {
   auto failed = [&](int i, const std::string& why, bool blew_up) {
     GraspOutcome o;
     o.index = i;
@@ -71,7 +73,7 @@ std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<Gra
   ProcessPool pool(std::max(1, std::min<int>(jobs, indices.size())), [&](const std::string& task) {
     const int i = std::stoi(task);
     try {
-      return ToJson(Evaluate(loaded, grasps[i], i)).dump();
+      return ToJson(Evaluate(loaded, grasps[i], i, options)).dump();
     } catch (const std::exception& e) {
       return ToJson(failed(i, std::string("evaluation error: ") + e.what(), false)).dump();
     }
@@ -112,11 +114,14 @@ std::vector<GraspEntry> DatasetGrasps(const std::string& dir, const std::string&
 void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
   nlohmann::json report = ReportJson(outcomes, shard);
   report["shake_test_revision"] = kShakeTestRevision;
+  report["shake_test_protocol"] = a.protocol;
   WriteJsonFileAtomically(a.out, report);
   std::filesystem::path md = a.markdown;
   if (md.empty()) md = std::filesystem::path(a.out).replace_extension(".md");
-  WriteTextAtomically(md, ReportMarkdown(outcomes));
-  std::cout << ReportMarkdown(outcomes) << "report -> " << a.out << ", " << md.string() << "\n";
+  const std::string text = "Physics test: the " + a.protocol + " protocol (shake test revision " +
+                           std::to_string(kShakeTestRevision) + ", docs/PROTOCOL.md).\n\n" + ReportMarkdown(outcomes);
+  WriteTextAtomically(md, text);
+  std::cout << text << "report -> " << a.out << ", " << md.string() << "\n";
 }
 
 void RunEval(const EvalArgs& a, const DataRoot& root) {
@@ -135,6 +140,12 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
         ThrowFileError(file, (revision == 0 ? std::string("records no shake test revision (an older build)")
                                             : "was made by shake test revision " + std::to_string(revision)) +
                                  "; this build runs revision " + std::to_string(kShakeTestRevision) + ": re-run that shard");
+      }
+      // Nor may shards of two protocols mix (reports before the protocol was recorded ran the paper's).
+      const std::string protocol = report.value("shake_test_protocol", "gendexgrasp");
+      if (protocol != a.protocol) {
+        ThrowFileError(file, "was made with --protocol " + protocol + ", not " + a.protocol +
+                                 " (merge shards of one protocol, and say which with --protocol)");
       }
       for (GraspOutcome& o : outcomes) {
         if (seen.count(o.index)) ThrowFileError(file, "grasp " + std::to_string(o.index) + " is also in " + seen[o.index]);
@@ -178,7 +189,7 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
   std::cerr << "eval: " << indices.size() << " of " << grasps.size() << " grasps (shard " << a.shard << ") on "
             << std::min<int>(jobs, indices.size()) << " worker(s)\n";
-  const auto outcomes = RunWorkers(loaded, grasps, indices, jobs);
+  const auto outcomes = RunWorkers(loaded, grasps, indices, jobs, ProtocolOptions(ParseProtocol(a.protocol)));
   WriteReports(a, outcomes, a.shard);
 }
 
@@ -197,6 +208,11 @@ void AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--merge", a.merge, "merge shard reports instead of evaluating")->excludes(grasps);
   cmd->add_option("--markdown", a.markdown, "Markdown table (default: --out with .md)");
+  cmd->add_option("--protocol", a.protocol,
+                  "physics test: gendexgrasp (the paper's pushes, the default) or gravity (DexGraspNet's six gravity "
+                  "trials); see docs/PROTOCOL.md")
+      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
+      ->capture_default_str();
   cmd->add_option("-o,--out", a.out, "report JSON")->required();
   cmd->callback([data] { RunEval(a, ResolveDataRoot(*data)); });
 }

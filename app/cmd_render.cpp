@@ -26,7 +26,7 @@ namespace {
 struct RenderOptions {
   std::string hand, pose, object, cloud, scalar, keypoints, out;
   std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
-  std::string scalar_title = "likelihood";
+  std::string scalar_title = "likelihood", protocol = "gendexgrasp";
   bool rest = false, no_grid = false;
   double shake_time = -1;  // >= 0: draw the shake test's recorded state at this time (s)
 };
@@ -108,7 +108,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     std::vector<Eigen::Isometry3d> T = LinkTransforms(*hand, q);
     if (shake) {
       // The grasp's state at that time of its shake test: hand links and object as recorded.
-      const SimOptions sim;
+      const SimOptions sim = ProtocolOptions(ParseProtocol(o.protocol));
       const ShakeResult r =
           RunShakeTest(PrepareSimHand(*hand), MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
       const ShakeFrame& frame = FrameAt(r, o.shake_time);
@@ -181,6 +181,9 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--backend", o.backend, "osmesa | glfw | auto")->capture_default_str();
+  cmd->add_option("--protocol", o.protocol, "with --shake-time: the physics test, gendexgrasp or gravity")
+      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
+      ->capture_default_str();
   cmd->add_option("--shake-time", o.shake_time,
                   "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)");
   cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");

@@ -42,7 +42,7 @@ namespace fs = std::filesystem;
 constexpr int kCloudPoints = 2048;  // docs/PROTOCOL.md, "Inputs and point clouds"
 
 struct SynthArgs {
-  std::string hand, objects, out, keypoints, shard = "0/1";
+  std::string hand, objects, out, keypoints, shard = "0/1", protocol = "gendexgrasp";
   int per_object = 40, jobs = 0, max_attempts = 0;
   uint64_t seed = 0;
   double keypoint_radius = 0;
@@ -89,6 +89,8 @@ nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uin
           {"gates_m", {o.max_contact_distance, o.max_penetration, o.max_self_penetration}},
           {"shake", {{"dt", s.step / s.substeps}, {"settle_steps", s.settle_steps}, {"push_steps", s.push_steps},
                      {"success_m", s.success_displacement}, {"revision", kShakeTestRevision}}}};
+  // Only when not the paper's, so data sets made before the protocol was selectable keep their id.
+  if (s.protocol != Protocol::kGenDexGrasp) j["shake"]["protocol"] = ProtocolName(s.protocol);
   // Only when set, so data sets made before the setting existed keep their id.
   if (o.keypoint_radius > 0) j["keypoint_radius_m"] = o.keypoint_radius;
   return j;
@@ -146,7 +148,7 @@ class SynthJob {
  public:
   SynthJob(const SynthArgs& a, const DataRoot& root)
       : a_(a), out_(a.out), hand_(LoadHand(a.hand, root)), keypoint_file_(KeypointFileFor(hand_, a.keypoints)),
-        keypoints_(LoadKeypoints(keypoint_file_, hand_)) {
+        keypoints_(LoadKeypoints(keypoint_file_, hand_)), sim_(ProtocolOptions(ParseProtocol(a.protocol))) {
     if (a.per_object < 1) throw Error("--per-object must be at least 1");
     max_attempts_ = a.max_attempts > 0 ? a.max_attempts : std::max(100, 20 * a.per_object);
     std::tie(shard_i_, shard_n_) = ParseShard(a.shard);
@@ -402,6 +404,9 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--per-object", a.per_object, "validated grasps to keep per object")->capture_default_str();
   cmd->add_option("--max-attempts", a.max_attempts, "attempts per object at most (default max(100, 20 x per-object))");
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
+  cmd->add_option("--protocol", a.protocol, "physics test a grasp must pass to be kept: gendexgrasp or gravity")
+      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
+      ->capture_default_str();
   cmd->add_option("--seed", a.seed, "base seed of all attempts")->capture_default_str();
   cmd->add_option("--keypoint-radius", a.keypoint_radius,
                   "m: contacts only this near a keypoint of the same finger or the palm (0: anywhere on it)")

@@ -77,6 +77,8 @@ py::dict ShakeDict(const ShakeResult& r) {
   d["failure"] = r.failure;
   d["displacement"] = ToArray(std::vector<double>(r.displacement.begin(), r.displacement.end()));
   d["settle_displacement"] = r.settle_displacement;
+  d["settle_rotation"] = r.settle_rotation;
+  d["trial_contacts"] = std::vector<int>(r.trial_contacts.begin(), r.trial_contacts.end());
   d["initial_penetration"] = r.initial_penetration;
   d["contacts"] = r.contacts_after_settle;
   d["refined_q"] = ToArray(r.refined_q);
@@ -84,10 +86,7 @@ py::dict ShakeDict(const ShakeResult& r) {
   return d;
 }
 
-SimOptions Protocol(const std::string& name) {
-  if (name != "gendexgrasp") throw Error("unknown protocol '" + name + "' (known: gendexgrasp)");
-  return {};
-}
+SimOptions Protocol(const std::string& name) { return ProtocolOptions(ParseProtocol(name)); }
 
 py::dict ShakeTest(PyHand& hand, PyObject& object, const py::handle& q, const std::string& protocol) {
   const Eigen::VectorXd pose = hand.Pose(q);

@@ -122,6 +122,8 @@ std::string EncodeShake(const ShakeResult& r) {
                         {"failure", r.failure},
                         {"displacement", d},
                         {"settle", r.settle_displacement},
+                        {"settle_rotation", r.settle_rotation},
+                        {"trial_contacts", r.trial_contacts},
                         {"penetration", r.initial_penetration},
                         {"contacts", r.contacts_after_settle},
                         {"refined_q", std::vector<double>(r.refined_q.data(), r.refined_q.data() + r.refined_q.size())},
@@ -140,6 +142,8 @@ ShakeResult DecodeShake(const std::string& line) {
     r.displacement[k] = v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>();
   }
   r.settle_displacement = j.at("settle");
+  r.settle_rotation = j.at("settle_rotation");
+  r.trial_contacts = j.at("trial_contacts").get<std::array<int, 6>>();
   r.initial_penetration = j.at("penetration");
   r.contacts_after_settle = j.at("contacts");
   const std::vector<double> q = j.at("refined_q");

@@ -242,6 +242,7 @@ void ApplyStartOptions(InspectorState& state, const InspectorOptions& options) {
     state.OpenPrediction(options.prediction);
     if (options.prediction_step >= 0) state.ShowPredictionStep(0, options.prediction_step);
   }
+  state.SetProtocol(ParseProtocol(options.protocol));
   if (options.shake) {
     state.RunShake();
     if (options.shake_time >= 0) state.shake_time = options.shake_time;

@@ -18,6 +18,7 @@ struct InspectorOptions {
   int prediction_step = -1; // >= 0: show the first grasp at this step (0..6)
   bool shake = false;       // run the shake test on the start pose before the first frame
   double shake_time = -1;   // with shake: show the recording at this time (s)
+  std::string protocol = "gendexgrasp";  // the shake panel's physics test
   int width = 1280, height = 800;
   int run_frames = 0;       // > 0: quit after this many frames (automation)
   std::string screenshot;   // with run_frames: PNG of the whole window at the end

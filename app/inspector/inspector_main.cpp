@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   app.add_option("--q", o.pose, "pose JSON {\"q\": [...]} to start from");
   auto* shake = app.add_flag("--shake", o.shake, "run the shake test on the start pose");
   app.add_option("--shake-time", o.shake_time, "with --shake: show the recording at this time (s)")->needs(shake);
+  app.add_option("--protocol", o.protocol, "physics test of the shake panel: gendexgrasp or gravity")
+      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
+      ->capture_default_str();
   auto* dataset = app.add_option("--dataset", o.dataset, "grasp data set (geomatch synth) to browse");
   app.add_option("--dataset-hand", o.dataset_hand, "with --dataset: show this hand's grasps")->needs(dataset);
   app.add_option("--dataset-object", o.dataset_object, "with --dataset: on this object")->needs(dataset);

@@ -173,8 +173,18 @@ void ShakePanel(Gui& gui) {
   InspectorState& s = gui.state;
   if (s.shake()) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
   if (!ImGui::CollapsingHeader("Shake test") || !s.hand()) return;
-  ImGui::TextWrapped("Refines the current grasp, settles it, then pushes the object along +-x, +-y, +-z "
-                     "(0.5 m/s^2, 0.83 s each); it holds if no push moves the object 2 cm.");
+  int protocol = s.shake_options().protocol == Protocol::kGravity ? 1 : 0;
+  if (ImGui::Combo("protocol", &protocol, "gendexgrasp (paper)\0gravity (DexGraspNet)\0")) {
+    s.SetProtocol(protocol == 1 ? Protocol::kGravity : Protocol::kGenDexGrasp);
+    gui.shake_playing = false;
+  }
+  if (protocol == 1) {
+    ImGui::TextWrapped("Six trials from the grasp, gravity 9.8 m/s^2 along +-x, +-y, +-z for 1.67 s each; it "
+                       "holds if hand and object still touch at the end of every trial.");
+  } else {
+    ImGui::TextWrapped("Refines the current grasp, settles it, then pushes the object along +-x, +-y, +-z "
+                       "(0.5 m/s^2, 0.83 s each); it holds if no push moves the object 2 cm.");
+  }
   if (ImGui::Button("Run shake test")) {
     Try(gui, [&] { s.RunShake(); });
     gui.shake_playing = false;
@@ -192,8 +202,19 @@ void ShakePanel(Gui& gui) {
   } else {
     ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "FAILED: %s", r->failure.c_str());
   }
-  ImGui::Text("start: %.1f mm inside, %d contacts after settling", 1000 * r->initial_penetration,
-              r->contacts_after_settle);
+  if (s.shake_options().protocol == Protocol::kGravity) {
+    ImGui::Text("start: %.1f mm inside; contacts at each trial's end:", 1000 * r->initial_penetration);
+    ImGui::Text("  %d %d %d %d %d %d", r->trial_contacts[0], r->trial_contacts[1], r->trial_contacts[2],
+                r->trial_contacts[3], r->trial_contacts[4], r->trial_contacts[5]);
+  } else {
+    ImGui::Text("start: %.1f mm inside, %d contacts after settling", 1000 * r->initial_penetration,
+                r->contacts_after_settle);
+    // A "held" grasp whose object slid or tipped into place during the settle is a lucky one.
+    const bool lucky = r->settle_displacement > 0.01 || r->settle_rotation > 15 * M_PI / 180;
+    ImGui::TextColored(lucky ? ImVec4(1, 0.7f, 0.2f, 1) : ImVec4(0.8f, 0.8f, 0.8f, 1),
+                       "settle: object moved %.1f mm, turned %.1f deg%s", 1000 * r->settle_displacement,
+                       r->settle_rotation * 180 / M_PI, lucky ? " (over 1 cm / 15 deg)" : "");
+  }
   if (ImGui::BeginTable("shake_pushes", 7, ImGuiTableFlags_Borders)) {
     ImGui::TableSetupColumn("cm");
     for (const char* name : kPushNames) ImGui::TableSetupColumn(name);

@@ -146,6 +146,12 @@ void InspectorState::SolveIk() {
   message_ = text;
 }
 
+void InspectorState::SetProtocol(Protocol protocol) {
+  if (protocol == shake_options_.protocol) return;
+  shake_options_ = ProtocolOptions(protocol);
+  ClearShake();
+}
+
 void InspectorState::RunShake() {
   if (!hand_) throw Error("no hand loaded");
   if (!object_mesh_) throw Error("the shake test needs an object: load one");

@@ -92,6 +92,8 @@ class InspectorState {
   void ClearShake();
   const std::optional<ShakeResult>& shake() const { return shake_; }
   const SimOptions& shake_options() const { return shake_options_; }
+  // The physics test RunShake runs (clears a recording made with the other).
+  void SetProtocol(Protocol protocol);
   double shake_time = 0;  // s
   bool shake_view = true;
   // Object displacement (m) from its start to the frame at shake_time.

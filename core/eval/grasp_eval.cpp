@@ -1,5 +1,6 @@
 #include "core/eval/grasp_eval.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -32,6 +33,8 @@ nlohmann::json ToJson(const GraspOutcome& o) {
           {"displacement_m", d},
           {"initial_penetration_m", o.initial_penetration},
           {"contacts", o.contacts},
+          {"settle_displacement_m", o.settle_displacement},
+          {"settle_rotation_rad", o.settle_rotation},
           {"seconds", o.seconds},
           {"q", std::vector<double>(o.q.data(), o.q.data() + o.q.size())}};
 }
@@ -50,6 +53,8 @@ GraspOutcome OutcomeFromJson(const nlohmann::json& j) {
   }
   o.initial_penetration = j.at("initial_penetration_m");
   o.contacts = j.at("contacts");
+  o.settle_displacement = j.value("settle_displacement_m", 0.0);  // reports before issue 25 lack them
+  o.settle_rotation = j.value("settle_rotation_rad", 0.0);
   o.seconds = j.at("seconds");
   const std::vector<double> q = j.at("q");
   o.q = Eigen::Map<const Eigen::VectorXd>(q.data(), q.size());
@@ -149,6 +154,31 @@ std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
   md << " " << mean << " | " << div << " |\n\n";
   md << "Success in %, " << outcomes.size() << " grasps. Diversity (a): per object, population std per joint, "
      << "averaged over joints then objects; (b): pooled over a hand's objects, sample std of all joint values.\n\n";
+  // The settle's distribution over held grasps: which "held" verdicts came after the object
+  // slid or tipped into a wedged position.
+  int held = 0, moved = 0, turned = 0, either = 0;
+  std::vector<double> moves, turns;
+  for (const GraspOutcome& o : outcomes) {
+    if (!o.success) continue;
+    ++held;
+    moves.push_back(o.settle_displacement);
+    turns.push_back(o.settle_rotation);
+    moved += o.settle_displacement > kSettleMoveWarn;
+    turned += o.settle_rotation > kSettleTurnWarn;
+    either += o.settle_displacement > kSettleMoveWarn || o.settle_rotation > kSettleTurnWarn;
+  }
+  if (held > 0) {
+    auto quantile = [](std::vector<double> v, double f) {
+      std::sort(v.begin(), v.end());
+      return v[std::min(v.size() - 1, static_cast<size_t>(f * (v.size() - 1) + 0.5))];
+    };
+    md.precision(1);
+    md << "Settle (before the pushes), over the " << held << " held grasps: the object moved median "
+       << 1000 * quantile(moves, 0.5) << " mm (90th percentile " << 1000 * quantile(moves, 0.9) << " mm) and turned median "
+       << quantile(turns, 0.5) * 180 / M_PI << " deg (90th percentile " << quantile(turns, 0.9) * 180 / M_PI << " deg); "
+       << either << " of " << held << " moved more than 1 cm (" << moved << ") or turned more than 15 deg (" << turned
+       << ").\n\n";
+  }
   md << "| hand | object | success | grasps |\n|---|---|---|---|\n";
   for (const auto& [name, h] : summary) {
     for (const auto& [object, c] : h.per_object) {

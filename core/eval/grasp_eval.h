@@ -22,9 +22,15 @@ struct GraspOutcome {
   std::array<double, 6> displacement{};
   double initial_penetration = 0;
   int contacts = 0;
+  // How far the object moved (m) and turned (rad) before the pushes (kGenDexGrasp's settle; 0 for
+  // kGravity, which has none): a "held" grasp that tipped the object over is a lucky one.
+  double settle_displacement = 0, settle_rotation = 0;
   double seconds = 0;
   Eigen::VectorXd q;  // the evaluated pose (for diversity)
 };
+// Held grasps that moved the object more than this, or turned it more, during the settle.
+inline constexpr double kSettleMoveWarn = 0.01;                 // m
+inline constexpr double kSettleTurnWarn = 15 * 3.14159265358979 / 180;  // rad
 nlohmann::json ToJson(const GraspOutcome& o);
 GraspOutcome OutcomeFromJson(const nlohmann::json& j);
 

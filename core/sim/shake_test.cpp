@@ -14,6 +14,33 @@ namespace geomatch {
 
 const char* const kPushNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
+const char* ProtocolName(Protocol protocol) { return protocol == Protocol::kGravity ? "gravity" : "gendexgrasp"; }
+
+Protocol ParseProtocol(const std::string& name) {
+  if (name == "gendexgrasp") return Protocol::kGenDexGrasp;
+  if (name == "gravity") return Protocol::kGravity;
+  throw Error("unknown protocol '" + name + "' (known: gendexgrasp, gravity)");
+}
+
+SimOptions ProtocolOptions(Protocol protocol) {
+  SimOptions o;
+  if (protocol == Protocol::kGenDexGrasp) return o;
+  o.protocol = Protocol::kGravity;
+  o.step = 1.0 / 60;
+  o.substeps = 8;  // the reference's 2 flip 12 of 48 verdicts against 16 substeps (PROTOCOL.md)
+  o.friction = 3;
+  o.density = 500;
+  o.stiffness = 1000;
+  o.damping = 0;
+  o.linear_damping = 0;
+  o.angular_damping = 0;
+  o.gravity = 9.8;
+  o.trial_steps = 100;
+  o.settle_steps = 0;
+  o.push_steps = 0;
+  return o;
+}
+
 HandCollision MakeHandCollision(const HandModel& hand, double spacing, int max_per_link) {
   HandCollision out;
   for (int l = 0; l < static_cast<int>(hand.links().size()); ++l) {
@@ -69,13 +96,20 @@ const ShakeFrame& FrameAt(const ShakeResult& result, double t) {
 
 std::string PhaseAt(const SimOptions& o, double t) {
   const int step = static_cast<int>(std::floor(t / o.step + 1e-9));
+  if (o.protocol == Protocol::kGravity) {
+    const int trial = step / std::max(1, o.trial_steps);
+    return trial >= 6 ? "done" : std::string("gravity ") + kPushNames[trial];
+  }
   if (step < o.settle_steps) return "settle";
   const int push = (step - o.settle_steps) / std::max(1, o.push_steps);
   if (push >= 6) return "done";
   return std::string("push ") + kPushNames[push];
 }
 
-double ProtocolDuration(const SimOptions& o) { return (o.settle_steps + 6 * o.push_steps) * o.step; }
+double ProtocolDuration(const SimOptions& o) {
+  if (o.protocol == Protocol::kGravity) return 6 * o.trial_steps * o.step;
+  return (o.settle_steps + 6 * o.push_steps) * o.step;
+}
 
 Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
                             const Eigen::VectorXd& q, const SimOptions& options) {
@@ -130,6 +164,41 @@ bool Push(sim_detail::ShakeWorld& world, const SimOptions& o, std::array<double,
   return ok;
 }
 
+constexpr double kGoneDistance = 0.05;  // m: an object this far away and touching nothing has fallen out
+
+// kGravity: six worlds from the grasp, each with gravity along one axis direction; the contacts
+// at each trial's end and how far the object moved. The recording plays the trials one after
+// another. False if one blew up.
+bool GravityTrials(const HandModel& hand, const HandCollision& collision, const SimObject& object,
+                   const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q, const SimOptions& o,
+                   ShakeResult* result, bool record) {
+  for (int k = 0; k < 6; ++k) {
+    std::vector<ShakeFrame> frames;
+    sim_detail::ShakeWorld world(hand, collision, object, T0, q, result->refined_q, o, record ? &frames : nullptr);
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    g[k / 2] = (k % 2 == 0 ? 1.0 : -1.0) * o.gravity;
+    world.SetGravity(g);
+    bool ok = true, gone = false;
+    for (int i = 0; i < o.trial_steps && ok && !gone; ++i) {
+      ok = world.Step(Eigen::Vector3d::Zero());
+      // Fallen out of the hand: the trial is lost (and free fall is not a blow-up).
+      gone = world.contacts() == 0 && (world.ObjectPosition() - world.StartPosition()).norm() > kGoneDistance;
+    }
+    result->trial_contacts[k] = ok && !gone ? world.contacts() : 0;
+    result->displacement[k] = ok ? (world.ObjectPosition() - world.StartPosition()).norm()
+                                 : std::numeric_limits<double>::infinity();
+    if (k == 0) result->contacts_after_settle = result->trial_contacts[0];
+    const double offset = k * o.trial_steps * o.step;
+    for (ShakeFrame& f : frames) {
+      if (k > 0 && f.time == 0) continue;  // each trial's start is the grasp: shown once
+      f.time += offset;
+      result->frames.push_back(std::move(f));
+    }
+    if (!ok) return false;
+  }
+  return true;
+}
+
 // The verdict from what the physics did: blown up, started too deep, or moved too far.
 void Judge(const SimOptions& o, ShakeResult* result) {
   if (result->blew_up) {
@@ -140,6 +209,16 @@ void Judge(const SimOptions& o, ShakeResult* result) {
     char text[96];
     std::snprintf(text, sizeof text, "hand starts %.1f mm inside the object", 1000 * result->initial_penetration);
     result->failure = text;
+  } else if (o.protocol == Protocol::kGravity) {
+    for (int k = 0; k < 6; ++k) {
+      if (result->trial_contacts[k] == 0) {
+        char text[96];
+        std::snprintf(text, sizeof text, "lost the object under gravity along %s (it moved %.1f cm)", kPushNames[k],
+                      100 * result->displacement[k]);
+        result->failure = text;
+        break;
+      }
+    }
   } else {
     for (int k = 0; k < 6; ++k) {
       if (result->displacement[k] >= o.success_displacement) {
@@ -175,13 +254,18 @@ ShakeResult RunShakeTest(const HandModel& hand, const HandCollision& collision, 
   result.initial_penetration = DeepestPenetration(cloud, T0, *object.distance);
   result.refined_q = o.refine ? RefineGrasp(hand, cloud, *object.distance, q, o) : q;
 
-  sim_detail::ShakeWorld world(hand, collision, object, T0, q, result.refined_q, o, record ? &result.frames : nullptr);
-  bool ok = true;
-  for (int i = 0; i < o.settle_steps && ok; ++i) ok = world.Step(Eigen::Vector3d::Zero());
-  result.contacts_after_settle = world.contacts();
-  result.settle_displacement = (world.ObjectPosition() - world.StartPosition()).norm();
-  ok = ok && Push(world, o, &result.displacement);
-  result.blew_up = !ok;
+  if (o.protocol == Protocol::kGravity) {
+    result.blew_up = !GravityTrials(hand, collision, object, T0, q, o, &result, record);
+  } else {
+    sim_detail::ShakeWorld world(hand, collision, object, T0, q, result.refined_q, o, record ? &result.frames : nullptr);
+    bool ok = true;
+    for (int i = 0; i < o.settle_steps && ok; ++i) ok = world.Step(Eigen::Vector3d::Zero());
+    result.contacts_after_settle = world.contacts();
+    result.settle_displacement = (world.ObjectPosition() - world.StartPosition()).norm();
+    result.settle_rotation = world.ObjectTurn();
+    ok = ok && Push(world, o, &result.displacement);
+    result.blew_up = !ok;
+  }
   Judge(o, &result);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -36,7 +36,20 @@ namespace geomatch {
 // hand bodies (0.1 kg let QuickStep's light finger chains yield under the push).
 inline constexpr int kShakeTestRevision = 3;
 
+// Which physics test (docs/PROTOCOL.md, "Evaluation protocol" and "Gravity protocol"):
+//   kGenDexGrasp  the paper's: settle, then six 0.5 m/s^2 pushes with friction 10 (above);
+//   kGravity      after DexGraspNet's validator: six independent trials from the grasp, each
+//                 with gravity 9.8 m/s^2 along one of +-x, +-y, +-z for 100 steps of 1/60 s,
+//                 friction 3, object density 500, drives of stiffness 1000 and no damping, the
+//                 hand not under gravity; held when hand and object still touch at the end of
+//                 every trial (and the start passes the penetration gate).
+enum class Protocol { kGenDexGrasp, kGravity };
+const char* ProtocolName(Protocol protocol);  // "gendexgrasp", "gravity"
+// Throws geomatch::Error naming the accepted names.
+Protocol ParseProtocol(const std::string& name);
+
 struct SimOptions {
+  Protocol protocol = Protocol::kGenDexGrasp;
   double step = 1.0 / 60;          // protocol step (s)
   int substeps = 4;                // ODE steps per protocol step: dt = 1/240 s
   int solver_iterations = 40;      // QuickStep iterations
@@ -54,7 +67,13 @@ struct SimOptions {
   bool refine = true;
   double refine_distance = 0.005;  // hand points this close to the object count as contacts
   double refine_step = 0.5;        // Adam lr: each contacted DOF moves this far
+  // kGravity only: the gravity of each trial and the trial's length.
+  double gravity = 9.8;            // m/s^2
+  int trial_steps = 100;
 };
+// The options of a protocol: SimOptions{} for kGenDexGrasp; for kGravity its numbers (above),
+// with 8 ODE substeps per 1/60 s step where the reference takes 2 (docs/PROTOCOL.md says why).
+SimOptions ProtocolOptions(Protocol protocol);
 
 // The hand's collision spheres, in link frames; built once per hand.
 struct HandCollision {
@@ -89,7 +108,11 @@ struct ShakeResult {
   bool blew_up = false;
   std::string failure;                      // empty on success: "moved 3.1 cm along -x", ...
   std::array<double, 6> displacement{};     // m, per push window (+x, -x, +y, -y, +z, -z)
-  double settle_displacement = 0;           // m, during settling
+  double settle_displacement = 0;           // m, during settling (kGenDexGrasp)
+  double settle_rotation = 0;               // rad, how far the object turned during settling
+  // kGravity: contact points between hand and object at the end of each trial (+x, -x, ... as
+  // the pushes); `displacement` holds how far the object moved in each.
+  std::array<int, 6> trial_contacts{};
   double initial_penetration = 0;           // m, deepest hand cloud point inside the object
   int contacts_after_settle = 0;
   Eigen::VectorXd refined_q;                // the PD targets (MultiDex layout)
@@ -120,7 +143,8 @@ ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eig
 
 // The recorded frame nearest to time t (clamped to the recording); the result must hold frames.
 const ShakeFrame& FrameAt(const ShakeResult& result, double t);
-// What the protocol does at time t: "settle", "push +x", ..., "done".
+// What the protocol does at time t: "settle", "push +x", ..., "done"; for kGravity "gravity +x",
+// ... (each trial restarts from the grasp; the recording plays them one after another).
 std::string PhaseAt(const SimOptions& options, double t);
 // Total protocol time in seconds (settle plus six pushes).
 double ProtocolDuration(const SimOptions& options);

@@ -153,6 +153,7 @@ struct ShakeWorld::Impl {
   // Per link that starts a body: the links starting bodies in its subtree, itself first.
   std::vector<std::vector<int>> subtree_bodies;
   Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d start_rotation = Eigen::Matrix3d::Identity();
   double time = 0;
 };
 
@@ -214,6 +215,7 @@ void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vect
     if (body_link[l] != l) continue;
     bodies[l] = dBodyCreate(w.world);
     dBodySetMass(bodies[l], &link_mass);
+    dBodySetGravityMode(bodies[l], 0);  // the hand is held, not under gravity (kGravity)
     SetBodyPose(bodies[l], T0[l]);
   }
   dBodySetKinematic(bodies[0]);
@@ -305,7 +307,10 @@ void ShakeWorld::Impl::Drive() {
     }
     const double e = d.target - DriveValue(d);
     const double v = d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
-    const double speed = std::clamp(o.stiffness / o.damping * e, -o.max_speed, o.max_speed);
+    // No damping (kGravity's drives): the motor runs at the speed cap towards the target, with
+    // the spring's force; the cap is what keeps ODE's motor from overshooting.
+    const double speed = o.damping > 0 ? std::clamp(o.stiffness / o.damping * e, -o.max_speed, o.max_speed)
+                                       : (e > 0 ? o.max_speed : e < 0 ? -o.max_speed : 0.0);
     const double effort = std::min(std::abs(o.stiffness * e - o.damping * v), kMaxDriveEffort);
     if (d.slider) {
       dJointSetSliderParam(d.joint, dParamVel, speed);
@@ -422,6 +427,7 @@ ShakeWorld::ShakeWorld(const HandModel& hand, const HandCollision& collision, co
   impl_->BuildDrives(T0, q, targets);
   impl_->direct_solver = hand.NumCoupled() > 0;
   impl_->start_position = impl_->ObjectPosition();
+  impl_->start_rotation = BodyPose(impl_->w.object_body).linear();
   impl_->Snapshot();
 }
 
@@ -455,6 +461,10 @@ bool ShakeWorld::Step(const Eigen::Vector3d& force) {
 
 Eigen::Vector3d ShakeWorld::ObjectPosition() const { return impl_->ObjectPosition(); }
 Eigen::Vector3d ShakeWorld::StartPosition() const { return impl_->start_position; }
+double ShakeWorld::ObjectTurn() const {
+  return Eigen::AngleAxisd(impl_->start_rotation.transpose() * BodyPose(impl_->w.object_body).linear()).angle();
+}
+void ShakeWorld::SetGravity(const Eigen::Vector3d& g) { dWorldSetGravity(impl_->w.world, g.x(), g.y(), g.z()); }
 double ShakeWorld::ObjectMass() const { return impl_->mass; }
 int ShakeWorld::contacts() const { return impl_->w.contact_count; }
 

@@ -28,7 +28,10 @@ class ShakeWorld {
   // One protocol step (options.substeps ODE steps) with `force` (N, world) on the object; false
   // when the simulation blew up.
   bool Step(const Eigen::Vector3d& force);
+  // World gravity on the object (the hand bodies ignore gravity), m/s^2.
+  void SetGravity(const Eigen::Vector3d& gravity);
   Eigen::Vector3d ObjectPosition() const;  // of the object body (its centre of mass), world
+  double ObjectTurn() const;               // rad: the object's rotation since the start
   Eigen::Vector3d StartPosition() const;   // the same before the first step
   double ObjectMass() const;               // kg
   int contacts() const;                    // contact points found in the last ODE step

@@ -39,6 +39,20 @@ def test_shake_test_matches_geomatch_eval(grasps):
         assert r["initial_penetration"] == outcome["initial_penetration_m"]
 
 
+def test_gravity_protocol_matches_geomatch_eval(grasps, tmp_path):
+    folder, qs, _ = grasps
+    cli("eval", "--grasps", str(folder / "g.json"), "--protocol", "gravity", "-j", "1", "-o", "g.json", cwd=tmp_path)
+    report = json.loads((tmp_path / "g.json").read_text())
+    assert report["shake_test_protocol"] == "gravity"
+    hand, box = geomatch.Hand("gripper2"), geomatch.Object("box")
+    for q, outcome in zip(qs, report["grasps"]):
+        r = geomatch.shake_test(hand, box, q, protocol="gravity")
+        assert r["success"] == outcome["success"]
+        assert len(r["trial_contacts"]) == 6
+        if r["success"]:
+            assert all(c > 0 for c in r["trial_contacts"])
+
+
 def test_batch_equals_one_at_a_time_whatever_the_workers(grasps):
     _, qs, _ = grasps
     hand, box = geomatch.Hand("gripper2"), geomatch.Object("box")

@@ -123,6 +123,27 @@ TEST(ShakeTest, MimicHandsHoldABoxWithTheirLinkagesIntact) {
   }
 }
 
+// Issue 25: the gravity protocol on the canonical cases: the squeezed box stays in the jaws
+// under gravity along every axis; the open jaws lose it; the recording plays six trials.
+TEST(ShakeTest, GravityProtocolHoldsTheSqueezedBoxAndLosesTheOpenOne) {
+  Gripper2AndBox s;
+  const SimOptions gravity = ProtocolOptions(Protocol::kGravity);
+  const ShakeResult held = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0148), gravity, true);
+  EXPECT_TRUE(held.success) << held.failure;
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_GT(held.trial_contacts[k], 0) << kPushNames[k];
+    EXPECT_LT(held.displacement[k], 0.02) << kPushNames[k];  // along x the saturated jaws drift together
+  }
+  EXPECT_NEAR(held.frames.back().time, ProtocolDuration(gravity), 1e-9);
+  EXPECT_EQ(PhaseAt(gravity, 0.5), "gravity +x");
+  EXPECT_EQ(PhaseAt(gravity, ProtocolDuration(gravity) - 0.01), "gravity -z");
+  const ShakeResult open = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0), gravity);
+  EXPECT_FALSE(open.success);
+  EXPECT_NE(open.failure.find("lost the object under gravity"), std::string::npos) << open.failure;
+  EXPECT_EQ(ParseProtocol("gravity"), Protocol::kGravity);
+  EXPECT_THROW(ParseProtocol("isaac"), Error);
+}
+
 TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
   // Each data-set hand far from a free object: nothing touches, nothing may blow up, and the
   // drives keep every link where the pose puts it.
