@@ -68,7 +68,8 @@ target_link_libraries(geomatch_ik PUBLIC geomatch_hand geomatch_formats PRIVATE 
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(geomatch_sim
   sim/shake_test.cpp
-  sim/shake_world.cpp)
+  sim/shake_world.cpp
+  sim/ode_util.cpp)
 target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
 
 add_library(geomatch_eval
@@ -76,7 +77,8 @@ add_library(geomatch_eval
 target_link_libraries(geomatch_eval PUBLIC geomatch_formats)
 
 add_library(geomatch_synth
-  synth/grasp_synth.cpp)
+  synth/grasp_synth.cpp
+  synth/finger_groups.cpp)
 target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres)
 
 add_library(geomatch_baselines

@@ -8,6 +8,7 @@
 #include "core/common/error.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
+#include "core/sim/ode_util.h"
 #include "core/sim/shake_world.h"
 
 namespace geomatch {

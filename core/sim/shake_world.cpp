@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
+#include <cstdio>
+#include <stdexcept>
 #include <mutex>
 
 #include "core/common/error.h"
 #include "core/hand/kinematics.h"
+#include "core/sim/ode_util.h"
 
 namespace geomatch::sim_detail {
 namespace {
@@ -28,22 +31,6 @@ constexpr double kMaxCouplingEffort = 1000;
 constexpr double kMaxCorrectingSpeed = 0.2;  // m/s: how fast ODE may separate penetrating geoms
 constexpr double kBlowUpSpeed = 10;          // m/s
 constexpr double kBlowUpDistance = 1.0;      // m
-
-Eigen::Isometry3d BodyPose(dBodyID body) {
-  const dReal* p = dBodyGetPosition(body);
-  const dReal* q = dBodyGetQuaternion(body);  // w, x, y, z
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  return T;
-}
-
-void SetBodyPose(dBodyID body, const Eigen::Isometry3d& T) {
-  dBodySetPosition(body, T.translation().x(), T.translation().y(), T.translation().z());
-  const Eigen::Quaterniond q(T.linear());
-  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
-  dBodySetQuaternion(body, dq);
-}
 
 // Owns one ODE world for one test; destroyed on every path out.
 class World {
@@ -107,19 +94,6 @@ double DriveValue(const DofDrive& d) {
 
 }  // namespace
 
-// ODE's non-fatal messages, e.g. the direct solver's "LCP internal error, s <= 0" when it drops
-// a degenerate contact row: the step still completes, and the blow-up check judges the outcome.
-static void IgnoreOdeMessage(int, const char*, va_list) {}
-
-void EnsureOde() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    dInitODE2(0);
-    dSetMessageHandler(&IgnoreOdeMessage);
-  });
-  dAllocateODEDataForThread(dAllocateMaskAll);
-}
-
 struct ShakeWorld::Impl {
   Impl(const HandModel& hand, const SimOptions& options, std::vector<ShakeFrame>* frames)
       : hand(hand), o(options), frames(frames), dt(options.step / options.substeps) {}
@@ -129,6 +103,7 @@ struct ShakeWorld::Impl {
   void BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q, const Eigen::VectorXd& targets);
   void Drive();
   void ProjectCouplings();
+  bool Finite() const;
   void JointState(const Joint& joint, double* value, double* rate) const;
   bool Healthy() const;
   void Snapshot();
@@ -372,6 +347,7 @@ void ShakeWorld::Impl::ProjectCouplings() {
     } else {
       delta = Eigen::Translation3d(anchor) * Eigen::AngleAxisd(error, axis) * Eigen::Translation3d(-anchor);
     }
+    if (!delta.matrix().allFinite() || !std::isfinite(rate_error)) return;  // Finite() reports it
     for (const int l : subtree_bodies[joint.child_link]) {
       const dBodyID b = bodies[l];
       SetBodyPose(b, delta * BodyPose(b));
@@ -389,6 +365,18 @@ void ShakeWorld::Impl::ProjectCouplings() {
       dBodySetLinearVel(b, v.x(), v.y(), v.z());
     }
   }
+}
+
+// Non-finite state never recovers, and ODE aborts the process (dxNormalize4) if it steps it
+// again: checked after every ODE step. The other blow-up signs wait for the protocol step.
+bool ShakeWorld::Impl::Finite() const {
+  if (!ObjectPosition().allFinite()) return false;
+  const dReal* q = dBodyGetQuaternion(w.object_body);
+  if (!Eigen::Vector4d(q[0], q[1], q[2], q[3]).allFinite()) return false;
+  for (int l = 0; l < num_links; ++l) {
+    if (bodies[l] && !BodyPose(bodies[l]).matrix().allFinite()) return false;
+  }
+  return true;
 }
 
 bool ShakeWorld::Impl::Healthy() const {
@@ -434,6 +422,14 @@ ShakeWorld::ShakeWorld(const HandModel& hand, const HandCollision& collision, co
 ShakeWorld::~ShakeWorld() = default;
 
 bool ShakeWorld::Step(const Eigen::Vector3d& force) {
+  try {
+    return StepOrThrow(force);
+  } catch (const OdeFault&) {
+    return false;
+  }
+}
+
+bool ShakeWorld::StepOrThrow(const Eigen::Vector3d& force) {
   Impl& m = *impl_;
   World& w = m.w;
   const double lin_keep = std::exp(-m.o.linear_damping * m.dt), ang_keep = std::exp(-m.o.angular_damping * m.dt);
@@ -445,10 +441,12 @@ bool ShakeWorld::Step(const Eigen::Vector3d& force) {
     if (force.squaredNorm() > 0) dBodyAddForce(w.object_body, force.x(), force.y(), force.z());
     if (m.direct_solver) {
       dWorldStep(w.world, m.dt);
+      if (!m.Finite()) return false;
       m.ProjectCouplings();
     } else {
       dWorldQuickStep(w.world, m.dt);
     }
+    if (!m.Finite()) return false;
     const dReal* v = dBodyGetLinearVel(w.object_body);
     const dReal* a = dBodyGetAngularVel(w.object_body);
     dBodySetLinearVel(w.object_body, v[0] * lin_keep, v[1] * lin_keep, v[2] * lin_keep);

@@ -11,8 +11,8 @@
 
 namespace geomatch::sim_detail {
 
-// Initialises ODE once per process and its data for the calling thread.
-void EnsureOde();
+
+// EnsureOde() is in core/sim/ode_util.h.
 
 class ShakeWorld {
  public:
@@ -37,6 +37,7 @@ class ShakeWorld {
   int contacts() const;                    // contact points found in the last ODE step
 
  private:
+  bool StepOrThrow(const Eigen::Vector3d& force);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
