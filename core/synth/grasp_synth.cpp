@@ -1,4 +1,5 @@
 #include "core/synth/grasp_synth.h"
+#include "core/synth/finger_groups.h"
 
 #include <ceres/ceres.h>
 
@@ -18,6 +19,8 @@ namespace {
 
 using pose_variables::PoseAtParameters;
 using pose_variables::PoseMaps;
+using synth_detail::FindFingers;
+using synth_detail::IsDescendant;
 
 constexpr double kTranslationBound = 1.0;  // m: the hand stays within a metre of the object frame
 constexpr double kNearPair = 0.02;         // m: sphere pairs farther apart than this sit out a solve
@@ -141,37 +144,6 @@ class SynthCost : public ceres::CostFunction {
   std::vector<SpherePair> pairs_;
 };
 
-// True when `link` lies in the subtree of `ancestor` (itself excluded).
-bool IsDescendant(const HandModel& hand, int link, int ancestor) {
-  for (int pj = hand.links()[link].parent_joint; pj >= 0;) {
-    const int parent = hand.joints()[pj].parent_link;
-    if (parent == ancestor) return true;
-    pj = hand.links()[parent].parent_joint;
-  }
-  return false;
-}
-
-// Finger id per link: the subtree under the first movable joint below `palm`; -1 for the palm
-// group. Depth: movable joints from the finger root down to the link, from 0.
-int FindFingers(const HandModel& hand, int palm, std::vector<int>* finger, std::vector<int>* depth) {
-  const int n = static_cast<int>(hand.links().size());
-  finger->assign(n, -1);
-  depth->assign(n, 0);
-  int fingers = 0;
-  for (int l = 0; l < n; ++l) {  // topological order: parents first
-    const int pj = hand.links()[l].parent_joint;
-    if (pj < 0) continue;
-    const Joint& j = hand.joints()[pj];
-    const bool movable = j.Moves();
-    if ((*finger)[j.parent_link] >= 0) {
-      (*finger)[l] = (*finger)[j.parent_link];
-      (*depth)[l] = (*depth)[j.parent_link] + (movable ? 1 : 0);
-    } else if (movable && IsDescendant(hand, l, palm)) {
-      (*finger)[l] = fingers++;
-    }
-  }
-  return fingers;
-}
 
 uint64_t Fnv(const std::string& text, uint64_t h) {
   for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
@@ -249,6 +221,21 @@ SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const 
     }
   }
   const auto& spheres = self_spheres_.spheres;
+  // A linkage's bars touch by design (a four-bar's inner knuckle meets the pad it carries): links
+  // below a coupled joint whose spheres already overlap at rest never count as colliding.
+  std::vector<bool> below_coupling(num_links_, false);
+  for (int l = 1; l < num_links_; ++l) {
+    const Joint& j = hand.joints()[hand.links()[l].parent_joint];
+    below_coupling[l] = j.Coupled() || below_coupling[j.parent_link];
+  }
+  for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {
+    for (int b = a + 1; b < static_cast<int>(spheres.size()); ++b) {
+      const int la = spheres[a].link, lb = spheres[b].link;
+      if (!MayCollide(la, lb) || !(below_coupling[la] || below_coupling[lb])) continue;
+      const double gap = (T[la] * spheres[a].centre - T[lb] * spheres[b].centre).norm() - spheres[a].radius - spheres[b].radius;
+      if (gap < 0) may_collide_[la * num_links_ + lb] = may_collide_[lb * num_links_ + la] = 0;
+    }
+  }
   for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(spheres.size()); ++b) {
       if (MayCollide(spheres[a].link, spheres[b].link)) sphere_pairs_.emplace_back(a, b);
