@@ -6,6 +6,8 @@
 
 #include "core/common/error.h"
 #include "core/hand/hand_checks.h"
+#include "core/hand/hand_cloud.h"
+#include "core/hand/keypoint_suggest.h"
 #include "core/hand/kinematics.h"
 #include "tests/test_util.h"
 
@@ -157,6 +159,32 @@ TEST(Mimic, AHandThatCannotCloseIsWarnedAbout) {
   bool warned = false;
   for (const std::string& w : check.warnings) warned = warned || w.find("never come closer than") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+// keypoints suggest on the mimic hands: the fingertip keypoints sit on the jaws' inner faces,
+// facing each other, nearly mirror images across the hand (the clouds are random samples, so
+// not exactly); a four-bar's inner knuckles are bars of the linkage, not fingers.
+TEST(Mimic, SuggestedKeypointsFaceEachOtherOnTheJaws) {
+  for (const char* name : {"fourbar_gripper", "mimic_slider"}) {
+    const HandModel hand = Builtin(name);
+    const HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+    const KeypointSet set = SuggestKeypoints(hand, cloud);
+    const auto T = LinkTransforms(hand, RestPose(hand));
+    const auto p = KeypointPositions(hand, set, T);
+    for (const LinkPoint& k : set.keypoints) EXPECT_EQ(k.link.find("inner_knuckle"), std::string::npos) << name;
+    const Eigen::Vector3d a = p.row(0).transpose(), b = p.row(1).transpose();
+    EXPECT_NE(set.keypoints[0].link, set.keypoints[1].link) << name;
+    EXPECT_LT(std::abs(a.x() + b.x()), 0.005) << name << ": " << a.transpose() << " / " << b.transpose();
+    EXPECT_LT(std::abs(a.z() - b.z()), 0.005) << name;
+    EXPECT_GT(a.z(), 0.04) << name << ": the tips are up the jaws, not at their roots";
+    // Each tip's surface normal points at the other tip.
+    for (int k : {0, 1}) {
+      const int v = NearestCloudVertex(cloud, T, p.row(k).transpose());
+      const Eigen::Vector3d n = T[cloud.link[v]].linear() * cloud.n_link.row(v).transpose();
+      const Eigen::Vector3d to_other = (k == 0 ? b - a : a - b).normalized();
+      EXPECT_GT(n.dot(to_other), 0.7) << name << " keypoint " << k;
+    }
+  }
 }
 
 TEST(Mimic, DataSetHandsKeepTheirMimicJointsAsDofs) {
