@@ -9,6 +9,7 @@ void AddHandInfoCommand(CLI::App& app);
 void AddSampleCommand(CLI::App& app);
 void AddCatalogCommands(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddOnboardCommand(CLI::App& app);
 void AddMakeObjectCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddKeypointsCommand(CLI::App& app);

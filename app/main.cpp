@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddSampleCommand(app);
   geomatch::app::AddCatalogCommands(app);
   geomatch::app::AddDemoCommand(app);
+  geomatch::app::AddOnboardCommand(app);
   geomatch::app::AddMakeObjectCommand(app);
   geomatch::app::AddRenderCommand(app);
   geomatch::app::AddKeypointsCommand(app);

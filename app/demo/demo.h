@@ -49,6 +49,10 @@ struct Variant {
   std::string baseline;              // if set, this baseline method instead of GeoMatch
 };
 
+// The built-in objects (boxes, cylinders, spheres, a torus; three of other sizes held out), written
+// once as OBJ into `dir`; their absolute paths go to train and test. `quick`: two and one.
+void WriteBuiltinObjects(const fs::path& dir, bool quick, std::vector<std::string>* train, std::vector<std::string>* test);
+
 // What the run does: hands, objects (writing the built-in ones under out/objects), sizes.
 // Throws geomatch::Error before any work for unknown hands or objects and inconsistent flags.
 Plan MakePlan(const DemoArgs& a, const DataRoot& root, const fs::path& out);

@@ -9,10 +9,10 @@
 #include "core/geometry/primitives.h"
 
 namespace geomatch::app {
-namespace {
 
 // The built-in objects: generated primitives (metres), written once into <out>/objects.
-void WriteBuiltinObjects(const fs::path& dir, bool quick, Plan* plan) {
+void WriteBuiltinObjects(const fs::path& dir, bool quick, std::vector<std::string>* train_objects,
+                         std::vector<std::string>* test_objects) {
   struct Shape {
     std::string name;
     TriMesh mesh;
@@ -37,10 +37,12 @@ void WriteBuiltinObjects(const fs::path& dir, bool quick, Plan* plan) {
     if (quick && (s.test ? test >= 1 : train >= 2)) continue;
     const fs::path path = fs::absolute(dir / (s.name + ".obj"));
     if (!fs::exists(path)) WriteObj(path, s.mesh);
-    (s.test ? plan->test : plan->train).push_back(path.string());
+    (s.test ? test_objects : train_objects)->push_back(path.string());
     ++(s.test ? test : train);
   }
 }
+
+namespace {
 
 // The columns of Tables 2 and 3, the ablations and the best-of-N comparison.
 std::vector<Variant> ExperimentVariants(const DemoArgs& a, bool single, const fs::path& main_model) {
@@ -111,7 +113,7 @@ Plan MakePlan(const DemoArgs& a, const DataRoot& root, const fs::path& out) {
   }
   for (const std::string& h : plan.hands) LoadHand(h, root);  // unknown hands fail before any work
   fs::create_directories(out);
-  if (plan.train.empty() && plan.test.empty()) WriteBuiltinObjects(out / "objects", a.quick, &plan);
+  if (plan.train.empty() && plan.test.empty()) WriteBuiltinObjects(out / "objects", a.quick, &plan.train, &plan.test);
   plan.per_object = a.per_object > 0 ? a.per_object : (a.quick ? 2 : 40);
   plan.epochs = a.epochs > 0 ? a.epochs : (a.quick ? 1 : 30);
   if (!a.new_hand.empty() &&
