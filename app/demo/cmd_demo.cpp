@@ -214,7 +214,10 @@ void DemoJob::ShakeTests() {
     const fs::path joined = out_ / ("grasps-" + method + ".json"), report = out_ / ("eval-" + method + ".json");
     GraspsFile all;
     for (const fs::path& f : files_[method]) {
-      for (GraspEntry& g : ReadGraspsFile(f).grasps) all.grasps.push_back(std::move(g));
+      for (GraspEntry& g : ReadGraspsFile(f).grasps) {
+        g.hand = RebaseHandRef(g.hand, f, joined);  // a URDF path, relative to the file it is in
+        all.grasps.push_back(std::move(g));
+      }
     }
     WriteGraspsFile(joined, all, -1);
     run_->Run("shake test: " + label, "eval-" + method,

@@ -185,6 +185,7 @@ OnboardJob::Result OnboardJob::PredictAndTest(const std::string& label, const fs
   fs::create_directories(out_ / "grasps");
   fs::create_directories(out_ / "snapshots");
   GraspsFile all;
+  const fs::path joined = out_ / ("grasps-" + key + ".json"), report = out_ / ("eval-" + key + ".json");
   for (const std::string& o : test_) {
     const std::string stem = key + "-" + ObjectKey(o);
     const fs::path grasps = out_ / "grasps" / (stem + ".json");
@@ -200,9 +201,11 @@ OnboardJob::Result OnboardJob::PredictAndTest(const std::string& label, const fs
              "iso,front", "--size", "800x400", "-o", png.string()},
             png);
     result.pictures.push_back("snapshots/" + png.filename().string());
-    for (GraspEntry& g : file.grasps) all.grasps.push_back(std::move(g));
+    for (GraspEntry& g : file.grasps) {
+      g.hand = RebaseHandRef(g.hand, grasps, joined);  // a URDF path, relative to the file it is in
+      all.grasps.push_back(std::move(g));
+    }
   }
-  const fs::path joined = out_ / ("grasps-" + key + ".json"), report = out_ / ("eval-" + key + ".json");
   WriteGraspsFile(joined, all, -1);
   RunOnce(label + ": shake test of " + std::to_string(all.grasps.size()) + " grasps", "eval-" + key,
           {"eval", "--grasps", joined.string(), "-j", jobs_, "-o", report.string()}, report);

@@ -124,6 +124,14 @@ std::optional<LinkPoint> InspectorState::HoverPixel(int width, int height, float
   return Hover(origin.cast<double>(), direction.cast<double>());
 }
 
+void InspectorState::UndoKeypoints() {
+  message_ = editor_.Undo() ? "undid the last keypoint edit" : "nothing to undo";
+}
+
+void InspectorState::RedoKeypoints() {
+  message_ = editor_.Redo() ? "redid the keypoint edit" : "nothing to redo";
+}
+
 fs::path InspectorState::DefaultSavePath() const {
   if (!hand_) return {};
   const fs::path assets = fs::weakly_canonical(AssetsDir());

@@ -110,8 +110,8 @@ void Shortcuts(Gui& gui) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput || !io.KeyCtrl) return;
   // ImGui 1.86's GLFW backend reports keys by their GLFW codes.
-  if (ImGui::IsKeyPressed(GLFW_KEY_Z)) gui.state.editor().Undo();
-  if (ImGui::IsKeyPressed(GLFW_KEY_Y)) gui.state.editor().Redo();
+  if (ImGui::IsKeyPressed(GLFW_KEY_Z)) gui.state.UndoKeypoints();
+  if (ImGui::IsKeyPressed(GLFW_KEY_Y)) gui.state.RedoKeypoints();
   if (ImGui::IsKeyPressed(GLFW_KEY_S)) Try(gui, [&] { gui.state.SaveKeypoints(gui.save_path); });
 }
 

@@ -90,11 +90,11 @@ void KeypointPanel(Gui& gui) {
   if (ImGui::Button("Suggest")) Try(gui, [&] { s.SuggestKeypoints(); });
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.editor().CanUndo());
-  if (ImGui::Button("Undo")) s.editor().Undo();
+  if (ImGui::Button("Undo")) s.UndoKeypoints();
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.editor().CanRedo());
-  if (ImGui::Button("Redo")) s.editor().Redo();
+  if (ImGui::Button("Redo")) s.RedoKeypoints();
   ImGui::EndDisabled();
   // Each hand its own save path, never a bundled file unless typed in.
   if (s.hand() && gui.save_path_hand != s.hand()->ref()) {

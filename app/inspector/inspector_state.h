@@ -58,6 +58,10 @@ class InspectorState {
   std::optional<LinkPoint> HoverPixel(int width, int height, float px, float py) const;
   // Casts the ray through pixel (px, py) of a width x height view of the current camera.
   bool PickPixel(int width, int height, float px, float py);
+  // Undo / redo of the annotation, with a status message that says what happened (a stale one
+  // from the undone edit would mislead).
+  void UndoKeypoints();
+  void RedoKeypoints();
   KeypointEditor& editor() { return editor_; }
   const KeypointEditor& editor() const { return editor_; }
   int selected_slot = 0;

@@ -15,6 +15,8 @@ namespace geomatch {
 std::string HandRefFor(const HandModel& hand, const std::filesystem::path& file);
 std::string ResolveHandRef(const std::string& ref, const std::filesystem::path& file);
 bool HandMatches(const std::string& ref, const std::filesystem::path& file, const HandModel& hand);
+// A record read from `from` as `to` must write it (joining grasps files of different folders).
+std::string RebaseHandRef(const std::string& ref, const std::filesystem::path& from, const std::filesystem::path& to);
 // True when `name_or_urdf` is taken as a URDF path (ends in .urdf or contains a '/').
 bool IsUrdfPath(const std::string& name_or_urdf);
 

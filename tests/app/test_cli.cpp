@@ -206,6 +206,37 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
                      "--new-hand 'gripper9' must be one of");
 }
 
+// Issue 26: onboarding a new hand from its URDF alone, at its smallest: a copied mimic gripper,
+// suggested keypoints, a tiny data set, one epoch from scratch (no --model), one held-out
+// object; then a rerun that redoes nothing it finished.
+TEST(Cli, OnboardTakesANewMimicHandFromItsUrdfToAReportAndResumes) {
+  TempDir dir;
+  const std::filesystem::path source = std::filesystem::path(GEOMATCH_SOURCE_DIR) / "assets/hands/mimic_slider/mimic_slider.urdf";
+  std::filesystem::copy(source, dir / "jaws.urdf");
+  const auto out = dir / "onboard";
+  const std::string args = "onboard " + (dir / "jaws.urdf").string() + " --per-object 2 --epochs 1 --ranks 0,5 " +
+                           "--train-objects box,cylinder --test-objects sphere -j 2 -o " + out.string();
+  const CliRun run = Geomatch(args);
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("check jaws: 1 actuated joint(s), 1 coupled"), std::string::npos) << run.output;
+  for (const char* f : {"keypoints.json", "contact_sheet.png", "dataset/manifest.json", "model/best.pt", "eval-tuned.json",
+                        "snapshots/tuned-sphere.png", "report.md"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  std::ifstream in(out / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("# Onboarding jaws"), std::string::npos) << md;
+  EXPECT_NE(md.find("| trained | "), std::string::npos) << md;
+  EXPECT_NE(md.find("1 actuated joint(s), 1 coupled (mimic)"), std::string::npos) << md;
+  const auto first = std::filesystem::last_write_time(out / "eval-tuned.json");
+  const CliRun again = Geomatch(args);
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("(done before)"), std::string::npos) << again.output;
+  EXPECT_EQ(std::filesystem::last_write_time(out / "eval-tuned.json"), first);
+  // A URDF that does not exist fails before any work, in one line.
+  ExpectOneLineError(Geomatch("onboard nope.urdf -o " + (dir / "x").string()), "nope.urdf");
+}
+
 TEST(Cli, DataHandsLoadFromTheCommandLine) {
   GEOMATCH_REQUIRE_DATA(data);
   for (const auto& info : testing::kDataHands) {

@@ -140,7 +140,9 @@ TEST(InspectorState, AnnotationCannotLoseOrMisplaceWork) {
   const auto dup = dir / "dup.json";
   EXPECT_THROW(s.SaveKeypoints(dup), Error);
   EXPECT_FALSE(std::filesystem::exists(dup));
-  s.editor().Undo();
+  s.UndoKeypoints();
+  EXPECT_EQ(s.message(), "undid the last keypoint edit");
+  EXPECT_TRUE(s.editor().annotation() == before);
 
   // Load hand refuses to drop unsaved edits; asked to discard them, it loads.
   s.editor().Clear(4);
