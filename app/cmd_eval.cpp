@@ -3,6 +3,7 @@
 //
 // Workers are forked processes (core/common/process_pool.h), which keeps every grasp's result
 // a function of the grasp alone.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -111,8 +112,33 @@ std::vector<GraspEntry> DatasetGrasps(const std::string& dir, const std::string&
   return grasps;
 }
 
-void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
+// What batch a report's grasps come from: a hash of every grasp (hand, object, q) in the order
+// evaluated, and how many there are. Shards of one batch share it; eval --merge checks that.
+nlohmann::json BatchIdentity(const std::vector<GraspEntry>& grasps, const std::string& source) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const GraspEntry& g : grasps) all.push_back({g.hand, g.object, std::vector<double>(g.q.data(), g.q.data() + g.q.size())});
+  return {{"id", HashText(all.dump())}, {"size", grasps.size()}, {"source", source}};
+}
+
+// The merged outcomes must be the whole batch: one identity, every index from 0 to size - 1.
+void CheckCoverage(const nlohmann::json& batch, const std::map<int, std::string>& seen) {
+  const int size = batch.at("size").get<int>();
+  std::vector<int> missing;
+  for (int i = 0; i < size; ++i) {
+    if (!seen.count(i)) missing.push_back(i);
+  }
+  if (missing.empty() && static_cast<int>(seen.size()) == size) return;
+  std::string list;
+  for (size_t k = 0; k < std::min<size_t>(missing.size(), 5); ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
+  throw Error("eval --merge: the shards hold " + std::to_string(seen.size()) + " of the batch's " + std::to_string(size) +
+              " grasps (" + batch.at("source").get<std::string>() + "); missing grasp" + (missing.size() > 1 ? "s " : " ") +
+              list + (missing.size() > 5 ? ", ..." : "") + ": merge every shard, and only shards of that batch");
+}
+
+void WriteReports(const EvalArgs& a, const std::vector<GraspOutcome>& outcomes, const std::string& shard,
+                  const nlohmann::json& batch) {
   nlohmann::json report = ReportJson(outcomes, shard);
+  report["batch"] = batch;
   report["shake_test_revision"] = kShakeTestRevision;
   report["shake_test_protocol"] = a.protocol;
   WriteJsonFileAtomically(a.out, report);
@@ -130,9 +156,22 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   if (!a.merge.empty()) {
     std::vector<GraspOutcome> all;
     std::map<int, std::string> seen;
+    nlohmann::json batch;
     for (const std::string& file : a.merge) {
       const nlohmann::json report = ReadJsonFile(file);
       std::vector<GraspOutcome> outcomes = ReportOutcomes(report, file);  // checks it is a report
+      // Every shard of one batch: the same grasps file (by content) and size.
+      if (!report.contains("batch") || !report["batch"].is_object() || !report["batch"].contains("id") ||
+          !report["batch"].contains("size")) {
+        ThrowFileError(file, "records no batch identity (an older build, or not a shard report): re-run that shard");
+      }
+      if (batch.is_null()) {
+        batch = report["batch"];
+      } else if (report["batch"]["id"] != batch["id"] || report["batch"]["size"] != batch["size"]) {
+        ThrowFileError(file, "is a shard of another batch (" + report["batch"].value("source", std::string("?")) + ", " +
+                                 report["batch"]["size"].dump() + " grasps) than " + a.merge.front() + " (" +
+                                 batch.value("source", std::string("?")) + ", " + batch["size"].dump() + " grasps)");
+      }
       // Shards of one batch come from one build: a report from another revision of the test
       // (or from before revisions were recorded) would mix two verdicts in one table.
       const int revision = report.value("shake_test_revision", 0);
@@ -153,8 +192,9 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
         all.push_back(std::move(o));
       }
     }
+    CheckCoverage(batch, seen);
     std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.index < y.index; });
-    WriteReports(a, all, "merged from " + std::to_string(a.merge.size()) + " reports");
+    WriteReports(a, all, "merged from " + std::to_string(a.merge.size()) + " reports", batch);
     return;
   }
   if (a.grasps.empty() && a.dataset.empty()) throw Error("eval needs --grasps or --dataset (or --merge reports...)");
@@ -190,7 +230,7 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   std::cerr << "eval: " << indices.size() << " of " << grasps.size() << " grasps (shard " << a.shard << ") on "
             << std::min<int>(jobs, indices.size()) << " worker(s)\n";
   const auto outcomes = RunWorkers(loaded, grasps, indices, jobs, ProtocolOptions(ParseProtocol(a.protocol)));
-  WriteReports(a, outcomes, a.shard);
+  WriteReports(a, outcomes, a.shard, BatchIdentity(grasps, a.dataset.empty() ? a.grasps : a.dataset));
 }
 
 }  // namespace

@@ -211,15 +211,29 @@ fs::path CloudFile(const fs::path& dir, const std::string& object) { return dir 
 
 RecordWriter::RecordWriter(const fs::path& path) : path_(path) {
   fs::create_directories(path.parent_path());
-  if (fs::exists(path)) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) ThrowFileError(path, std::string("cannot open for appending: ") + std::strerror(errno));
+  // One writer per grasps file, for its whole life: two synth runs appending to one file gave
+  // duplicate attempts that every reader then rejects.
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    ThrowFileError(path, err == EWOULDBLOCK ? "another synth is writing this grasps file (same data set, hand and shard): "
+                                              "wait for it to finish, or give this run another --out or --shard"
+                                            : std::string("cannot lock: ") + std::strerror(err));
+  }
+  try {
     size_t valid = 0;
     existing_ = ReadRecords(path, /*torn_ok=*/true, &valid, &repaired_);
     if (repaired_ && ::truncate(path.c_str(), static_cast<off_t>(valid)) != 0) {
       ThrowFileError(path, std::string("cannot cut off the torn last line: ") + std::strerror(errno));
     }
+  } catch (...) {
+    ::close(fd_);  // and the lock with it
+    fd_ = -1;
+    throw;
   }
-  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) ThrowFileError(path, std::string("cannot open for appending: ") + std::strerror(errno));
 }
 
 RecordWriter::~RecordWriter() {

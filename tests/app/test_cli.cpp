@@ -414,6 +414,26 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
   ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + dir.Write("list.json", "[1, 2]").string() +
                               " -o " + (dir / "mixed.json").string()),
                      "not an evaluation report");
+  // Issue 27, family 2: a missing shard, a shard with grasps removed, and shards of two batches
+  // are refused, not merged into wrong success rates.
+  EXPECT_EQ(merged["batch"]["size"].get<int>(), 4);
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " -o " + (dir / "mixed.json").string()),
+                     "the shards hold 2 of the batch's 4 grasps");
+  nlohmann::json trimmed = nlohmann::json::parse(std::ifstream(dir / "s1.json"));
+  trimmed["grasps"].erase(trimmed["grasps"].begin());
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + dir.Write("trim.json", trimmed.dump()).string() +
+                              " -o " + (dir / "mixed.json").string()),
+                     "missing grasp 1");
+  nlohmann::json other = nlohmann::json::parse(std::ifstream(dir / "s1.json"));
+  other["batch"]["id"] = "0123456789abcdef";
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + dir.Write("other.json", other.dump()).string() +
+                              " -o " + (dir / "mixed.json").string()),
+                     "is a shard of another batch");
+  other.erase("batch");
+  ExpectOneLineError(Geomatch("eval --merge " + (dir / "s0.json").string() + " " + dir.Write("nobatch.json", other.dump()).string() +
+                              " -o " + (dir / "mixed.json").string()),
+                     "records no batch identity");
+  EXPECT_FALSE(std::filesystem::exists(dir / "mixed.json"));
 }
 
 // Issue 27's families 5-7: a degenerate pose never reaches the physics, an output that cannot be

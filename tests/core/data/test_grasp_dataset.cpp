@@ -92,6 +92,28 @@ TEST(GraspDataset, AKilledWriterLeavesATornLineThatResumingCutsOff) {
   EXPECT_DOUBLE_EQ(d.records()[3].q[4], 0.3);
 }
 
+// Issue 27, family 1: a second writer of one grasps file (a second synth run on the same
+// folder, hand and shard) is refused while the first holds it, and nothing is written twice.
+TEST(GraspDataset, OneWriterPerGraspsFile) {
+  TempDir dir;
+  UpdateManifest(dir.path(), OneHand("gripper2", 2));
+  const auto file = DatasetGraspsPath(dir.path(), "gripper2");
+  {
+    RecordWriter first(file);
+    first.Append(Record("gripper2", 0, 11));
+    try {
+      RecordWriter second(file);
+      FAIL() << "a second writer was let in";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("another synth is writing this grasps file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("gripper2.jsonl"), std::string::npos) << e.what();
+    }
+    first.Append(Record("gripper2", 1, 11));
+  }
+  RecordWriter after(file);  // the lock went with the first writer
+  EXPECT_EQ(after.existing().size(), 2u);
+}
+
 TEST(GraspDataset, MismatchedRecordsAreRefusedWithFileAndLine) {
   auto open_with = [](const std::string& line) -> std::string {
     TempDir dir;
