@@ -40,6 +40,17 @@ std::pair<int, int> ParseShard(const std::string& text) {
 
 int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
+std::filesystem::path SelfExecutable(const std::string& command) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error(command + ": cannot find its own executable (/proc/self/exe)");
+  return self;
+}
+
+void AddProtocolOption(CLI::App* command, std::string* protocol, const std::string& help) {
+  command->add_option("--protocol", *protocol, help)->check(CLI::IsMember({"gendexgrasp", "gravity"}))->capture_default_str();
+}
+
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream in(text);

@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the subcommands.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ std::vector<std::string> SplitList(const std::string& text);
 std::string ObjectKey(const std::string& name_or_mesh);
 // Default worker count: all cores.
 int DefaultJobs();
+// This program's own executable (the main job and onboarding run their steps as its children);
+// throws geomatch::Error naming `command` when /proc/self/exe cannot be read.
+std::filesystem::path SelfExecutable(const std::string& command);
+// Adds --protocol gendexgrasp|gravity (the physics test, core/sim/shake_test.h) to a command.
+void AddProtocolOption(CLI::App* command, std::string* protocol, const std::string& help);
 // geomatch-learn's OpenMP settings, which libgomp reads once, when it loads: unless the user set
 // it, OMP_WAIT_POLICY=PASSIVE, so LibTorch's OpenMP threads sleep after each parallel region
 // instead of spinning on the cores that OpenBLAS's own threads need for the matrix products

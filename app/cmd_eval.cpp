@@ -248,11 +248,9 @@ void AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--merge", a.merge, "merge shard reports instead of evaluating")->excludes(grasps);
   cmd->add_option("--markdown", a.markdown, "Markdown table (default: --out with .md)");
-  cmd->add_option("--protocol", a.protocol,
-                  "physics test: gendexgrasp (the paper's pushes, the default) or gravity (DexGraspNet's six gravity "
-                  "trials); see docs/PROTOCOL.md")
-      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
-      ->capture_default_str();
+  AddProtocolOption(cmd, &a.protocol,
+                    "physics test: gendexgrasp (the paper's pushes, the default) or gravity (DexGraspNet's six gravity "
+                    "trials); see docs/PROTOCOL.md");
   cmd->add_option("-o,--out", a.out, "report JSON")->required();
   cmd->callback([data] { RunEval(a, ResolveDataRoot(*data)); });
 }

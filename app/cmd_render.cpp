@@ -181,9 +181,7 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--backend", o.backend, "osmesa | glfw | auto")->capture_default_str();
-  cmd->add_option("--protocol", o.protocol, "with --shake-time: the physics test, gendexgrasp or gravity")
-      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
-      ->capture_default_str();
+  AddProtocolOption(cmd, &o.protocol, "with --shake-time: the physics test, gendexgrasp or gravity");
   cmd->add_option("--shake-time", o.shake_time,
                   "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)");
   cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");

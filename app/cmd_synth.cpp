@@ -404,9 +404,7 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--per-object", a.per_object, "validated grasps to keep per object")->capture_default_str();
   cmd->add_option("--max-attempts", a.max_attempts, "attempts per object at most (default max(100, 20 x per-object))");
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
-  cmd->add_option("--protocol", a.protocol, "physics test a grasp must pass to be kept: gendexgrasp or gravity")
-      ->check(CLI::IsMember({"gendexgrasp", "gravity"}))
-      ->capture_default_str();
+  AddProtocolOption(cmd, &a.protocol, "physics test a grasp must pass to be kept: gendexgrasp or gravity");
   cmd->add_option("--seed", a.seed, "base seed of all attempts")->capture_default_str();
   cmd->add_option("--keypoint-radius", a.keypoint_radius,
                   "m: contacts only this near a keypoint of the same finger or the palm (0: anywhere on it)")

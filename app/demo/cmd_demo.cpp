@@ -244,12 +244,7 @@ void DemoJob::Report(double total) {
 void RunDemo(const DemoArgs& a, const std::string& data_flag) {
   const DataRoot root = ResolveDataRoot(data_flag);
   if (a.real && !root) throw Error("--real needs the GenDexGrasp data (--data or GEOMATCH_DATA)");
-  DemoJob job(a, root, [] {
-    std::error_code ec;
-    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) throw Error("demo: cannot find its own executable (/proc/self/exe)");
-    return self;
-  }());
+  DemoJob job(a, root, SelfExecutable("demo"));
   job.Run();
 }
 

@@ -35,15 +35,6 @@ struct OnboardArgs {
   int per_object = 10, epochs = 10, jobs = 0;
 };
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 std::string JoinList(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& s : items) out += (out.empty() ? "" : ",") + s;
@@ -135,7 +126,6 @@ void OnboardJob::Check() {
               std::to_string(model_.NumCoupled()) + " coupled");
   check_ = CheckHand(model_, a_.keypoints.empty() ? std::nullopt : std::optional(LoadKeypoints(a_.keypoints, model_)));
   for (const std::string& w : check_.warnings) std::cerr << "  warning: " << w << "\n";
-  run_->Run("", "hand-info", With({"hand-info", hand_}));  // the full text, in logs/
 }
 
 // --keypoints as given, else a suggestion (kept across reruns, so a person may edit it).
@@ -265,12 +255,7 @@ void AddOnboardCommand(CLI::App& app) {
   cmd->add_option("--ranks", a.ranks, "keypoint-0 ranks of the predicted grasps (one each per object)")->capture_default_str();
   cmd->add_option("-j,--jobs", a.jobs, "worker processes (default: all cores)")->check(CLI::Range(1, 256));
   std::string* data = AddDataOption(cmd);
-  cmd->callback([data] {
-    std::error_code ec;
-    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) throw Error("onboard: cannot find its own executable (/proc/self/exe)");
-    OnboardJob(a, ResolveDataRoot(*data), self).Run();
-  });
+  cmd->callback([data] { OnboardJob(a, ResolveDataRoot(*data), SelfExecutable("onboard")).Run(); });
 }
 
 }  // namespace geomatch::app

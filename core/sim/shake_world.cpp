@@ -92,6 +92,21 @@ double DriveValue(const DofDrive& d) {
   return d.start + (d.slider ? dJointGetSliderPosition(d.joint) : dJointGetHingeAngle(d.joint));
 }
 
+double DriveRate(const DofDrive& d) {
+  return d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
+}
+
+// The joint's motor: run at `speed` with at most `effort` (N m, or N for a slider).
+void SetMotor(const DofDrive& d, double speed, double effort) {
+  if (d.slider) {
+    dJointSetSliderParam(d.joint, dParamVel, speed);
+    dJointSetSliderParam(d.joint, dParamFMax, effort);
+  } else {
+    dJointSetHingeParam(d.joint, dParamVel, speed);
+    dJointSetHingeParam(d.joint, dParamFMax, effort);
+  }
+}
+
 }  // namespace
 
 struct ShakeWorld::Impl {
@@ -268,32 +283,17 @@ void ShakeWorld::Impl::Drive() {
   for (const DofDrive& d : drives) {
     if (d.follows >= 0) {
       const DofDrive& p = drives[d.follows];
-      const double parent_rate = p.slider ? dJointGetSliderPositionRate(p.joint) : dJointGetHingeAngleRate(p.joint);
       const double e = d.multiplier * DriveValue(p) + d.offset - DriveValue(d);
-      const double speed = d.multiplier * parent_rate + e / dt;
-      if (d.slider) {
-        dJointSetSliderParam(d.joint, dParamVel, speed);
-        dJointSetSliderParam(d.joint, dParamFMax, kMaxCouplingEffort);
-      } else {
-        dJointSetHingeParam(d.joint, dParamVel, speed);
-        dJointSetHingeParam(d.joint, dParamFMax, kMaxCouplingEffort);
-      }
+      SetMotor(d, d.multiplier * DriveRate(p) + e / dt, kMaxCouplingEffort);
       continue;
     }
     const double e = d.target - DriveValue(d);
-    const double v = d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
+    const double v = DriveRate(d);
     // No damping (kGravity's drives): the motor runs at the speed cap towards the target, with
     // the spring's force; the cap is what keeps ODE's motor from overshooting.
     const double speed = o.damping > 0 ? std::clamp(o.stiffness / o.damping * e, -o.max_speed, o.max_speed)
                                        : (e > 0 ? o.max_speed : e < 0 ? -o.max_speed : 0.0);
-    const double effort = std::min(std::abs(o.stiffness * e - o.damping * v), kMaxDriveEffort);
-    if (d.slider) {
-      dJointSetSliderParam(d.joint, dParamVel, speed);
-      dJointSetSliderParam(d.joint, dParamFMax, effort);
-    } else {
-      dJointSetHingeParam(d.joint, dParamVel, speed);
-      dJointSetHingeParam(d.joint, dParamFMax, effort);
-    }
+    SetMotor(d, speed, std::min(std::abs(o.stiffness * e - o.damping * v), kMaxDriveEffort));
   }
 }
 
