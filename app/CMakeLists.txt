@@ -22,6 +22,7 @@ add_executable(geomatch
   cmd_synth.cpp
   cmd_dataset.cpp
   cmd_baseline.cpp
+  cmd_grasps.cpp
   shake_report.cpp)
 target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik geomatch_sim geomatch_eval
   geomatch_synth geomatch_baselines CLI11::CLI11)

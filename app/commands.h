@@ -19,5 +19,6 @@ void AddEvalCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddDatasetCommand(CLI::App& app);
 void AddBaselineCommand(CLI::App& app);
+void AddGraspsCommand(CLI::App& app);
 
 }  // namespace geomatch::app

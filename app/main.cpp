@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddSynthCommand(app);
   geomatch::app::AddDatasetCommand(app);
   geomatch::app::AddBaselineCommand(app);
+  geomatch::app::AddGraspsCommand(app);
   // Listed for --help; run by geomatch-learn (see RunLearn). Nested ones (dataset import) are
   // listed by their parent command.
   for (const geomatch::app::LearnCommand& c : kLearnCommands) {

@@ -19,6 +19,8 @@ PACKAGES=(
   pybind11-dev python3-dev python3-pytest python3-numpy
   # the size check of the style guide (scripts/check_size.sh)
   universal-ctags
+  # the cluster scripts' test on a real one-node Slurm (tests/slurm)
+  slurm-wlm munge
 )
 
 missing=()

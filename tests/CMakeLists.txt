@@ -89,3 +89,12 @@ if(TARGET geomatch_python)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GEOMATCH_CLI=$<TARGET_FILE:geomatch>;PYTHONDONTWRITEBYTECODE=1")
   add_dependencies(geomatch_python geomatch)
 endif()
+
+# The cluster scripts (scripts/slurm) on a real one-node Slurm that the test starts and stops;
+# skipped (exit 77) where Slurm is not installed or cannot start.
+if(NOT GEOMATCH_SANITIZE)
+  add_test(NAME Slurm.ArraysMatchOneMachineAndSurviveRequeue
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:geomatch> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Slurm.ArraysMatchOneMachineAndSurviveRequeue PROPERTIES
+    LABELS "e2e;slurm" SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

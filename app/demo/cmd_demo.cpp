@@ -212,14 +212,7 @@ void DemoJob::ShakeTests() {
   for (const Variant& v : ex_.variants) labels.push_back({v.key, v.label, v.group});
   for (const auto& [method, label, group] : labels) {
     const fs::path joined = out_ / ("grasps-" + method + ".json"), report = out_ / ("eval-" + method + ".json");
-    GraspsFile all;
-    for (const fs::path& f : files_[method]) {
-      for (GraspEntry& g : ReadGraspsFile(f).grasps) {
-        g.hand = RebaseHandRef(g.hand, f, joined);  // a URDF path, relative to the file it is in
-        all.grasps.push_back(std::move(g));
-      }
-    }
-    WriteGraspsFile(joined, all, -1);
+    WriteGraspsFile(joined, JoinGraspsFiles(files_[method], joined), -1);
     run_->Run("shake test: " + label, "eval-" + method,
               WithData({"eval", "--grasps", joined.string(), "-j", jobs_, "-o", report.string()}));
     methods_.push_back(Summary(label, report));

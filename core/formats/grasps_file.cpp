@@ -4,6 +4,7 @@
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
+#include "core/hand/hand_ref.h"
 
 namespace geomatch {
 namespace {
@@ -199,5 +200,24 @@ void WriteGraspsFile(const fs::path& path, const GraspsFile& file, int indent) {
 }
 
 std::vector<GraspEntry> ReadGrasps(const fs::path& path) { return ReadGraspsFile(path).grasps; }
+
+GraspsFile JoinGraspsFiles(const std::vector<fs::path>& files, const fs::path& joined) {
+  GraspsFile all;
+  for (size_t k = 0; k < files.size(); ++k) {
+    GraspsFile part = ReadGraspsFile(files[k]);
+    auto agree = [&](auto& kept, const auto& field) {
+      if (k == 0) kept = field;
+      else if (kept != field) kept.reset();
+    };
+    agree(all.model, part.model);
+    agree(all.method, part.method);
+    agree(all.seed, part.seed);
+    for (GraspEntry& g : part.grasps) {
+      g.hand = RebaseHandRef(g.hand, files[k], joined);
+      all.grasps.push_back(std::move(g));
+    }
+  }
+  return all;
+}
 
 }  // namespace geomatch

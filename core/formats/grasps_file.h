@@ -60,4 +60,9 @@ void WriteGraspsFile(const std::filesystem::path& path, const GraspsFile& file, 
 // The entries alone, for callers that need nothing of the header.
 std::vector<GraspEntry> ReadGrasps(const std::filesystem::path& path);
 
+// The entries of `files`, in order, as one grasps file that will be written at `joined`: a URDF
+// hand's path is rebased from the file it was in onto `joined`. The header keeps a field only
+// where every file agrees on it.
+GraspsFile JoinGraspsFiles(const std::vector<std::filesystem::path>& files, const std::filesystem::path& joined);
+
 }  // namespace geomatch

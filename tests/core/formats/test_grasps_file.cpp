@@ -132,5 +132,37 @@ TEST(GraspsFile, BadEntriesNameTheFileTheGraspAndTheField) {
   }
 }
 
+// grasps join: entries in order, a URDF hand rebased from its file onto the joined file, the header
+// kept only where the files agree.
+TEST(GraspsFile, JoinKeepsOrderRebasesUrdfHandsAndKeepsAgreedHeaders) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.path() / "a" / "hands");
+  std::filesystem::create_directories(dir.path() / "out");
+  GraspsFile a, b;
+  a.model = b.model = "run/best.pt";
+  a.method = "random";
+  b.method = "approach";
+  a.seed = b.seed = 7;
+  a.grasps = {FullEntry(), FullEntry()};
+  a.grasps[1].hand = "hands/new.urdf";  // relative to a's folder
+  a.grasps[1].index = 1;
+  b.grasps = {FullEntry()};
+  b.grasps[0].object = "torus";
+  WriteGraspsFile(dir.path() / "a" / "g.json", a);
+  WriteGraspsFile(dir.path() / "b.json", b);
+  const std::filesystem::path joined = dir.path() / "out" / "all.json";
+  const GraspsFile all = JoinGraspsFiles({dir.path() / "a" / "g.json", dir.path() / "b.json"}, joined);
+  ASSERT_EQ(all.grasps.size(), 3u);
+  EXPECT_EQ(all.grasps[0].hand, "gripper3");
+  EXPECT_EQ(all.grasps[1].hand, "../a/hands/new.urdf");
+  EXPECT_EQ(all.grasps[1].index, 1);
+  EXPECT_EQ(all.grasps[2].object, "torus");
+  EXPECT_EQ(all.model, "run/best.pt");
+  EXPECT_EQ(all.seed, 7u);
+  EXPECT_FALSE(all.method.has_value());  // random and approach: not one method
+  EXPECT_NE(ErrorOf(dir.path() / "missing.json"), "");
+  EXPECT_THROW(JoinGraspsFiles({dir.path() / "b.json", dir.path() / "missing.json"}, joined), Error);
+}
+
 }  // namespace
 }  // namespace geomatch
