@@ -122,7 +122,7 @@ nlohmann::json BatchIdentity(const std::vector<GraspEntry>& grasps, const std::s
 
 // The merged outcomes must be the whole batch: one identity, every index from 0 to size - 1.
 void CheckCoverage(const nlohmann::json& batch, const std::map<int, std::string>& seen) {
-  const int size = batch.at("size").get<int>();
+  const int size = JsonInteger<int>(batch.at("size"));
   std::vector<int> missing;
   for (int i = 0; i < size; ++i) {
     if (!seen.count(i)) missing.push_back(i);

@@ -7,9 +7,11 @@ add_library(geomatch_common
   common/rng.cpp
   common/xml_check.cpp
   common/process_pool.cpp
-  common/subprocess.cpp)
+  common/subprocess.cpp
+  common/zip_check.cpp)
 target_include_directories(geomatch_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(geomatch_common PUBLIC nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)
+target_link_libraries(geomatch_common PUBLIC nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 target_compile_definitions(geomatch_common PRIVATE
   GEOMATCH_ASSETS_DIR="${GEOMATCH_ASSETS_DIR}")
 

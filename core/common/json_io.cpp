@@ -1,6 +1,8 @@
 #include "core/common/json_io.h"
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/common/atomic_file.h"
@@ -31,6 +33,21 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
 void WriteJsonFileAtomically(const std::filesystem::path& path, const nlohmann::json& value,
                              int indent) {
   WriteTextAtomically(path, value.dump(indent) + "\n");
+}
+
+std::vector<float> JsonFloats(const nlohmann::json& v) {
+  if (!v.is_array()) throw JsonValueError("expected a list of numbers, got " + std::string(v.type_name()));
+  std::vector<float> out;
+  out.reserve(v.size());
+  for (const auto& x : v) {
+    if (!x.is_number()) throw JsonValueError("expected a number, got " + std::string(x.type_name()));
+    const double d = x.get<double>();
+    if (!std::isfinite(d) || std::abs(d) > std::numeric_limits<float>::max()) {
+      throw JsonValueError("number " + x.dump() + " is not a finite float");
+    }
+    out.push_back(static_cast<float>(d));
+  }
+  return out;
 }
 
 }  // namespace geomatch

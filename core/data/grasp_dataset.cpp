@@ -92,7 +92,7 @@ Manifest ManifestFromJson(const nlohmann::json& j, const fs::path& path) {
     for (const auto& [name, h] : j.at("hands").items()) {
       ManifestHand hand;
       hand.source = h.value("source", "");
-      hand.dof = h.at("dof").get<int>();
+      hand.dof = JsonInteger<int>(h.at("dof"));
       hand.joints = h.at("joints").get<std::vector<std::string>>();
       hand.keypoints = h.at("keypoints");
       hand.keypoints_hash = h.at("keypoints_hash").get<std::string>();
@@ -106,7 +106,7 @@ Manifest ManifestFromJson(const nlohmann::json& j, const fs::path& path) {
       m.hands[name] = std::move(hand);
     }
     for (const auto& [name, o] : j.at("objects").items()) {
-      m.objects[name] = {o.at("cloud").get<std::string>(), o.at("points").get<int>(), o.value("source", name)};
+      m.objects[name] = {o.at("cloud").get<std::string>(), JsonInteger<int>(o.at("points")), o.value("source", name)};
     }
   } catch (const nlohmann::json::exception& e) {
     return fail(std::string("malformed manifest: ") + e.what());
@@ -156,8 +156,8 @@ GraspRecord RecordFromJson(const nlohmann::json& j, const std::string& where) {
   try {
     r.hand = j.at("hand").get<std::string>();
     r.object = j.at("object").get<std::string>();
-    r.attempt = j.at("attempt").get<int>();
-    r.seed = j.at("seed").get<uint64_t>();
+    r.attempt = JsonInteger<int>(j.at("attempt"));
+    r.seed = JsonInteger<uint64_t>(j.at("seed"));
     r.kept = j.at("kept").get<bool>();
     const auto q = j.at("q").get<std::vector<double>>();
     r.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));

@@ -33,7 +33,7 @@ class EntryReader {
   std::optional<int> OptInt(const char* key) const {
     if (!Has(key)) return std::nullopt;
     if (!j_[key].is_number_integer()) Fail(std::string("has a \"") + key + "\" that is not an integer");
-    return j_[key].get<int>();
+    return JsonInteger<int>(j_[key]);
   }
   std::optional<double> OptNumber(const char* key) const {
     if (!Has(key)) return std::nullopt;
@@ -110,8 +110,8 @@ GraspEntry RecordFromJson(const fs::path& path, const nlohmann::json& j, size_t 
     for (const char* key : {"points", "directions"}) {
       if (!t.contains(key) || !t[key].is_number_integer()) r.Fail(std::string("needs touch.") + key + " as an integer");
     }
-    touch.points = t["points"].get<int>();
-    touch.directions = t["directions"].get<int>();
+    touch.points = JsonInteger<int>(t["points"]);
+    touch.directions = JsonInteger<int>(t["directions"]);
     touch.surround = r.Number(t.value("surround", nlohmann::json()), "touch.surround");
     touch.max_penetration = r.Number(t.value("max_penetration_m", nlohmann::json()), "touch.max_penetration_m");
     g.touch = touch;
@@ -129,7 +129,7 @@ GraspEntry RecordFromJson(const fs::path& path, const nlohmann::json& j, size_t 
   });
   g.vertices = r.OptList<int>("vertices", [&](const nlohmann::json& v, const std::string& name) {
     if (!v.is_number_integer() || v.get<long long>() < 0) r.Fail("has a " + name + " that is not a vertex index");
-    return v.get<int>();
+    return JsonInteger<int>(v);
   });
   return g;
 }
@@ -177,7 +177,7 @@ GraspsFile ReadGraspsFile(const fs::path& path) {
     if (j.contains("method") && j["method"].is_string()) file.method = j["method"].get<std::string>();
     if (j.contains("seed")) {
       if (!j["seed"].is_number_unsigned()) ThrowFileError(path, "\"seed\" must be a non-negative integer");
-      file.seed = j["seed"].get<uint64_t>();
+      file.seed = JsonInteger<uint64_t>(j["seed"]);
     }
   } else if (j.is_object() && j.contains("q")) {
     single = nlohmann::json::array({j});

@@ -54,14 +54,14 @@ LikelihoodMaps ReadLikelihoodMaps(const fs::path& path) {
       if (p[v].size() != 3) throw std::runtime_error("a point is not [x, y, z]");
       for (int k = 0; k < 3; ++k) m.points(static_cast<Eigen::Index>(v), k) = p[v].at(k).get<double>();
     }
-    m.likelihood = j.at("likelihood").get<std::vector<std::vector<float>>>();
+    for (const auto& map : j.at("likelihood")) m.likelihood.push_back(JsonFloats(map));
     for (const auto& g : j.at("grasps")) {
       MapsGrasp s;
-      s.rank = g.at("rank").get<int>();
-      const auto v = g.at("vertices").get<std::vector<int>>();
+      s.rank = JsonInteger<int>(g.at("rank"));
+      const auto v = JsonIntegers<int>(g.at("vertices"));
       if (v.size() != kKeypoints) throw std::runtime_error("a grasp needs 6 vertices");
       std::copy(v.begin(), v.end(), s.vertex.begin());
-      s.marginals = g.at("marginals").get<std::vector<std::vector<float>>>();
+      for (const auto& marginal : g.at("marginals")) s.marginals.push_back(JsonFloats(marginal));
       s.q = g.at("q").get<std::vector<double>>();
       m.grasps.push_back(std::move(s));
     }

@@ -98,6 +98,16 @@ PointCloud ReadPly(const std::filesystem::path& path) {
     if (!column.count(name)) ThrowFileError(path, std::string("PLY vertex has no '") + name + "'");
   }
   const bool has_normals = column.count("nx") && column.count("ny") && column.count("nz");
+  // Every vertex takes at least a byte: a count beyond the data is refused before anything is
+  // allocated for it (a huge count would otherwise exhaust memory).
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff data_bytes = in.tellg() - data_start;
+  in.seekg(data_start);
+  if (header.vertex_count > data_bytes) {
+    ThrowFileError(path, "PLY header counts " + std::to_string(header.vertex_count) + " vertices, but only " +
+                             std::to_string(data_bytes) + " bytes of data follow it");
+  }
   PointCloud cloud;
   cloud.points.resize(header.vertex_count, 3);
   if (has_normals) cloud.normals.resize(header.vertex_count, 3);

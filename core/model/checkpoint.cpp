@@ -5,6 +5,8 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/json_io.h"
+#include "core/common/zip_check.h"
 
 namespace geomatch {
 namespace fs = std::filesystem;
@@ -43,6 +45,9 @@ void SaveCheckpoint(const fs::path& path, GeoMatchNet& net, torch::optim::Adam* 
 
 CheckpointHeader ReadCheckpointHeader(const fs::path& path) {
   if (!fs::exists(path)) ThrowFileError(path, "checkpoint not found");
+  // Every entry against the CRC-32 the archive records (LibTorch does not check them): altered
+  // weight bytes are refused before anything is read.
+  VerifyZipArchive(path, "corrupt or not a checkpoint");
   torch::serialize::InputArchive archive;
   c10::IValue value;
   try {
@@ -65,7 +70,7 @@ CheckpointHeader ReadCheckpointHeader(const fs::path& path) {
     h.keypoint_hashes = j.at("keypoint_hashes").get<std::map<std::string, std::string>>();
     h.dataset_id = j.at("dataset_id").get<std::string>();
     h.git_revision = j.at("git_revision").get<std::string>();
-    h.epoch = j.at("epoch").get<int>();
+    h.epoch = JsonInteger<int>(j.at("epoch"));
     h.best_val_loss = j.at("best_val_loss").get<double>();
   } catch (const std::exception& e) {
     ThrowFileError(path, std::string("has a bad header: ") + e.what());

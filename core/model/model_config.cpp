@@ -1,6 +1,7 @@
 #include "core/model/model_config.h"
 
 #include "core/common/error.h"
+#include "core/common/json_io.h"
 
 namespace geomatch {
 
@@ -56,12 +57,12 @@ ModelConfig ConfigFromJson(const nlohmann::json& j) {
   ModelConfig c;
   try {
     c.preset = j.at("preset").get<std::string>();
-    c.object_points = j.at("object_points").get<int>();
-    c.hand_points = j.at("hand_points").get<int>();
-    c.hidden = j.at("hidden").get<int>();
-    c.embedding = j.at("embedding").get<int>();
-    c.projection = j.at("projection").get<int>();
-    c.ar_hidden = j.at("ar_hidden").get<int>();
+    c.object_points = JsonInteger<int>(j.at("object_points"));
+    c.hand_points = JsonInteger<int>(j.at("hand_points"));
+    c.hidden = JsonInteger<int>(j.at("hidden"));
+    c.embedding = JsonInteger<int>(j.at("embedding"));
+    c.projection = JsonInteger<int>(j.at("projection"));
+    c.ar_hidden = JsonInteger<int>(j.at("ar_hidden"));
     c.pos_weight_contact = j.at("pos_weight_contact").get<double>();
     c.pos_weight_ar = j.at("pos_weight_ar").get<double>();
     c.logit_scale = j.at("logit_scale").get<double>();
@@ -72,9 +73,9 @@ ModelConfig ConfigFromJson(const nlohmann::json& j) {
     c.beta1 = j.at("beta1").get<double>();
     c.beta2 = j.at("beta2").get<double>();
     c.clip = j.at("clip").get<double>();
-    c.batch = j.at("batch").get<int>();
-    c.epochs = j.at("epochs").get<int>();
-    c.seed = j.at("seed").get<uint64_t>();
+    c.batch = JsonInteger<int>(j.at("batch"));
+    c.epochs = JsonInteger<int>(j.at("epochs"));
+    c.seed = JsonInteger<uint64_t>(j.at("seed"));
     c.augment_sigma = j.at("augment_sigma").get<double>();
     c.augment_clip = j.at("augment_clip").get<double>();
   } catch (const nlohmann::json::exception& e) {

@@ -8,6 +8,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/zip_check.h"
 
 namespace geomatch {
 namespace fs = std::filesystem;
@@ -23,6 +24,10 @@ std::vector<char> ReadBytes(const fs::path& path) {
 c10::IValue Unpickle(const fs::path& path) {
   const std::vector<char> bytes = ReadBytes(path);
   if (bytes.empty()) ThrowFileError(path, "is empty");
+  // torch.save's zip format records a CRC-32 per entry: a damaged file is refused here, not
+  // unpickled into wrong numbers (the older, non-zip format has no checksums to check).
+  const std::string_view view(bytes.data(), bytes.size());
+  if (LooksLikeZip(view)) VerifyZipBytes(view, path.string());
   try {
     return torch::pickle_load(bytes);
   } catch (const c10::Error& e) {

@@ -27,7 +27,7 @@ std::vector<EpochMetrics> ReadHistory(const fs::path& history_file, int last_epo
   std::vector<EpochMetrics> history;
   if (!fs::exists(history_file)) return history;
   for (const auto& e : ReadJsonFile(history_file)) {
-    if (e.at("epoch").get<int>() > last_epoch) break;
+    if (JsonInteger<int>(e.at("epoch")) > last_epoch) break;
     EpochMetrics m;
     m.epoch = e.at("epoch");
     m.train_loss = e.at("train_loss");

@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/common/rng.h"
+#include "core/common/zip_check.h"
 #include "core/data/catalog.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_distance.h"
@@ -352,6 +353,27 @@ TEST(GeoMatchNet, CheckpointsRoundTripAndBadFilesAreRefused) {
   EXPECT_THROW(ReadCheckpointHeader(f.dir / "cut.pt"), Error);
   std::ofstream(f.dir / "text.pt") << "not a checkpoint";
   EXPECT_THROW(ReadCheckpointHeader(f.dir / "text.pt"), Error);
+  // One weight byte changed inside a well-formed archive: the entry's CRC-32 no longer matches.
+  // The byte is the first of the largest entry's data (a weight tensor), found through its local
+  // header (30 bytes, then the name and the extra field, whose lengths are at 26 and 28).
+  const std::vector<ZipEntryCheck> entries = VerifyZipArchive(path);
+  const auto largest = std::max_element(entries.begin(), entries.end(), [](auto& a, auto& b) { return a.size < b.size; });
+  const size_t local = bytes.find(largest->name) - 30;
+  ASSERT_EQ(bytes.substr(local, 4), std::string("PK\x03\x04", 4));
+  auto u16 = [&](size_t at) { return static_cast<unsigned char>(bytes[at]) | static_cast<unsigned char>(bytes[at + 1]) << 8; };
+  std::string flipped = bytes;
+  const size_t data = local + 30 + u16(local + 26) + u16(local + 28);
+  ASSERT_LT(data, bytes.size());
+  flipped[data] = static_cast<char>(flipped[data] ^ 0x10);
+  std::ofstream(f.dir / "flipped.pt", std::ios::binary) << flipped;
+  try {
+    GeoMatchNet victim(c);
+    LoadCheckpoint(f.dir / "flipped.pt", victim);
+    ADD_FAILURE() << "a checkpoint with an altered weight byte loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("flipped.pt: corrupt or not a checkpoint: entry '"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fails its CRC-32 check"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(ReadCheckpointHeader(f.dir / "none.pt"), Error);
   ModelConfig wider = c;
   wider.hidden = 24;
