@@ -21,6 +21,8 @@ PACKAGES=(
   universal-ctags
   # the cluster scripts' test on a real one-node Slurm (tests/slurm)
   slurm-wlm munge
+  # the loaders' fuzzers (scripts/fuzz.sh)
+  clang-16 libfuzzer-16-dev libclang-rt-16-dev
 )
 
 missing=()

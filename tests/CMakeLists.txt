@@ -18,6 +18,9 @@ function(geomatch_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Every loader of outside input against the fuzz corpus (and, with GEOMATCH_FUZZ, libFuzzer).
+add_subdirectory(fuzz)
+
 # The style guide's size rules (no file over 500 lines, no function over 100 outside tests/).
 find_program(CTAGS ctags)
 if(CTAGS)
@@ -26,7 +29,8 @@ if(CTAGS)
 endif()
 
 # One test program per core library, its sources mirroring core/<folder>/ (test_<file>.cpp).
-geomatch_add_test(test_common LABEL unit SOURCES core/common/test_process_pool.cpp)
+geomatch_add_test(test_common LABEL unit SOURCES core/common/test_process_pool.cpp core/common/test_zip_check.cpp)
+target_compile_definitions(test_common PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 geomatch_add_test(test_geometry LABEL unit SOURCES
   core/geometry/test_tri_mesh.cpp core/geometry/test_mesh_io.cpp core/geometry/test_surface_sampler.cpp
   core/geometry/test_knn_graph.cpp core/geometry/test_point_cloud_io.cpp core/geometry/test_surface_distance.cpp

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Fuzzes every loader of outside input (tests/fuzz/fuzz_loaders.cpp: URDF, OBJ and STL meshes, PLY
+# clouds, the JSON inputs, data-set JSONL, zip archives) with libFuzzer, AddressSanitizer and
+# UndefinedBehaviorSanitizer, built with clang-16 into build-fuzz/.
+#   scripts/fuzz.sh [-t SECONDS_PER_TARGET] [-j PARALLEL] [target ...]   (default: 60 s, 2, all)
+# Each target starts from tests/fuzz/corpus/<target> plus what earlier runs found interesting
+# (build-fuzz/corpus/<target>). A crash, leak, timeout or out-of-memory input is kept under
+# build-fuzz/findings/<target>/ and fails the run; once fixed, copy it into tests/fuzz/corpus/<target>/
+# (with a .expect file giving the error it must now produce) and ctest keeps it as a regression.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=60 parallel=2 targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -t) seconds=$2; shift 2 ;;
+    -j) parallel=$2; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "fuzz: unknown option $1 (see --help)" >&2; exit 1 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || targets=(urdf obj stl ply json jsonl zip)
+bash scripts/setup.sh >/dev/null
+command -v clang++-16 >/dev/null || { echo "fuzz: needs clang-16 and libfuzzer-16-dev (scripts/setup.sh installs them)" >&2; exit 1; }
+cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-16 -DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=Fuzz \
+  -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" \
+  -DGEOMATCH_FUZZ=ON -DGEOMATCH_BUILD_BENCH=OFF -DGEOMATCH_BUILD_PYTHON=OFF >build-fuzz.cmake.log 2>&1 \
+  || { tail -20 build-fuzz.cmake.log >&2; exit 1; }
+cmake --build build-fuzz -j "${JOBS:-2}" --target fuzzers
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp
+symbolizer=$(command -v llvm-symbolizer-16 || command -v llvm-symbolizer || true)
+[ -z "$symbolizer" ] || export ASAN_SYMBOLIZER_PATH=$symbolizer
+run_one() {  # target seconds
+  local t=$1 corpus=build-fuzz/corpus/$1 findings=build-fuzz/findings/$1 log=build-fuzz/fuzz-$1.log
+  mkdir -p "$corpus" "$findings"
+  find "tests/fuzz/corpus/$t" -type f ! -name '*.expect' -exec cp {} "$corpus/" \;
+  local rc=0
+  "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$2" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || rc=$?
+  local runs; runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  if [ $rc -ne 0 ]; then
+    echo "fuzz $t: FAILED after ${runs:-?} executions: $(ls "$findings" | head -3 | tr '\n' ' ')(log: $log)"
+    return 1
+  fi
+  echo "fuzz $t: ${runs:-?} executions in $2 s, no crash; corpus $(ls "$corpus" | wc -l) inputs"
+}
+export -f run_one
+printf '%s\n' "${targets[@]}" | xargs -P "$parallel" -I{} bash -c "run_one {} $seconds"

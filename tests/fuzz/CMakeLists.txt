@@ -1,0 +1,26 @@
+# The loaders' fuzz targets (fuzz_loaders.cpp). With GEOMATCH_FUZZ=ON (clang; scripts/fuzz.sh)
+# they are libFuzzer programs fuzz_<target>. In every other build the same code is a plain
+# program run by ctest over the committed corpus, tests/fuzz/corpus/<target>: bad inputs a user
+# could give and every input fuzzing ever crashed on, so each finding stays a regression test.
+set(GEOMATCH_FUZZ_TARGETS urdf obj stl ply json jsonl zip)
+if(GEOMATCH_FUZZ)
+  add_custom_target(fuzzers)
+endif()
+foreach(t ${GEOMATCH_FUZZ_TARGETS})
+  if(GEOMATCH_FUZZ)
+    set(exe fuzz_${t})
+    add_executable(${exe} fuzz_loaders.cpp)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzzers ${exe})
+  else()
+    set(exe fuzz_corpus_${t})
+    add_executable(${exe} fuzz_loaders.cpp)
+    target_compile_definitions(${exe} PRIVATE GEOMATCH_FUZZ_DRIVER)
+    add_dependencies(unit_tests ${exe})
+    add_test(NAME Fuzz.Corpus.${t} COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+    set_tests_properties(Fuzz.Corpus.${t} PROPERTIES LABELS unit
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
+  target_compile_definitions(${exe} PRIVATE GEOMATCH_FUZZ_TARGET="${t}")
+  target_link_libraries(${exe} PRIVATE geomatch_data geomatch_eval geomatch_formats)
+endforeach()

@@ -1,0 +1,1 @@
+<robot name="r"><link name="base"><visual><geometry><mesh filename="package://nowhere/x.stl"/></geometry></visual></link></robot>

@@ -1,0 +1,1 @@
+<robot name="r"><link name="base"/><joint name="a" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="a"/></joint><link name="l1"/></robot>
