@@ -1,9 +1,12 @@
 #include "app/cli_util.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -70,6 +73,36 @@ bool SetLearnEnvironment() {
   if (std::getenv("OMP_WAIT_POLICY")) return false;
   ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
   return true;
+}
+
+// Object names from a list file (one per line, '#' comments), a comma-separated list, or one mesh file.
+std::vector<std::string> ReadObjectList(const std::string& text) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  auto add = [&](std::string name) {
+    const auto b = name.find_first_not_of(" \t\r"), e = name.find_last_not_of(" \t\r");
+    if (b == std::string::npos) return;
+    name = name.substr(b, e - b + 1);
+    if (name.empty() || name[0] == '#') return;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  };
+  std::error_code ec;  // a long a,b,c list is no file name (ENAMETOOLONG), not an error
+  std::string ext = fs::path(text).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool mesh_ext = ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".off" || ext == ".dae";
+  if (mesh_ext && text.find(',') == std::string::npos && fs::is_regular_file(text, ec)) {
+    return {text};  // one mesh file is one object, not a list of names
+  }
+  if (fs::is_regular_file(text, ec)) {
+    std::ifstream in(text);
+    for (std::string line; std::getline(in, line);) add(line.substr(0, line.find('#')));
+    if (names.empty()) ThrowFileError(text, "lists no objects");
+  } else {
+    std::stringstream in(text);
+    for (std::string name; std::getline(in, name, ',');) add(name);
+    if (names.empty()) throw Error("--objects: no object names in '" + text + "' (a list file or a,b,c)");
+  }
+  return names;
 }
 
 }  // namespace geomatch::app

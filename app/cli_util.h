@@ -19,6 +19,9 @@ int ReportParseError(const CLI::App& app, const CLI::ParseError& e, const char* 
 DataRoot ResolveDataRoot(const std::string& flag);
 // "i/N" of --shard: this is part i (0-based) of N.
 std::pair<int, int> ParseShard(const std::string& text);
+// Object names from a list file (one per line, '#' comments), a comma-separated list, or one
+// mesh file (that object); duplicates dropped. Throws for a list with no names.
+std::vector<std::string> ReadObjectList(const std::string& text);
 // "a,b,c" -> {"a", "b", "c"} (empty items dropped).
 std::vector<std::string> SplitList(const std::string& text);
 // The key a data set files an object under: a mesh path's stem, else the name itself.

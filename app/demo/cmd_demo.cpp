@@ -249,8 +249,8 @@ void AddDemoCommand(CLI::App& app) {
       "demo", "Main job: synthesise, train, predict on held-out objects, shake-test against baselines, report");
   cmd->add_option("-o,--out", a.out, "report folder (resumes what is there)")->capture_default_str();
   cmd->add_option("--hands", a.hands, "hands (a,b); default: the built-in gripper2,gripper3, or the five with --real");
-  cmd->add_option("--train-objects", a.train_objects, "training objects (a,b; names or meshes)");
-  cmd->add_option("--test-objects", a.test_objects, "held-out objects (a,b)");
+  cmd->add_option("--train-objects", a.train_objects, "training objects (a,b or a list file; names or meshes)");
+  cmd->add_option("--test-objects", a.test_objects, "held-out objects (a,b or a list file, e.g. assets/splits/heldout_nonconvex.txt)");
   cmd->add_option("--dataset", a.dataset, "train on this existing data set instead of synthesising one");
   cmd->add_option("--per-object", a.per_object, "synthesised grasps per hand and object (default 40; quick 2)");
   cmd->add_option("--epochs", a.epochs, "training epochs (default 30; quick 1)");

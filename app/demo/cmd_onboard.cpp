@@ -55,8 +55,8 @@ class OnboardJob {
     if (a.train_objects.empty() || a.test_objects.empty()) {
       WriteBuiltinObjects(out_ / "objects", false, &train_, &test_);
     }
-    if (!a.train_objects.empty()) train_ = SplitList(a.train_objects);
-    if (!a.test_objects.empty()) test_ = SplitList(a.test_objects);
+    if (!a.train_objects.empty()) train_ = ReadObjectList(a.train_objects);
+    if (!a.test_objects.empty()) test_ = ReadObjectList(a.test_objects);
     if (root_) data_ = {"--data", root_->string()};
     jobs_ = std::to_string(a.jobs > 0 ? a.jobs : DefaultJobs());
     // Titled steps: check, keypoints, synth, train, and per model a prediction per object and a test.
@@ -248,8 +248,8 @@ void AddOnboardCommand(CLI::App& app) {
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: suggest one into <out>/keypoints.json)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--model", a.model, "checkpoint of other hands: zero-shot first, then fine-tuned (default: train anew)");
-  cmd->add_option("--train-objects", a.train_objects, "synthesis objects (a,b; default: the built-in training shapes)");
-  cmd->add_option("--test-objects", a.test_objects, "held-out objects (a,b; default: the built-in held-out shapes)");
+  cmd->add_option("--train-objects", a.train_objects, "synthesis objects (a,b or a list file; default: the built-in training shapes)");
+  cmd->add_option("--test-objects", a.test_objects, "held-out objects (a,b or a list file; default: the built-in held-out shapes)");
   cmd->add_option("--per-object", a.per_object, "synthesised grasps per object")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--epochs", a.epochs, "training epochs")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--ranks", a.ranks, "keypoint-0 ranks of the predicted grasps (one each per object)")->capture_default_str();

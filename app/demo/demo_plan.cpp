@@ -100,8 +100,8 @@ Plan MakePlan(const DemoArgs& a, const DataRoot& root, const fs::path& out) {
                         : std::vector<std::string>{"gripper2", "gripper3"};
   }
   if (!a.train_objects.empty() || !a.test_objects.empty()) {
-    plan.train = SplitList(a.train_objects);
-    plan.test = SplitList(a.test_objects);
+    if (!a.train_objects.empty()) plan.train = ReadObjectList(a.train_objects);
+    if (!a.test_objects.empty()) plan.test = ReadObjectList(a.test_objects);
     if (plan.test.empty()) throw Error("--test-objects is needed with --train-objects");
     if (plan.train.empty() && a.dataset.empty()) throw Error("--train-objects (or --dataset) is needed with --test-objects");
   } else if (a.real) {

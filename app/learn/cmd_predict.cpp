@@ -274,7 +274,7 @@ void AddPredictCommand(CLI::App& app) {
                       "--candidates' sampled chains draw each AR step in proportion to the vertices' probability, "
                       "among this many most likely ones (0: among all)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1000000));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

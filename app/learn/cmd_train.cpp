@@ -92,8 +92,8 @@ void AddTrainCommand(CLI::App& app) {
   train->add_option("--preset", t.preset, "paper | cpu")->capture_default_str();
   train->add_option("--hands", t.hands, "train on these hands only (a,b,c)");
   train->add_option("--val-objects", t.val_objects, "validation objects (a,b); default every fifth object");
-  train->add_option("--epochs", t.epochs, "epochs (default: the preset's)")->check(CLI::PositiveNumber);
-  train->add_option("--batch", t.batch, "batch size (default: the preset's)")->check(CLI::PositiveNumber);
+  train->add_option("--epochs", t.epochs, "epochs (default: the preset's)")->check(CLI::Range(1, 100000));
+  train->add_option("--batch", t.batch, "batch size (default: the preset's)")->check(CLI::Range(1, 65536));
   train->add_option("--seed", t.seed, "seed of the weights, shuffles and augmentation (default: the preset's, 42)");
   train->add_option("--per-object", t.per_object, "use the first N grasps of each hand and object only (training and validation)");
   train->add_option("--init", t.init, "start from this checkpoint's weights (fine-tuning; same preset)")
