@@ -27,6 +27,13 @@ finish() {
     while read -r state; do [ "$state" = COMPLETED ] || fail "job $id ended $state"; done < <(slurm_local_job_state "$id")
   done
 }
+# Each task's run time as Slurm measured it ("<job>_<task> 00:00:03"), for the closing figures.
+runtimes() {
+  local id
+  for id in "$@"; do
+    scontrol show job -o "$id" 2>/dev/null | sed -n 's/^JobId=[0-9]* ArrayJobId=\([0-9]*\) ArrayTaskId=\([0-9]*\) .*RunTime=\([^ ]*\).*/  array \1 task \2: \3/p; s/^JobId=\([0-9]*\) .*JobName=\([^ ]*\) .*RunTime=\([^ ]*\).*/  job \1 (\2): \3/p' | sort -u
+  done
+}
 sb() { sbatch --parsable --output="logs/%x-%A_%a.out" "$@"; }
 objects=box,sphere,cylinder,torus
 
@@ -35,6 +42,7 @@ step "1. synth: one machine, then a 2-task array"
 synth=$(sb --array=0-1 --cpus-per-task=1 "$src/scripts/slurm/synth.sbatch" --hand gripper2 --objects $objects \
         --per-object 3 -o ds)
 finish "$synth"
+runtimes "$synth"
 python3 "$src/tests/slurm/compare_runs.py" datasets ref ds || fail "the array's data set differs"
 [ "$(ls ds/grasps)" = "$(printf 'gripper2.shard-0-of-2.jsonl\ngripper2.shard-1-of-2.jsonl')" ] || fail "shard files: $(ls ds/grasps)"
 
@@ -42,6 +50,7 @@ step "2. eval: a 2-task array and the merge job after it, then one machine"
 ev=$(sb --array=0-1 --cpus-per-task=1 "$src/scripts/slurm/eval.sbatch" reports --dataset ds --hand gripper2)
 merge=$(sb --dependency=afterok:"$ev" "$src/scripts/slurm/merge.sbatch" reports)
 finish "$ev" "$merge"
+runtimes "$ev" "$merge"
 "$geomatch" eval --dataset ds --hand gripper2 -j 2 -o one.json >logs/one-eval.txt 2>&1
 python3 "$src/tests/slurm/compare_runs.py" reports one.json reports/report.json || fail "the merged report differs"
 [ -s reports/report.md ] || fail "merge wrote no report.md"
@@ -60,12 +69,13 @@ total=$(grep -c . ref12/grasps/gripper2.jsonl)
 [ "$before" -lt $((total / 2)) ] || fail "task 1 finished before it could be killed ($before lines)"
 slurm_local_requeue "${big}_1" || fail "scontrol requeue ${big}_1"
 finish "$big"
+runtimes "$big"
 log=logs/geomatch-synth-"$big"_1.out
 grep -q "restart 1" "$log" || fail "task 1 did not run again after the requeue"
 grep -q "synth: resuming after [1-9]" "$log" || fail "the requeued task 1 did not resume its shard"
 python3 "$src/tests/slurm/compare_runs.py" datasets ref12 ds12 || fail "the requeued data set differs"
 "$geomatch" dataset info ds12 >/dev/null || fail "the requeued data set does not open"
-echo "killed task 1 after $before of its attempts; the requeued task $(grep -o 'resuming after [0-9]* committed' "$log")"
+echo "killed task 1 after $before of its attempts; the requeued task resumed after $(grep -o 'resuming after [0-9]*' "$log" | grep -o '[0-9]*$') committed attempts"
 
 step "4. the whole pipeline through submit.sh"
 bad=$("$src/scripts/slurm/submit.sh" -o pipe --hands gripper2 --train-objects box --test-objects torus --cpus 0 2>&1) \
@@ -77,6 +87,7 @@ out=$("$src/scripts/slurm/submit.sh" -o pipe --hands gripper2 --train-objects bo
 echo "$out"
 ids=$(sed -n 's/^submitted: //p' <<<"$out" | tr -c '0-9\n' ' ')
 finish $ids
+runtimes $ids
 [ "$(python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print(len(r["grasps"]))' pipe/eval/report.json)" = 2 ] \
   || fail "the pipeline's report does not hold the 2 predicted grasps"
 step "done"
