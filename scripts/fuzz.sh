@@ -2,18 +2,20 @@
 # Fuzzes every loader of outside input (tests/fuzz/fuzz_loaders.cpp: URDF, OBJ and STL meshes, PLY
 # clouds, the JSON inputs, data-set JSONL, zip archives) with libFuzzer, AddressSanitizer and
 # UndefinedBehaviorSanitizer, built with clang-16 into build-fuzz/.
-#   scripts/fuzz.sh [-t SECONDS_PER_TARGET] [-j PARALLEL] [target ...]   (default: 60 s, 2, all)
+#   scripts/fuzz.sh [-t SECONDS_PER_TARGET] [-j PARALLEL] [--seed S] [target ...]   (default: 60 s, 2, all)
+# --seed fixes libFuzzer's mutation order (CI uses 1, so a run repeats); 0 picks a new one each run.
 # Each target starts from tests/fuzz/corpus/<target> plus what earlier runs found interesting
 # (build-fuzz/corpus/<target>). A crash, leak, timeout or out-of-memory input is kept under
 # build-fuzz/findings/<target>/ and fails the run; once fixed, copy it into tests/fuzz/corpus/<target>/
 # (with a .expect file giving the error it must now produce) and ctest keeps it as a regression.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=60 parallel=2 targets=()
+seconds=60 parallel=2 seed=0 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     -t) seconds=$2; shift 2 ;;
     -j) parallel=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
     -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz: unknown option $1 (see --help)" >&2; exit 1 ;;
     *) targets+=("$1"); shift ;;
@@ -36,7 +38,7 @@ run_one() {  # target seconds
   mkdir -p "$corpus" "$findings"
   find "tests/fuzz/corpus/$t" -type f ! -name '*.expect' -exec cp {} "$corpus/" \;
   local rc=0
-  "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$2" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
+  "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$2" -seed="$seed" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || rc=$?
   local runs; runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   if [ $rc -ne 0 ]; then
@@ -46,4 +48,5 @@ run_one() {  # target seconds
   echo "fuzz $t: ${runs:-?} executions in $2 s, no crash; corpus $(ls "$corpus" | wc -l) inputs"
 }
 export -f run_one
+export seed
 printf '%s\n' "${targets[@]}" | xargs -P "$parallel" -I{} bash -c "run_one {} $seconds"

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <regex>
 #include <sstream>
+#include <unordered_set>
 
 #include "core/common/error.h"
 #include "core/common/xml_check.h"
@@ -312,6 +313,7 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     });
     stack.push_back({link_index, std::move(children)});
   };
+  std::unordered_set<std::string> entered = {model->getRoot()->name};
   enter(*model->getRoot(), -1);
   while (!stack.empty()) {
     if (stack.back().next == stack.back().children.size()) {
@@ -325,6 +327,11 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     hand.joints_.push_back(joint);
     const urdf::LinkConstSharedPtr child = model->getLink(uj->child_link_name);
     if (!child) ThrowFileError(urdf_path, "joint '" + uj->name + "' names a missing child link");
+    // A link reached twice (a joint whose child is its own parent, or any loop urdfdom lets
+    // through) is no tree: walking on would never end (found by fuzzing: memory ran out).
+    if (!entered.insert(child->name).second) {
+      ThrowFileError(urdf_path, "joint '" + uj->name + "' leads back to link '" + child->name + "': the links form a loop, not a tree");
+    }
     enter(*child, joint_index);
   }
   for (const std::string& name : profile.ignore_visuals) {
