@@ -34,7 +34,11 @@ void WriteFileAtomically(const std::filesystem::path& path,
                          const std::function<void(std::ostream&)>& write) {
   const std::filesystem::path parent =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(parent)) ThrowFileError(path, "folder does not exist");
+  std::error_code made;
+  std::filesystem::create_directories(parent, made);
+  if (made || !std::filesystem::is_directory(parent)) {
+    ThrowFileError(path, "cannot create the folder " + parent.string() + (made ? " (" + made.message() + ")" : ""));
+  }
   const std::filesystem::path tmp = TempPathFor(path);
   try {
     {
@@ -61,12 +65,13 @@ void WriteTextAtomically(const std::filesystem::path& path, std::string_view tex
 
 void PrepareOutput(const std::filesystem::path& path, bool is_folder) {
   namespace fs = std::filesystem;
-  const fs::path folder = is_folder ? path : (path.has_parent_path() ? path.parent_path() : fs::path("."));
   std::error_code ec;
   if (!is_folder && fs::is_directory(path, ec)) ThrowFileError(path, "is a folder, not a file to write");
-  fs::create_directories(folder, ec);
-  if (ec) ThrowFileError(path, "cannot create the folder " + folder.string() + " (" + ec.message() + ")");
-  if (!fs::is_directory(folder, ec)) ThrowFileError(path, folder.string() + " is not a folder");
+  // The nearest folder that exists: nothing is created now, so a command that fails later (bad
+  // input found after this check) leaves no empty folders behind; the writers create the rest.
+  fs::path folder = fs::absolute(is_folder ? path : (path.has_parent_path() ? path.parent_path() : fs::path(".")), ec);
+  while (!fs::exists(folder, ec) && folder.has_parent_path() && folder != folder.parent_path()) folder = folder.parent_path();
+  if (!fs::is_directory(folder, ec)) ThrowFileError(path, folder.string() + " is a file, not a folder");
   const fs::path probe = folder / (".geomatch-write-probe-" + std::to_string(::getpid()));
   {
     std::ofstream out(probe);

@@ -93,7 +93,7 @@ TEST(Cli, BadMeshesFailWithoutWritingOutput) {
       Geomatch("sample " + dir.Write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n").string() + " -o " + out),
       "non-finite");
   ExpectOneLineError(Geomatch("sample " + (dir / "none.stl").string() + " -o " + out), "none.stl");
-  ExpectOneLineError(Geomatch("sample box -o " + (dir / "no" / "dir" / "c.ply").string()), "c.ply");
+  ExpectOneLineError(Geomatch("sample box -o " + (dir.Write("plain", "a file") / "c.ply").string()), "plain/c.ply");
   EXPECT_FALSE(std::filesystem::exists(out));
   int leftovers = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path())) {

@@ -91,8 +91,15 @@ TEST(MeshIo, TruncatedBinaryStlIsRejected) {
   ExpectLoadError(dir.Write("cut.stl", bytes.substr(0, 84 + 50 * 5 + 20)), "cut.stl");
 }
 
-TEST(MeshIo, WriterLeavesNothingOnFailure) {
-  EXPECT_THROW(WriteObj("/nonexistent/dir/out.obj", MakeBox({1, 1, 1})), Error);
+TEST(MeshIo, WriterCreatesItsFolderAndLeavesNothingOnFailure) {
+  TempDir dir;
+  WriteObj(dir / "new" / "folder" / "out.obj", MakeBox({1, 1, 1}));
+  EXPECT_TRUE(std::filesystem::exists(dir / "new" / "folder" / "out.obj"));
+  const auto plain = dir.Write("plain", "a regular file, not a folder");
+  EXPECT_THROW(WriteObj(plain / "out.obj", MakeBox({1, 1, 1})), Error);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path())) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace
