@@ -206,24 +206,26 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     const GraspEntry& g = grasps[i];
     if (static_cast<int>(i % shard_n) != shard_i) continue;
     indices.push_back(static_cast<int>(i));
-    if (!loaded.hands.count(g.hand)) {
-      // A URDF path in a grasps file is relative to that file.
-      auto hand = std::make_unique<HandModel>(LoadHand(a.dataset.empty() ? ResolveHandRef(g.hand, a.grasps) : g.hand, root));
-      loaded.sim[g.hand] = PrepareSimHand(*hand);
-      loaded.hands[g.hand] = std::move(hand);
-    }
-    const HandModel& hand = *loaded.hands[g.hand];
-    if (g.q.size() != PoseSize(hand)) {
-      ThrowFileError(a.grasps, "grasp " + std::to_string(i) + " has " + std::to_string(g.q.size()) + " values, hand '" +
-                                   g.hand + "' needs " + std::to_string(PoseSize(hand)));
-    }
-    try {  // before any physics: a degenerate pose is the file's fault, not a failed grasp
+    // Before any physics, and naming the file and the grasp: an unknown hand or object, a bad
+    // URDF or mesh, or a degenerate pose is the file's fault, not a failed grasp.
+    try {
+      if (!loaded.hands.count(g.hand)) {
+        // A URDF path in a grasps file is relative to that file.
+        auto hand = std::make_unique<HandModel>(LoadHand(a.dataset.empty() ? ResolveHandRef(g.hand, a.grasps) : g.hand, root));
+        loaded.sim[g.hand] = PrepareSimHand(*hand);
+        loaded.hands[g.hand] = std::move(hand);
+      }
+      const HandModel& hand = *loaded.hands[g.hand];
+      if (g.q.size() != PoseSize(hand)) {
+        throw Error("pose has " + std::to_string(g.q.size()) + " values, hand '" + g.hand + "' needs " +
+                    std::to_string(PoseSize(hand)));
+      }
       CheckPose(hand, g.q);
+      if (!loaded.objects.count(g.object)) {
+        loaded.objects.emplace(g.object, MakeSimObject(g.object, LoadMesh(ResolveObject(g.object, root))));
+      }
     } catch (const Error& e) {
       ThrowFileError(a.dataset.empty() ? a.grasps : a.dataset, "grasp " + std::to_string(i) + ": " + e.what());
-    }
-    if (!loaded.objects.count(g.object)) {
-      loaded.objects.emplace(g.object, MakeSimObject(g.object, LoadMesh(ResolveObject(g.object, root))));
     }
   }
   const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
