@@ -7,6 +7,7 @@
 namespace geomatch {
 
 inline constexpr double kMaxCoordinate = 1e4;  // m: no hand or object is 10 km from its frame
+inline constexpr double kMaxJointValue = 1e3;  // rad or m: 160 turns of a continuous joint, 1 km of travel
 
 inline bool SaneCoordinate(double x) { return std::isfinite(x) && std::abs(x) <= kMaxCoordinate; }
 

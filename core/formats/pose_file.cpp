@@ -28,9 +28,10 @@ Eigen::VectorXd ReadPose(const std::filesystem::path& path, const HandModel& han
     if (!(*values)[i].is_number()) ThrowFileError(path, "q[" + std::to_string(i) + "] is not a number");
     q[i] = (*values)[i].get<double>();
   }
-  if (!q.allFinite()) ThrowFileError(path, "pose has non-finite values");
-  if (q.segment<3>(kPoseRotation).norm() < 1e-9 || q.segment<3>(kPoseRotation + 3).norm() < 1e-9) {
-    ThrowFileError(path, "pose rotation (q[3..8]) has a zero column");
+  try {  // finite, near the origin, a rotation, joints within reach: as everywhere
+    CheckPose(hand, q);
+  } catch (const Error& e) {
+    ThrowFileError(path, e.what());
   }
   return q;
 }

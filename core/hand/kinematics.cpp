@@ -1,6 +1,9 @@
 #include "core/hand/kinematics.h"
 
+#include <cstdio>
+
 #include "core/common/error.h"
+#include "core/common/sanity.h"
 #include "core/hand/rotation6d.h"
 
 namespace geomatch {
@@ -34,6 +37,12 @@ Eigen::Isometry3d BaseTransform(const Eigen::VectorXd& q) {
 namespace {
 
 // The hand's pose size and finite values (what FK itself needs).
+std::string Shortest(double x) {  // 0, 1e+300, 0.25: as a person writes it
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
 void CheckPoseValues(const HandModel& hand, const Eigen::VectorXd& q) {
   if (q.size() != PoseSize(hand)) {
     throw Error("hand '" + hand.name() + "': pose has " + std::to_string(q.size()) +
@@ -54,12 +63,19 @@ void CheckPose(const HandModel& hand, const Eigen::VectorXd& q) {
   const Eigen::Vector3d a = q.segment<3>(kPoseRotation), b = q.segment<3>(kPoseRotation + 3);
   for (const Eigen::Vector3d* c : {&a, &b}) {
     if (!(c->norm() >= 1e-6 && c->norm() <= 1e6)) {
-      throw Error("hand '" + hand.name() + "': pose rotation (q[3..8]) has a column of length " + std::to_string(c->norm()) +
+      throw Error("hand '" + hand.name() + "': pose rotation (q[3..8]) has a column of length " + Shortest(c->norm()) +
                   " (want 1e-6..1e6)");
     }
   }
   if (a.normalized().cross(b.normalized()).norm() < 1e-6) {
     throw Error("hand '" + hand.name() + "': pose rotation (q[3..8]) has parallel columns");
+  }
+  for (int k = 0; k < hand.NumDof(); ++k) {
+    if (std::abs(q[kPoseJoints + k]) > kMaxJointValue) {
+      throw Error("hand '" + hand.name() + "': joint value q[" + std::to_string(kPoseJoints + k) + "] = " +
+                  Shortest(q[kPoseJoints + k]) + " is beyond any joint's reach (|q| <= " +
+                  std::to_string(int(kMaxJointValue)) + ")");
+    }
   }
 }
 

@@ -30,7 +30,8 @@ double JointValue(const Joint& joint, const Eigen::VectorXd& q);
 std::vector<Eigen::Isometry3d> LinkTransforms(const HandModel& hand, const Eigen::VectorXd& q);
 // What a pose must be before physics or rendering trusts it: the hand's size, finite, a
 // translation within kMaxPoseTranslation of the origin, and two rotation columns of length
-// 1e-6..1e6 that are not parallel. Throws geomatch::Error saying which.
+// 1e-6..1e6 that are not parallel, and joint values within kMaxJointValue. Throws geomatch::Error
+// saying which.
 inline constexpr double kMaxPoseTranslation = 100;  // m
 void CheckPose(const HandModel& hand, const Eigen::VectorXd& q);
 

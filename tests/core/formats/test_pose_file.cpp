@@ -33,7 +33,7 @@ TEST(PoseFile, RoundTripsWithExtraFieldsAndChecksTheHand) {
     ReadPose(dir / "flat.json", hand);
     ADD_FAILURE() << "a zero rotation column was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("zero column"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has a column of length 0"), std::string::npos) << e.what();
   }
 }
 
