@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "core/common/error.h"
+#include "core/common/sanity.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/primitives.h"
 
@@ -28,7 +29,10 @@ void AddMakeObjectCommand(CLI::App& app) {
                   std::to_string(dims.size()));
     }
     for (double d : dims) {
-      if (!(d > 0) || !std::isfinite(d)) throw Error("dimensions must be positive metres");
+      if (!(d > 0) || !SaneCoordinate(d)) {
+        throw Error("dimensions must be positive metres, at most " + std::to_string(int(kMaxCoordinate)) + " (got " +
+                    std::to_string(d) + ")");
+      }
     }
     TriMesh mesh;
     if (shape == "box") mesh = MakeBox({dims[0], dims[1], dims[2]});

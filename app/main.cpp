@@ -67,6 +67,14 @@ int main(int argc, char** argv) {
     if (!c.listed || c.name.find(' ') != std::string_view::npos) continue;
     app.add_subcommand(std::string(c.name), std::string(c.help) + " (runs geomatch-learn " + std::string(c.learn) + ")");
   }
+  // CLI11 answers an unknown word with "A subcommand is required": name the word instead.
+  if (argc > 1 && argv[1][0] != '-') {
+    const auto named = app.get_subcommands([&](const CLI::App* c) { return c->check_name(argv[1]); });
+    if (named.empty()) {
+      std::cerr << "geomatch: error: unknown command '" << argv[1] << "' (see --help)\n";
+      return 1;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

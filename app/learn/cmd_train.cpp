@@ -11,6 +11,7 @@
 #include "app/progress.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/model/checkpoint.h"
 #include "core/model/training.h"
 #include "render/plot.h"
 
@@ -39,6 +40,7 @@ struct TrainArgs {
 
 void RunTrain(const TrainArgs& a, const DataRoot& root) {
   PrepareOutput(a.out, /*is_folder=*/true);
+  if (!a.init.empty()) ReadCheckpointHeader(a.init);  // a corrupt or foreign --init fails before any loading
   ModelConfig config = PresetConfig(a.preset);
   if (a.epochs > 0) config.epochs = a.epochs;
   if (a.batch > 0) config.batch = a.batch;
