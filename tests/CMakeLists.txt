@@ -102,3 +102,16 @@ if(NOT GEOMATCH_SANITIZE)
   set_tests_properties(Slurm.ArraysMatchOneMachineAndSurviveRequeue PROPERTIES
     LABELS "e2e;slurm" SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# The command-line bad-input corpus (tests/badinput/cases.txt): one ctest per case,
+# BadInput.<case>, each checking the one-line error, the exit status and that nothing was written.
+if(NOT GEOMATCH_SANITIZE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/badinput/cases.txt)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/badinput/cases.txt badinput_cases REGEX "^case ")
+  foreach(line IN LISTS badinput_cases)
+    string(SUBSTRING "${line}" 5 -1 case_name)
+    add_test(NAME BadInput.${case_name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/badinput/run_case.sh $<TARGET_FILE:geomatch> ${PROJECT_SOURCE_DIR} ${case_name})
+    set_tests_properties(BadInput.${case_name} PROPERTIES LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()
