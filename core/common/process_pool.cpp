@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -66,9 +67,14 @@ void ProcessPool::Start(Worker& w) {
   if (::pipe(tasks) != 0 || ::pipe(results) != 0) throw Error("cannot create pipes for a worker process");
   std::fflush(stdout);
   std::fflush(stderr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw Error(std::string("cannot start a worker process: ") + std::strerror(errno));
   if (pid == 0) {
+    // A worker never outlives the process that started it: an orphan would hold what it inherited
+    // (a data set's grasps-file lock) until its task ended.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(1);  // the parent died before the line above
     ::close(tasks[1]);
     ::close(results[0]);
     // Other workers' pipe ends are not ours to hold open.

@@ -214,9 +214,16 @@ RecordWriter::RecordWriter(const fs::path& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) ThrowFileError(path, std::string("cannot open for appending: ") + std::strerror(errno));
   // One writer per grasps file, for its whole life: two synth runs appending to one file gave
-  // duplicate attempts that every reader then rejects.
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
+  // duplicate attempts that every reader then rejects. A killed run's workers die with it
+  // (ProcessPool), a moment later: wait up to a second for their lock to go.
+  int locked = -1, err = 0;
+  for (int attempt = 0; attempt < 20 && locked != 0; ++attempt) {
+    if (attempt > 0) ::usleep(50000);
+    locked = ::flock(fd_, LOCK_EX | LOCK_NB);
+    err = errno;
+    if (locked != 0 && err != EWOULDBLOCK) break;
+  }
+  if (locked != 0) {
     ::close(fd_);
     fd_ = -1;
     ThrowFileError(path, err == EWOULDBLOCK ? "another synth is writing this grasps file (same data set, hand and shard): "
