@@ -2,27 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/common/error.h"
 
 namespace geomatch {
 
-SdfGrid::SdfGrid(const TriMesh& mesh, const SurfaceDistance& distance, double cell, double margin, int max_cells) {
+SdfGrid::SdfGrid(const TriMesh& mesh, const SurfaceDistance& distance, double cell, double margin, int max_cells)
+    : distance_(distance) {
   if (mesh.NumFaces() == 0) throw Error("cannot build a distance field of an empty mesh");
   const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff().transpose() - Eigen::Vector3d::Constant(margin);
   const Eigen::Vector3d hi = mesh.vertices.colwise().maxCoeff().transpose() + Eigen::Vector3d::Constant(margin);
   cell_ = std::max(cell, (hi - lo).maxCoeff() / max_cells);
   origin_ = lo;
   for (int a = 0; a < 3; ++a) size_[a] = static_cast<int>(std::ceil((hi[a] - lo[a]) / cell_)) + 1;
-  values_.resize(static_cast<size_t>(size_.x()) * size_.y() * size_.z());
-  size_t k = 0;
-  for (int z = 0; z < size_.z(); ++z) {
-    for (int y = 0; y < size_.y(); ++y) {
-      for (int x = 0; x < size_.x(); ++x) {
-        values_[k++] = static_cast<float>(distance.Signed(origin_ + cell_ * Eigen::Vector3d(x, y, z)));
-      }
-    }
+  const size_t nodes = static_cast<size_t>(size_.x()) * size_.y() * size_.z();
+  values_ = std::make_unique<std::atomic<float>[]>(nodes);
+  for (size_t k = 0; k < nodes; ++k) values_[k].store(std::numeric_limits<float>::quiet_NaN(), std::memory_order_relaxed);
+}
+
+double SdfGrid::At(int x, int y, int z) const {
+  std::atomic<float>& slot = values_[(static_cast<size_t>(z) * size_.y() + y) * size_.x() + x];
+  float v = slot.load(std::memory_order_relaxed);
+  if (std::isnan(v)) {  // first use of this node (two threads may both compute it: the same value)
+    v = static_cast<float>(distance_.Signed(origin_ + cell_ * Eigen::Vector3d(x, y, z)));
+    slot.store(v, std::memory_order_relaxed);
+    computed_.fetch_add(1, std::memory_order_relaxed);
   }
+  return v;
 }
 
 double SdfGrid::Signed(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/common/error.h"
 #include "core/common/rng.h"
 #include "core/geometry/primitives.h"
@@ -42,6 +45,29 @@ TEST(SdfGrid, FarPointsStillPointBackAtTheObject) {
   EXPECT_NEAR(d, 0.49, 0.005);
   EXPECT_GT(g.x(), 0.99);
   EXPECT_GT(grid.Signed(Eigen::Vector3d(0.2, 0.2, 0)), grid.Signed(Eigen::Vector3d(0.1, 0.1, 0)));
+}
+
+// A node is computed when a query first needs it, and holds SurfaceDistance's value there, as
+// when the whole grid was computed up front.
+TEST(SdfGrid, ComputesTheNodesItIsAskedAboutWithSurfaceDistancesValues) {
+  const TriMesh torus = MakeTorus(0.04, 0.012, 48, 24);
+  const SurfaceDistance exact(torus);
+  const SdfGrid grid(torus, exact, 0.003, 0.03);
+  EXPECT_EQ(grid.computed_nodes(), 0);
+  grid.Signed(Eigen::Vector3d(0.04, 0.001, 0.002));
+  EXPECT_EQ(grid.computed_nodes(), 8);
+  grid.Signed(Eigen::Vector3d(0.0401, 0.0011, 0.0021));  // the same cell
+  EXPECT_EQ(grid.computed_nodes(), 8);
+  long nodes = 0;
+  for (int z = 0; z < grid.size().z(); ++z) {
+    for (int y = 0; y < grid.size().y(); ++y) {
+      for (int x = 0; x < grid.size().x(); ++x, ++nodes) {
+        const Eigen::Vector3d p = grid.origin() + grid.cell() * Eigen::Vector3d(x, y, z);
+        ASSERT_NEAR(grid.Signed(p), exact.Signed(p), 1e-6) << p.transpose();  // float nodes
+      }
+    }
+  }
+  EXPECT_EQ(grid.computed_nodes(), nodes);
 }
 
 TEST(SdfGrid, RefusesAnEmptyMesh) {
