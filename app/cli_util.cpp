@@ -54,6 +54,14 @@ void AddProtocolOption(CLI::App* command, std::string* protocol, const std::stri
   command->add_option("--protocol", *protocol, help)->check(CLI::IsMember({"gendexgrasp", "gravity"}))->capture_default_str();
 }
 
+void AddPenetrationFieldOption(CLI::App* command, std::string* field) {
+  command
+      ->add_option("--penetration-field", *field,
+                   "IK's penetration term reads the object's distance on a grid (fast) or by a tree search of its surface samples (exact, slow)")
+      ->check(CLI::IsMember({"grid", "tree"}))
+      ->capture_default_str();
+}
+
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream in(text);

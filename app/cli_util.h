@@ -33,6 +33,9 @@ int DefaultJobs();
 std::filesystem::path SelfExecutable(const std::string& command);
 // Adds --protocol gendexgrasp|gravity (the physics test, core/sim/shake_test.h) to a command.
 void AddProtocolOption(CLI::App* command, std::string* protocol, const std::string& help);
+// --penetration-field grid|tree: what IK's penetration term reads, the object's distance on a
+// grid (the default, fast) or SurfaceDistance's tree search (exact at every point, as before).
+void AddPenetrationFieldOption(CLI::App* command, std::string* field);
 // geomatch-learn's OpenMP settings, which libgomp reads once, when it loads: unless the user set
 // it, OMP_WAIT_POLICY=PASSIVE, so LibTorch's OpenMP threads sleep after each parallel region
 // instead of spinning on the cores that OpenBLAS's own threads need for the matrix products

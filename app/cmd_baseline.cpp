@@ -16,7 +16,7 @@ namespace geomatch::app {
 namespace {
 
 struct BaselineArgs {
-  std::string method = "approach", hand, object, keypoints, out, approach_choice = "touch";
+  std::string method = "approach", hand, object, keypoints, out, approach_choice = "touch", penetration_field = "grid";
   int count = 4, candidates = 1;
   uint64_t seed = 0;
   bool eval = false;
@@ -33,6 +33,8 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   const PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
   BaselineObject object;
   object.surface = &surface;
+  const SdfGrid grid(mesh, surface);
+  if (a.penetration_field == "grid") object.grid = &grid;
   object.cloud = &cloud;
   object.centre = Bounds(mesh).center();
   const std::vector<BaselineGrasp> grasps =
@@ -82,6 +84,7 @@ void AddBaselineCommand(CLI::App& app) {
                   "random: which IK approach's pose a try keeps, cost or touch (as predict --approach-choice)")
       ->capture_default_str()
       ->check(CLI::IsMember({"cost", "touch"}));
+  AddPenetrationFieldOption(cmd, &a.penetration_field);
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
   cmd->add_flag("--eval", a.eval, "run the shake test on every grasp");
   cmd->add_option("-o,--out", a.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

@@ -8,7 +8,11 @@
 //                   contacts on a real object: the start pose's keypoints projected onto the
 //                   surface, pushed 5 mm out; solved without / with the penetration term.
 //                   Counters: median_ms, p95_ms, err_mm (median max keypoint error),
-//                   pen_mm (median deepest hand point inside the object).
+//                   pen_mm (median deepest hand point inside the object). +pen-grid: the
+//                   penalty reads the object's SdfGrid instead of the tree search.
+// SdfGrid/<object>  the penetration term's distance field: making one (nodes are computed when
+//                   first used) and one query near the object once its nodes are computed (grid
+//                   interpolation), against SurfaceDistance's tree search.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -17,6 +21,7 @@
 #include "core/common/rng.h"
 #include "core/data/catalog.h"
 #include "core/geometry/mesh_io.h"
+#include "core/geometry/sdf_grid.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/ik_solver.h"
@@ -79,6 +84,7 @@ void BM_RoundTrip(benchmark::State& state, HandCase c) {
 struct SurfaceCase {
   std::shared_ptr<SurfaceDistance> sdf;
   Eigen::Vector3d centre;
+  std::shared_ptr<SdfGrid> grid;  // the same surface on a grid
 };
 
 // Contacts a hand could plausibly be asked to reach: start poses facing the object from random
@@ -103,11 +109,12 @@ std::vector<IkProblem> SurfaceProblems(const IkSolver& solver, const KeypointSet
   return problems;
 }
 
-void BM_Surface(benchmark::State& state, HandCase c, std::vector<SurfaceCase> objects, bool penetration) {
+void BM_Surface(benchmark::State& state, HandCase c, std::vector<SurfaceCase> objects, bool penetration, bool grid) {
   IkOptions options;
   options.penetration = penetration;
   const IkSolver solver(*c.hand, c.keypoints, options);
-  const auto problems = SurfaceProblems(solver, c.keypoints, objects, 32);
+  auto problems = SurfaceProblems(solver, c.keypoints, objects, 32);
+  for (size_t k = 0; k < problems.size() && grid; ++k) problems[k].object_grid = objects[k % objects.size()].grid.get();
   std::vector<double> ms, err, pen;
   size_t i = 0;
   for (auto _ : state) {
@@ -122,6 +129,34 @@ void BM_Surface(benchmark::State& state, HandCase c, std::vector<SurfaceCase> ob
   state.counters["pen_mm"] = Quantile(pen, 0.5);
 }
 
+struct GridCase {
+  std::shared_ptr<TriMesh> mesh;
+  std::shared_ptr<SurfaceDistance> sdf;
+};
+
+void BM_GridBuild(benchmark::State& state, GridCase c) {
+  for (auto _ : state) benchmark::DoNotOptimize(SdfGrid(*c.mesh, *c.sdf).size());
+}
+
+// One penalty query near the surface (within 2 cm of the object's box), with the gradient.
+template <bool kGrid>
+void BM_Query(benchmark::State& state, GridCase c) {
+  const SdfGrid grid(*c.mesh, *c.sdf);
+  const Eigen::AlignedBox3d box = Bounds(*c.mesh);
+  Rng rng(5);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 1024; ++i) {
+    const Eigen::Vector3d u(rng.Uniform(), rng.Uniform(), rng.Uniform());
+    points.push_back(box.min() - Eigen::Vector3d::Constant(0.02) + u.cwiseProduct(box.sizes() + Eigen::Vector3d::Constant(0.04)));
+  }
+  size_t i = 0;
+  Eigen::Vector3d g;
+  for (auto _ : state) {
+    const Eigen::Vector3d& p = points[i++ % points.size()];
+    benchmark::DoNotOptimize(kGrid ? grid.Signed(p, &g) : c.sdf->Signed(p, &g));
+  }
+}
+
 }  // namespace
 
 void RegisterBenchmarks() {
@@ -132,7 +167,12 @@ void RegisterBenchmarks() {
            : std::vector<std::string>{"sphere", "box", "cylinder"};
   for (const std::string& name : names) {
     const TriMesh mesh = LoadMesh(ResolveObject(name, data));
-    objects.push_back({std::make_shared<SurfaceDistance>(mesh), Bounds(mesh).center()});
+    auto sdf = std::make_shared<SurfaceDistance>(mesh);
+    objects.push_back({sdf, Bounds(mesh).center(), std::make_shared<SdfGrid>(mesh, *sdf)});
+    const GridCase g{std::make_shared<TriMesh>(mesh), objects.back().sdf};
+    benchmark::RegisterBenchmark(("SdfGrid/" + name + "/build").c_str(), BM_GridBuild, g)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("SdfGrid/" + name + "/query-grid").c_str(), BM_Query<true>, g);
+    benchmark::RegisterBenchmark(("SdfGrid/" + name + "/query-tree").c_str(), BM_Query<false>, g);
   }
   for (const std::string& name : KnownHands(data)) {
     HandCase c{std::make_shared<HandModel>(LoadHand(name, data)), {}};
@@ -141,8 +181,9 @@ void RegisterBenchmarks() {
     c.keypoints = LoadKeypoints(*file, *c.hand);
     if (!c.keypoints.palm_center) continue;
     benchmark::RegisterBenchmark(("IK/" + name).c_str(), BM_RoundTrip, c);
-    benchmark::RegisterBenchmark(("IK-surface/" + name).c_str(), BM_Surface, c, objects, false);
-    benchmark::RegisterBenchmark(("IK-surface/" + name + "+pen").c_str(), BM_Surface, c, objects, true);
+    benchmark::RegisterBenchmark(("IK-surface/" + name).c_str(), BM_Surface, c, objects, false, false);
+    benchmark::RegisterBenchmark(("IK-surface/" + name + "+pen").c_str(), BM_Surface, c, objects, true, false);
+    benchmark::RegisterBenchmark(("IK-surface/" + name + "+pen-grid").c_str(), BM_Surface, c, objects, true, true);
   }
 }
 

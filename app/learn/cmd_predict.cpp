@@ -33,7 +33,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PredictArgs {
-  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch";
+  std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch",
+              penetration_field = "grid";
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1, sample_top = 0;
@@ -193,7 +194,8 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, checked.keypoints, ik_options);
   const TouchMeter touch_meter(hand, surface);
-  const PoseStepObject object{&surface, Bounds(mesh).center()};
+  const SdfGrid grid(mesh, surface);
+  const PoseStepObject object{&surface, Bounds(mesh).center(), a.penetration_field == "grid" ? &grid : nullptr};
   GraspsFile file;
   file.model = a.model;
   std::vector<const PredictedGrasp*> picked;
@@ -264,6 +266,7 @@ void AddPredictCommand(CLI::App& app) {
                       "touch (each approach's best start competes by touch, as --candidates' chains do)")
       ->capture_default_str()
       ->check(CLI::IsMember({"cost", "touch"}));
+  AddPenetrationFieldOption(predict, &p.penetration_field);
   predict->add_option("--candidates", p.candidates,
                       "contact chains per rank: the arg-max one and C-1 that draw each AR step in proportion to "
                       "the vertices' probability (over all, or the --sample-top likeliest); the grasp is the IK pose "

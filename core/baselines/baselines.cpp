@@ -165,7 +165,7 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
         Rng rng = rng_of(c);
         chains.push_back(RandomChain(object, rng));
       }
-      const ChosenPose chosen = SolveAndChoose(solver, touch, chains, {object.surface, object.centre}, each_approach);
+      const ChosenPose chosen = SolveAndChoose(solver, touch, chains, {object.surface, object.centre, object.grid}, each_approach);
       grasp.q = chosen.ik.q;
       grasp.contacts = chains[chosen.chain].contacts;
       grasp.candidate = static_cast<int>(chosen.chain);

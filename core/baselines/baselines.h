@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/geometry/point_cloud.h"
+#include "core/geometry/sdf_grid.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
 #include "core/hand/keypoints.h"
@@ -23,6 +24,7 @@ struct BaselineObject {
   const SurfaceDistance* surface = nullptr;  // signed distance and normals of the object
   const PointCloud* cloud = nullptr;         // surface samples with normals (random contacts)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  const SdfGrid* grid = nullptr;             // optional: that distance on a grid, for IK's penetration term
 };
 
 struct BaselineGrasp {

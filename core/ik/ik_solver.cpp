@@ -49,7 +49,8 @@ class IkCost : public ceres::CostFunction {
     for (size_t j = 0; j < penalty_.size(); ++j) {
       const Eigen::Vector3d p = T[penalty_[j].link] * penalty_[j].p_link;
       Eigen::Vector3d gradient;
-      const double d = problem_.object_surface->Signed(p, &gradient);
+      const double d = problem_.object_grid ? problem_.object_grid->Signed(p, &gradient)
+                                            : problem_.object_surface->Signed(p, &gradient);
       const int row = 3 * kNumKeypoints + static_cast<int>(j);
       if (d >= 0) {  // outside: zero residual, zero Jacobian row (most points, most of the time)
         const double zero = 0;
@@ -201,7 +202,7 @@ IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) c
   const PoseMaps maps(hand_, options_.translation_bound);
   ceres::EigenQuaternionManifold quaternion_manifold;
   const ceres::Solver::Options solver_options =
-      PoseSolverOptions(ceres::DENSE_QR, options_.max_iterations, options_.min_damping, 1e-12);
+      PoseSolverOptions(ceres::DENSE_NORMAL_CHOLESKY, options_.max_iterations, options_.min_damping, 1e-12);
 
   // One Levenberg-Marquardt solve of `cost` from q0; returns the pose and the final cost.
   auto solve = [&](IkCost& cost, const Eigen::VectorXd& q0, IkResult* result) {
@@ -230,7 +231,9 @@ IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) c
     r->max_penetration = 0;
     if (problem.object_surface) {
       for (const PenaltyPoint& p : points) {
-        r->max_penetration = std::max(r->max_penetration, -problem.object_surface->Signed(T[p.link] * p.p_link));
+        const Eigen::Vector3d x = T[p.link] * p.p_link;
+        const double d = problem.object_grid ? problem.object_grid->Signed(x) : problem.object_surface->Signed(x);
+        r->max_penetration = std::max(r->max_penetration, -d);
       }
     }
   };

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry/sdf_grid.h"
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
 #include "core/hand/keypoints.h"
@@ -52,6 +53,10 @@ struct IkProblem {
   // penetration penalty. Without one, the start faces the targets' centroid from `approach`.
   std::optional<Eigen::Vector3d> object_centre;
   const SurfaceDistance* object_surface = nullptr;
+  // The same surface's distance field on a grid (built over object_surface): when given, the
+  // penetration term and the penetration it reports read it, about 70 times faster than the
+  // tree search (bench_ik SdfGrid/*), and smooth, so the penalty's Jacobian is its true derivative.
+  const SdfGrid* object_grid = nullptr;
   // Outward object normals at the contacts. With them, when a keypoint sits on the palm, the
   // starts also come in against the normal at that keypoint's contact (the palm faces it there).
   std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> normals;

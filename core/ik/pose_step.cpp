@@ -16,6 +16,7 @@ ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const
     problem.weights = chains[c].weights;
     problem.object_centre = object.centre;
     problem.object_surface = object.surface;
+    problem.object_grid = object.grid;
     for (IkResult& r : each_approach ? solver.SolveEachApproach(problem) : std::vector<IkResult>{solver.Solve(problem)}) {
       out.ik_seconds += r.seconds;
       poses.push_back(r.q);

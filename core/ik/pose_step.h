@@ -23,6 +23,7 @@ struct ContactChain {
 struct PoseStepObject {
   const SurfaceDistance* surface = nullptr;  // the penetration term and the touch choice
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the IK starts face it
+  const SdfGrid* grid = nullptr;             // optional: that surface on a grid, for the penetration term
 };
 
 struct ChosenPose {
