@@ -19,6 +19,11 @@ namespace {
 using pose_variables::PoseAtParameters;
 using pose_variables::PoseMaps;
 
+// The object's signed distance at p as the problem reads it: its grid when it has one.
+double ObjectDistance(const IkProblem& problem, const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) {
+  return problem.object_grid ? problem.object_grid->Signed(p, gradient) : problem.object_surface->Signed(p, gradient);
+}
+
 struct PenaltyPoint {
   int link;
   Eigen::Vector3d p_link;
@@ -49,8 +54,7 @@ class IkCost : public ceres::CostFunction {
     for (size_t j = 0; j < penalty_.size(); ++j) {
       const Eigen::Vector3d p = T[penalty_[j].link] * penalty_[j].p_link;
       Eigen::Vector3d gradient;
-      const double d = problem_.object_grid ? problem_.object_grid->Signed(p, &gradient)
-                                            : problem_.object_surface->Signed(p, &gradient);
+      const double d = ObjectDistance(problem_, p, &gradient);
       const int row = 3 * kNumKeypoints + static_cast<int>(j);
       if (d >= 0) {  // outside: zero residual, zero Jacobian row (most points, most of the time)
         const double zero = 0;
@@ -232,8 +236,7 @@ IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) c
     if (problem.object_surface) {
       for (const PenaltyPoint& p : points) {
         const Eigen::Vector3d x = T[p.link] * p.p_link;
-        const double d = problem.object_grid ? problem.object_grid->Signed(x) : problem.object_surface->Signed(x);
-        r->max_penetration = std::max(r->max_penetration, -d);
+        r->max_penetration = std::max(r->max_penetration, -ObjectDistance(problem, x));
       }
     }
   };
