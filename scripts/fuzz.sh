@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Fuzzes every loader of outside input (tests/fuzz/fuzz_loaders.cpp: URDF, OBJ and STL meshes, PLY
 # clouds, the JSON inputs, data-set JSONL, zip archives) with libFuzzer, AddressSanitizer and
-# UndefinedBehaviorSanitizer, built with clang-16 into build-fuzz/.
+# UndefinedBehaviorSanitizer, built with clang-16 into build-asan/ with the
+# sanitizer unit tests (scripts/build_sanitized.sh).
 #   scripts/fuzz.sh [-t SECONDS_PER_TARGET] [-j PARALLEL] [--seed S] [--ci] [target ...]   (default: 60 s, 2, all)
 # --seed fixes libFuzzer's mutation order; 0 (the default) picks a new one each run. --ci runs a
 # fixed number of inputs per target (about 25 s each here) from seed 1 instead of a time: the
 # same work on any machine, and nearly the same inputs (error messages name the scratch folder,
 # which has the process id in it, so coverage and then the order can differ a little).
 # Each target starts from tests/fuzz/corpus/<target> plus what earlier runs found interesting
-# (build-fuzz/corpus/<target>). A crash, leak, timeout or out-of-memory input is kept under
-# build-fuzz/findings/<target>/ and fails the run; once fixed, copy it into tests/fuzz/corpus/<target>/
+# (build-asan/corpus/<target>). A crash, leak, timeout or out-of-memory input is kept under
+# build-asan/findings/<target>/ and fails the run; once fixed, copy it into tests/fuzz/corpus/<target>/
 # (with a .expect file giving the error it must now produce) and ctest keeps it as a regression.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,25 +27,19 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ ${#targets[@]} -gt 0 ] || targets=(urdf obj stl ply json jsonl zip)
-bash scripts/setup.sh >/dev/null
-command -v clang++-16 >/dev/null || { echo "fuzz: needs clang-16 and libfuzzer-16-dev (scripts/setup.sh installs them)" >&2; exit 1; }
-cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-16 -DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=Fuzz \
-  -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" \
-  -DGEOMATCH_FUZZ=ON -DGEOMATCH_BUILD_BENCH=OFF -DGEOMATCH_BUILD_PYTHON=OFF >build-fuzz.cmake.log 2>&1 \
-  || { tail -20 build-fuzz.cmake.log >&2; exit 1; }
-cmake --build build-fuzz -j "${JOBS:-2}" --target fuzzers
+bash scripts/build_sanitized.sh fuzzers
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp
 symbolizer=$(command -v llvm-symbolizer-16 || command -v llvm-symbolizer || true)
 [ -z "$symbolizer" ] || export ASAN_SYMBOLIZER_PATH=$symbolizer
 run_one() {  # target limit: a number of seconds, or runs=N
-  local t=$1 corpus=build-fuzz/corpus/$1 findings=build-fuzz/findings/$1 log=build-fuzz/fuzz-$1.log
+  local t=$1 corpus=build-asan/corpus/$1 findings=build-asan/findings/$1 log=build-asan/fuzz-$1.log
   mkdir -p "$corpus" "$findings"
   find "tests/fuzz/corpus/$t" -type f ! -name '*.expect' -exec cp {} "$corpus/" \;
   local rc=0
   local limit=-max_total_time=$2
   [ "${2#runs=}" = "$2" ] || limit=-runs=${2#runs=}
-  "build-fuzz/tests/fuzz/fuzz_$t" "$limit" -seed="$seed" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
+  "build-asan/tests/fuzz/fuzz_$t" "$limit" -seed="$seed" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || rc=$?
   local runs; runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   if [ $rc -ne 0 ]; then
