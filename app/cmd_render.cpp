@@ -26,7 +26,7 @@ namespace {
 struct RenderOptions {
   std::string hand, pose, object, cloud, scalar, keypoints, out;
   std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
-  std::string scalar_title = "likelihood", protocol = "gendexgrasp";
+  std::string scalar_title = "likelihood", protocol = "gendexgrasp", heatmap = "surface";
   bool rest = false, no_grid = false;
   double shake_time = -1;  // >= 0: draw the shake test's recorded state at this time (s)
 };
@@ -96,10 +96,23 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
   render::Scene scene;
   scene.grid = !o.no_grid;
   std::string shake_caption;
+  std::optional<PointCloud> cloud;
+  std::vector<float> scalars;
+  if (!o.cloud.empty()) {
+    cloud = ReadPointCloud(o.cloud);
+    if (!o.scalar.empty()) scalars = ReadScalars(o.scalar, cloud->Size());
+  }
+  // A field over the object's cloud is painted on its surface (--heatmap surface or both).
+  const bool paint = !o.object.empty() && !scalars.empty() && o.heatmap != "points";
   std::optional<TriMesh> object_mesh;
   if (!o.object.empty()) {
     object_mesh = LoadMesh(ResolveObject(o.object, data));
-    AddObject(scene, ToGeometry(*object_mesh));
+    if (paint) {
+      AddPaintedObject(scene, PaintedGeometry(*object_mesh, cloud->points, scalars, colormap), scalars, colormap,
+                       o.scalar_title);
+    } else {
+      AddObject(scene, ToGeometry(*object_mesh));
+    }
   }
   std::optional<HandModel> hand;
   if (!o.hand.empty()) {
@@ -131,12 +144,10 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
       AddKeypointMarkers(scene, KeypointPositions(*hand, set, T), 0.012f * (b.max - b.min).norm());
     }
   }
-  if (!o.cloud.empty()) {
-    const PointCloud cloud = ReadPointCloud(o.cloud);
-    const std::vector<float> scalars = o.scalar.empty() ? std::vector<float>{} : ReadScalars(o.scalar, cloud.Size());
-    const Eigen::Vector3d extent = cloud.points.colwise().maxCoeff() - cloud.points.colwise().minCoeff();
-    AddHeatmap(scene, cloud.points, scalars, colormap, o.scalar_title,
-               static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));
+  if (cloud && !(paint && o.heatmap == "surface")) {
+    const Eigen::Vector3d extent = cloud->points.colwise().maxCoeff() - cloud->points.colwise().minCoeff();
+    AddHeatmap(scene, cloud->points, scalars, colormap, o.scalar_title,
+               static_cast<float>(std::max(extent.norm(), 1e-3) * (paint ? 0.004 : 0.007)));
   }
 
   auto context = render::CreateContext(o.backend, {width, height});
@@ -175,6 +186,11 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--cloud", o.cloud, "point cloud (.ply/.xyz) drawn as spheres");
   cmd->add_option("--scalar", o.scalar, "one value per cloud point (text), shown as a heatmap");
   cmd->add_option("--scalar-title", o.scalar_title, "colour bar title")->capture_default_str();
+  cmd->add_option("--heatmap", o.heatmap,
+                  "with --object: paint the field on the object's surface (interpolated from the cloud), draw the "
+                  "cloud's dots, or both")
+      ->check(CLI::IsMember({"surface", "points", "both"}))
+      ->capture_default_str();
   cmd->add_option("--colormap", o.colormap, "viridis | diverging")->capture_default_str();
   cmd->add_option("--keypoints", o.keypoints, "keypoint JSON of the hand, drawn as numbered markers");
   cmd->add_option("--view", o.views, "view(s), comma-separated for a grid: front,back,side,left,top,iso")

@@ -1,10 +1,22 @@
 #include "app/scene_builder.h"
 
 #include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "core/geometry/surface_field.h"
 
 namespace geomatch::app {
 
-std::shared_ptr<const render::MeshGeometry> ToGeometry(const TriMesh& mesh) {
+namespace {
+
+// The colour bar's range: the field's own, so the map's contrast uses the whole scale.
+std::pair<float, float> FieldRange(const std::vector<float>& scalars) {
+  const auto [lo, hi] = std::minmax_element(scalars.begin(), scalars.end());
+  return {*lo, *hi > *lo ? *hi : *lo + 1};
+}
+
+std::shared_ptr<render::MeshGeometry> MakeGeometry(const TriMesh& mesh) {
   auto g = std::make_shared<render::MeshGeometry>();
   g->positions.resize(static_cast<size_t>(mesh.NumVertices()) * 3);
   for (int i = 0; i < mesh.NumVertices(); ++i) {
@@ -16,6 +28,10 @@ std::shared_ptr<const render::MeshGeometry> ToGeometry(const TriMesh& mesh) {
   }
   return g;
 }
+
+}  // namespace
+
+std::shared_ptr<const render::MeshGeometry> ToGeometry(const TriMesh& mesh) { return MakeGeometry(mesh); }
 
 Eigen::Vector4f LinkColor(int link) {
   // Two close shades of blue-grey so neighbouring links stay distinguishable.
@@ -59,12 +75,33 @@ void AddHeatmap(render::Scene& scene, const Points& points, const std::vector<fl
   set.colormap = colormap;
   if (!scalars.empty()) {
     set.scalars = scalars;
-    const auto [lo, hi] = std::minmax_element(scalars.begin(), scalars.end());
-    set.scalar_min = *lo;
-    set.scalar_max = *hi > *lo ? *hi : *lo + 1;
+    std::tie(set.scalar_min, set.scalar_max) = FieldRange(scalars);
     scene.colorbar = render::ColorBarDraw{title, colormap, set.scalar_min, set.scalar_max};
   }
   scene.points.push_back(std::move(set));
+}
+
+std::shared_ptr<const render::MeshGeometry> PaintedGeometry(const TriMesh& mesh, const Points& points,
+                                                            const std::vector<float>& scalars, render::Colormap colormap) {
+  const double spacing = std::sqrt(SurfaceArea(mesh) / std::max<Eigen::Index>(1, points.rows()));
+  const TriMesh fine = Subdivided(mesh, std::max(0.5 * spacing, 1e-4));
+  const std::vector<float> values = InterpolateField(points, scalars, fine.vertices, 8);  // 8: smoother than 4
+  const auto [lo, hi] = FieldRange(scalars);
+  const auto g = MakeGeometry(fine);
+  g->colors.resize(g->positions.size());
+  for (size_t v = 0; v < values.size(); ++v) {
+    const Eigen::Vector3f rgb = render::MapColor(colormap, (values[v] - lo) / (hi - lo));
+    for (int k = 0; k < 3; ++k) g->colors[3 * v + k] = rgb[k];
+  }
+  return g;
+}
+
+void AddPaintedObject(render::Scene& scene, const std::shared_ptr<const render::MeshGeometry>& painted,
+                      const std::vector<float>& scalars, render::Colormap colormap, const std::string& title,
+                      float opacity) {
+  AddObject(scene, painted, opacity);
+  const auto [lo, hi] = FieldRange(scalars);
+  scene.colorbar = render::ColorBarDraw{title, colormap, lo, hi};
 }
 
 void AddKeypointMarkers(render::Scene& scene, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,

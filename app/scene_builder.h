@@ -34,6 +34,15 @@ void AddObject(render::Scene& scene, const std::shared_ptr<const render::MeshGeo
 // A heatmap cloud; adds a colour bar titled `title` when scalars are given.
 void AddHeatmap(render::Scene& scene, const Points& points, const std::vector<float>& scalars,
                 render::Colormap colormap, const std::string& title, float radius);
+// A per-point field painted on the object's surface: `mesh` refined to about half the cloud's
+// spacing, the field interpolated at its vertices from `points` (core/geometry/surface_field.h),
+// coloured through `colormap` over the field's own range, as AddHeatmap colours dots.
+std::shared_ptr<const render::MeshGeometry> PaintedGeometry(const TriMesh& mesh, const Points& points,
+                                                            const std::vector<float>& scalars, render::Colormap colormap);
+// The painted object and the colour bar (titled `title`, the field's range).
+void AddPaintedObject(render::Scene& scene, const std::shared_ptr<const render::MeshGeometry>& painted,
+                      const std::vector<float>& scalars, render::Colormap colormap, const std::string& title,
+                      float opacity = 1.0f);
 // Numbered keypoint markers ("0".."5").
 void AddKeypointMarkers(render::Scene& scene, const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
                         float radius);

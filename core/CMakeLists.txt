@@ -26,6 +26,7 @@ add_library(geomatch_geometry
   geometry/ray_pick.cpp
   geometry/surface_distance.cpp
   geometry/sdf_grid.cpp
+  geometry/surface_field.cpp
   geometry/normal_estimation.cpp)
 target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)

@@ -19,7 +19,7 @@ using GlProcLoader = GlProc (*)(const char* name, void* user);
   X(GENBUFFERS, GenBuffers) X(DELETEBUFFERS, DeleteBuffers) X(BINDBUFFER, BindBuffer)          \
   X(BUFFERDATA, BufferData) X(GENVERTEXARRAYS, GenVertexArrays)                                \
   X(DELETEVERTEXARRAYS, DeleteVertexArrays) X(BINDVERTEXARRAY, BindVertexArray)                \
-  X(ENABLEVERTEXATTRIBARRAY, EnableVertexAttribArray)                                          \
+  X(ENABLEVERTEXATTRIBARRAY, EnableVertexAttribArray) X(DISABLEVERTEXATTRIBARRAY, DisableVertexAttribArray) \
   X(VERTEXATTRIBPOINTER, VertexAttribPointer) X(VERTEXATTRIBDIVISOR, VertexAttribDivisor)      \
   X(CREATESHADER, CreateShader) X(SHADERSOURCE, ShaderSource) X(COMPILESHADER, CompileShader)  \
   X(GETSHADERIV, GetShaderiv) X(GETSHADERINFOLOG, GetShaderInfoLog)                            \

@@ -61,6 +61,7 @@ struct Renderer::GpuMesh {
   std::weak_ptr<const MeshGeometry> owner;
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei count = 0;
+  bool colored = false;  // per-vertex colours (attribute 1)
 };
 
 struct Renderer::Targets {
@@ -196,9 +197,20 @@ Renderer::GpuMesh& Renderer::Upload(const std::shared_ptr<const MeshGeometry>& g
   slot->count = static_cast<GLsizei>(geometry->indices.size());
   gl_.BindVertexArray(slot->vao);
   gl_.BindBuffer(GL_ARRAY_BUFFER, slot->vbo);
-  gl_.BufferData(GL_ARRAY_BUFFER, geometry->positions.size() * sizeof(float), geometry->positions.data(), GL_STATIC_DRAW);
+  // Positions, then the colours if there are one per vertex.
+  slot->colored = !geometry->colors.empty() && geometry->colors.size() == geometry->positions.size();
+  std::vector<float> data = geometry->positions;
+  if (slot->colored) data.insert(data.end(), geometry->colors.begin(), geometry->colors.end());
+  gl_.BufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STATIC_DRAW);
   gl_.EnableVertexAttribArray(0);
   gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  if (slot->colored) {
+    gl_.EnableVertexAttribArray(1);
+    gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
+                            reinterpret_cast<const void*>(geometry->positions.size() * sizeof(float)));
+  } else {
+    gl_.DisableVertexAttribArray(1);
+  }
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, slot->ebo);
   gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, geometry->indices.size() * sizeof(uint32_t), geometry->indices.data(), GL_STATIC_DRAW);
   gl_.BindVertexArray(0);
@@ -237,10 +249,12 @@ void Renderer::DrawMeshes(const Scene& scene, const Eigen::Matrix4f& view, const
   SetMatrix(gl_, mesh_program_->Uniform("u_projection"), proj);
   const GLint mv = mesh_program_->Uniform("u_model_view");
   const GLint color = mesh_program_->Uniform("u_color");
+  const GLint vertex_colors = mesh_program_->Uniform("u_vertex_colors");
   for (const MeshDraw* m : items) {
     GpuMesh& gpu = Upload(m->geometry);
     SetMatrix(gl_, mv, view * m->model);
     gl_.Uniform4f(color, m->color[0], m->color[1], m->color[2], m->color[3]);
+    gl_.Uniform1f(vertex_colors, gpu.colored ? 1.0f : 0.0f);
     gl_.BindVertexArray(gpu.vao);
     gl_.DrawElements(GL_TRIANGLES, gpu.count, GL_UNSIGNED_INT, nullptr);
   }

@@ -25,6 +25,9 @@ struct Camera {
 struct MeshGeometry {
   std::vector<float> positions;   // x y z per vertex
   std::vector<uint32_t> indices;  // 3 per triangle
+  // r g b per vertex in [0, 1], interpolated over each triangle (a field painted on the surface),
+  // or empty: the MeshDraw's colour.
+  std::vector<float> colors;
 };
 
 struct MeshDraw {

@@ -34,7 +34,7 @@ target_compile_definitions(test_common PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SO
 geomatch_add_test(test_geometry LABEL unit SOURCES
   core/geometry/test_tri_mesh.cpp core/geometry/test_mesh_io.cpp core/geometry/test_surface_sampler.cpp
   core/geometry/test_knn_graph.cpp core/geometry/test_point_cloud_io.cpp core/geometry/test_surface_distance.cpp
-  core/geometry/test_sdf_grid.cpp)
+  core/geometry/test_sdf_grid.cpp core/geometry/test_surface_field.cpp)
 geomatch_add_test(test_hand LABEL unit SOURCES
   core/hand/test_rotation6d.cpp core/hand/test_kinematics.cpp core/hand/test_hand_model.cpp
   core/hand/test_keypoints.cpp core/hand/test_hand_cloud.cpp core/hand/test_hand_connectivity.cpp

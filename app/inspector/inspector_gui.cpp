@@ -45,7 +45,7 @@ std::string Signature(const Gui& gui) {
   if (s.shake()) sig += "shake" + std::to_string(s.shake()->seconds) + std::to_string(s.shake_time) + std::to_string(s.shake_view);
   sig += std::to_string(s.editor().version()) + "|" + std::to_string(s.selected_slot) + s.object_name() +
          std::to_string(s.pick_palm) + std::to_string(s.show_cloud) + std::to_string(s.show_keypoints) +
-         std::to_string(s.show_object) + std::to_string(gui.view_w) + "x" + std::to_string(gui.view_h) +
+         std::to_string(s.show_object) + std::to_string(s.paint_heatmap) + std::to_string(gui.view_w) + "x" + std::to_string(gui.view_h) +
          (s.hand() ? s.hand()->name() : "");
   return sig;
 }

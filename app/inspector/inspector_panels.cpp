@@ -395,6 +395,7 @@ void ViewPanel(Gui& gui) {
   ImGui::Checkbox("keypoints", &s.show_keypoints);
   ImGui::SameLine();
   ImGui::Checkbox("object", &s.show_object);
+  if (s.heatmap()) ImGui::Checkbox("heatmap on the object's surface (else dots)", &s.paint_heatmap);
   if (ImGui::Button("Screenshot of the viewport")) {
     Try(gui, [&] {
       const std::string name = "inspector_" + std::to_string(std::time(nullptr)) + ".png";

@@ -48,6 +48,7 @@ void InspectorState::LoadObject(const std::string& name_or_mesh) {
   object_ = ToGeometry(*mesh);
   object_mesh_ = std::move(mesh);
   object_distance_.reset();
+  painted_.reset();
   sim_object_.reset();
   ClearShake();
   heatmap_.reset();
@@ -357,11 +358,25 @@ void InspectorState::SetPoseJson(const std::string& text) {
 
 void InspectorState::FitView(float aspect) { camera.Fit(render::SceneBounds(BuildScene()), aspect); }
 
+std::shared_ptr<const render::MeshGeometry> InspectorState::PaintedObject() const {
+  if (!painted_ || painted_values_ != heatmap_->values) {
+    painted_ = PaintedGeometry(*object_mesh_, heatmap_->points, heatmap_->values, render::Colormap::kViridis);
+    painted_values_ = heatmap_->values;
+  }
+  return painted_;
+}
+
 render::Scene InspectorState::BuildScene() const {
   render::Scene scene;
   scene.camera = camera.ToCamera();
+  const bool painted = paint_heatmap && heatmap_ && !heatmap_->values.empty() && object_mesh_ && show_object;
   if (object_ && show_object) {
-    AddObject(scene, object_, hand_ ? 0.9f : 1.0f);
+    if (painted) {
+      AddPaintedObject(scene, PaintedObject(), heatmap_->values, render::Colormap::kViridis, heatmap_->title,
+                       hand_ ? 0.9f : 1.0f);
+    } else {
+      AddObject(scene, object_, hand_ ? 0.9f : 1.0f);
+    }
     if (ShowingShake()) {
       // The object where the recording has it, and the path its origin took up to now.
       const ShakeFrame& now = FrameAt(*shake_, shake_time);
@@ -379,7 +394,7 @@ render::Scene InspectorState::BuildScene() const {
       scene.texts.push_back({text, {12, 10}});
     }
   }
-  if (heatmap_ && show_object) {
+  if (heatmap_ && show_object && !painted) {
     const Eigen::Vector3d extent = heatmap_->points.colwise().maxCoeff() - heatmap_->points.colwise().minCoeff();
     AddHeatmap(scene, heatmap_->points, heatmap_->values, render::Colormap::kViridis, heatmap_->title,
                static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));

@@ -145,6 +145,7 @@ class InspectorState {
   bool show_cloud = true;
   bool show_keypoints = true;
   bool show_object = true;
+  bool paint_heatmap = true;  // a heatmap coloured on the object's surface (false: dots at the cloud's points)
   void FitView(float aspect);
   render::Scene BuildScene() const;
 
@@ -188,6 +189,10 @@ class InspectorState {
   int label_keypoint_ = -1;
   std::optional<ContactLabels> labels_;
   std::optional<Heatmap> heatmap_;
+  // The object painted with the heatmap's values, made again when they change.
+  std::shared_ptr<const render::MeshGeometry> PaintedObject() const;
+  mutable std::shared_ptr<const render::MeshGeometry> painted_;
+  mutable std::vector<float> painted_values_;
   void UpdateLabelHeatmap();
   struct PredictedSteps {
     int rank = 0;

@@ -351,6 +351,19 @@ TEST(InspectorState, StepsThroughAPredictionKeypointByKeypoint) {
   EXPECT_FLOAT_EQ(s.heatmap()->values[0], 0.0f);  // P_F of keypoint 0
   s.ShowLikelihood(4);
   EXPECT_FLOAT_EQ(s.heatmap()->values[3], 0.4f);
+  // The map is painted on the object's surface with its colour bar; unticked, it is dots again.
+  auto drawn = [&] {
+    const render::Scene scene = s.BuildScene();
+    int painted = 0, dots = 0;
+    for (const auto& m : scene.meshes) painted += !m.geometry->colors.empty();
+    for (const auto& p : scene.points) dots += !p.scalars.empty();
+    EXPECT_TRUE(scene.colorbar);
+    return std::make_pair(painted, dots);
+  };
+  EXPECT_EQ(drawn(), std::make_pair(1, 0));
+  s.paint_heatmap = false;
+  EXPECT_EQ(drawn(), std::make_pair(0, 1));
+  s.paint_heatmap = true;
   s.ShowPredictionStep(0, 0);
   auto contact_markers = [&] {
     int n = 0;

@@ -79,6 +79,34 @@ render::Scene SphereHeatmap() {
   return scene;
 }
 
+// The same field painted on the sphere's surface (interpolated at its refined mesh's vertices).
+render::Scene SpherePainted() {
+  const TriMesh sphere = LoadMesh(ResolveObject("sphere", std::nullopt));
+  const PointCloud cloud = SampleSurface(sphere, 2048, 0).cloud;
+  std::vector<float> z(cloud.Size());
+  for (int i = 0; i < cloud.Size(); ++i) z[i] = static_cast<float>(cloud.points(i, 2));
+  render::Scene scene;
+  app::AddPaintedObject(scene, app::PaintedGeometry(sphere, cloud.points, z, render::Colormap::kViridis), z,
+                        render::Colormap::kViridis, "z (m)");
+  return scene;
+}
+
+// Along the middle column of the object's silhouette: the colour near its top and near its bottom.
+std::pair<const uint8_t*, const uint8_t*> TopAndBottom(const Image& image) {
+  const int x = image.width / 2 - 40;
+  const uint8_t* bg = image.Pixel(2, 2);
+  auto is_background = [&](int y) {
+    const uint8_t* p = image.Pixel(x, y);
+    return std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) < 24;
+  };
+  // The fitted sphere is centred in the picture (the grid below it is not background either).
+  int top = 0;
+  while (top < image.height && is_background(top)) ++top;
+  const int bottom = image.height - 1 - top;
+  EXPECT_LT(top + 20, bottom);
+  return {image.Pixel(x, top + 6), image.Pixel(x, bottom - 6)};
+}
+
 void ExpectMatchesGolden(const Image& image, const std::string& name) {
   Keep(image, name);
   const auto path = GoldenDir() / (name + ".png");
@@ -125,22 +153,24 @@ TEST_F(RenderTest, GoldenSphereHeatmap) {
   const Image image = Shoot(SphereHeatmap(), "front");
   EXPECT_GT(render::DistinctColors(image), 200);
   // The top of the sphere is yellow (high z), the bottom purple (low z), as viridis says.
-  const int x = image.width / 2 - 40;
-  const uint8_t* bg = image.Pixel(2, 2);
-  auto is_background = [&](int y) {
-    const uint8_t* p = image.Pixel(x, y);
-    return std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) < 24;
-  };
-  // The fitted sphere is centred in the picture (the grid below it is not background either).
-  int top = 0;
-  while (top < image.height && is_background(top)) ++top;
-  const int bottom = image.height - 1 - top;
-  ASSERT_LT(top + 20, bottom);
-  const uint8_t* high = image.Pixel(x, top + 6);
-  const uint8_t* low = image.Pixel(x, bottom - 6);
+  const auto [high, low] = TopAndBottom(image);
   EXPECT_GT(high[1], low[1] + 60) << "top should be yellow-green, bottom purple";
   EXPECT_GT(low[2], low[1]) << "bottom should be purple";
   ExpectMatchesGolden(image, "sphere_heatmap");
+}
+
+TEST_F(RenderTest, GoldenSpherePaintedWithItsField) {
+  const Image image = Shoot(SpherePainted(), "front");
+  EXPECT_GT(render::DistinctColors(image), 200);
+  // The surface itself carries the colours: yellow on top, purple below, a band of greens and
+  // blues between (no tan object colour showing through).
+  const auto [high, low] = TopAndBottom(image);
+  EXPECT_GT(high[1], low[1] + 60) << "top should be yellow-green, bottom purple";
+  EXPECT_GT(low[2], low[1]) << "bottom should be purple";
+  const int x = image.width / 2;
+  const uint8_t* middle = image.Pixel(x, image.height / 2);
+  EXPECT_GT(middle[1], middle[0]) << "the middle should be a viridis green-blue, not the object's tan";
+  ExpectMatchesGolden(image, "sphere_painted");
 }
 
 TEST_F(RenderTest, SameSceneSamePixels) {
