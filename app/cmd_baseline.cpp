@@ -11,6 +11,7 @@
 #include "core/formats/grasps_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
+#include "core/ik/ik_solver.h"
 
 namespace geomatch::app {
 namespace {
@@ -33,7 +34,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   const PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
   BaselineObject object;
   object.surface = &surface;
-  const SdfGrid grid(mesh, surface);
+  const SdfGrid grid(mesh, surface, 0.003, kPenetrationGridMargin);
   if (a.penetration_field == "grid") object.grid = &grid;
   object.cloud = &cloud;
   object.centre = Bounds(mesh).center();

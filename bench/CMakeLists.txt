@@ -12,3 +12,7 @@ target_link_libraries(bench_ik PRIVATE geomatch_data geomatch_ik benchmark::benc
 
 add_executable(bench_sim bench_sim.cpp bench_main.cpp)
 target_link_libraries(bench_sim PRIVATE geomatch_data geomatch_ik geomatch_sim benchmark::benchmark)
+
+# LibTorch: the one benchmark that needs it (the others start without its 0.55 s).
+add_executable(bench_predict bench_predict.cpp bench_main.cpp)
+target_link_libraries(bench_predict PRIVATE geomatch_model geomatch_ik geomatch_formats geomatch_data benchmark::benchmark)

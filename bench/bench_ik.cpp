@@ -168,7 +168,7 @@ void RegisterBenchmarks() {
   for (const std::string& name : names) {
     const TriMesh mesh = LoadMesh(ResolveObject(name, data));
     auto sdf = std::make_shared<SurfaceDistance>(mesh);
-    objects.push_back({sdf, Bounds(mesh).center(), std::make_shared<SdfGrid>(mesh, *sdf)});
+    objects.push_back({sdf, Bounds(mesh).center(), std::make_shared<SdfGrid>(mesh, *sdf, 0.003, kPenetrationGridMargin)});
     const GridCase g{std::make_shared<TriMesh>(mesh), objects.back().sdf};
     benchmark::RegisterBenchmark(("SdfGrid/" + name + "/build").c_str(), BM_GridBuild, g)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("SdfGrid/" + name + "/query-grid").c_str(), BM_Query<true>, g);

@@ -194,7 +194,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, checked.keypoints, ik_options);
   const TouchMeter touch_meter(hand, surface);
-  const SdfGrid grid(mesh, surface);
+  const SdfGrid grid(mesh, surface, 0.003, kPenetrationGridMargin);
   const PoseStepObject object{&surface, Bounds(mesh).center(), a.penetration_field == "grid" ? &grid : nullptr};
   GraspsFile file;
   file.model = a.model;

@@ -56,11 +56,21 @@ struct IkProblem {
   // The same surface's distance field on a grid (built over object_surface): when given, the
   // penetration term and the penetration it reports read it, about 70 times faster than the
   // tree search (bench_ik SdfGrid/*), and smooth, so the penalty's Jacobian is its true derivative.
+  // Build it with margin kPenetrationGridMargin: the term reads negative values only.
   const SdfGrid* object_grid = nullptr;
   // Outward object normals at the contacts. With them, when a keypoint sits on the palm, the
   // starts also come in against the normal at that keypoint's contact (the palm faces it there).
   std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> normals;
 };
+
+// The margin (m) of the distance grid the penetration term reads (IkProblem::object_grid). The
+// term and the penetration IK reports use only the field's negative values, and past the margin
+// the grid's field stays positive (its boundary value plus the distance to the grid box), as the
+// tree's is there. SdfGrid's default 3 cm margin made a predict compute most of its 10^5 nodes
+// (one tree search each) for hand points that were outside anyway; 6 mm, two cells, halves that
+// (bench_predict). The nodes move with the grid's corner, so IK's values inside shift within
+// the interpolation's own error.
+constexpr double kPenetrationGridMargin = 0.006;
 
 struct IkResult {
   Eigen::VectorXd q;                 // MultiDex layout

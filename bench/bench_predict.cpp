@@ -1,0 +1,141 @@
+// `geomatch predict`'s work for 4 grasps, end to end, per hand: the network (encode object and hand,
+// keypoint 0's 4 ranks, 5 AR steps each), the object's distance set-up, IK of every contact chain
+// and the touch choice among the poses, as app/learn/cmd_predict.cpp runs them (penetration term on
+// the object's distance grid, both IK approaches, touch choice; a fresh grid per run, as one
+// predict process has).
+// Run: OMP_NUM_THREADS=1 GEOMATCH_DATA=../shared/data/gendexgrasp build/bench/bench_predict
+// One thread, as eval's and synth's -j workers run: with LibTorch's two threads the network took
+// 70-110 ms here instead of 4-25 ms, each run coming after the previous run's IK (measured
+// 2026-12-20; a predict process runs its network first, when it is not affected).
+//
+// Predict/<hand>/chains:C   C contact chains per grasp (1: the paper's arg-max chain; 8: predict
+//                           --candidates 8). Time: the 4 grasps. Counters, medians over the run's
+//                           iterations, in ms: net_ms, setup_ms (SurfaceDistance, SdfGrid, TouchMeter),
+//                           ik_ms, touch_ms; grid_nodes: the grid nodes computed (tree searches).
+// The network is the cpu preset, seeded, untrained, unless GEOMATCH_BENCH_MODEL names a checkpoint
+// (then its config, and only the hands it was trained for make sense): the network's time does
+// not depend on its weights, but IK's depends on the contacts, which are arbitrary for an
+// untrained network (like random contacts on the object's cloud).
+// Objects: ycb+mustard_bottle with GEOMATCH_DATA, else the bundled cylinder; hands: every hand
+// with a keypoint file (the data set's five with GEOMATCH_DATA, and the bundled ones).
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "core/common/data_paths.h"
+#include "core/data/catalog.h"
+#include "core/formats/contacts_file.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/ik/pose_step.h"
+#include "core/model/checkpoint.h"
+#include "core/model/geomatch_net.h"
+#include "core/model/model_config.h"
+#include "core/model/predict.h"
+
+namespace geomatch {
+namespace {
+
+struct PredictCase {
+  std::shared_ptr<HandModel> hand;
+  std::shared_ptr<KeypointSet> keypoints;
+  std::shared_ptr<TriMesh> mesh;
+  std::string object;
+  int chains = 1;
+};
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+GeoMatchNet MakeNet(ModelConfig* config) {
+  torch::manual_seed(0);
+  const char* model = std::getenv("GEOMATCH_BENCH_MODEL");
+  if (!model) {
+    *config = PresetConfig("cpu");
+    return GeoMatchNet(*config);
+  }
+  *config = ReadCheckpointHeader(model).config;
+  GeoMatchNet net(*config);
+  LoadCheckpoint(model, net);
+  return net;
+}
+
+void BM_Predict(benchmark::State& state, PredictCase c) {
+  torch::NoGradGuard no_grad;
+  ModelConfig config;
+  GeoMatchNet net = MakeNet(&config);
+  net->eval();
+  const NetHand net_hand = MakeNetHand(*c.hand, *c.keypoints, "bench", config);
+  const NetObject net_object = MakeNetObject(c.object, SampleSurface(*c.mesh, 2048, 0).cloud, config);
+  PredictOptions options;
+  options.candidates = c.chains;
+  IkOptions ik_options;
+  ik_options.penetration = true;
+  const IkSolver solver(*c.hand, *c.keypoints, ik_options);
+  std::vector<double> net_s, setup_s, ik_s, touch_s, nodes;
+  for (auto _ : state) {
+    const Prediction p = PredictContacts(net, net_hand, net_object, {0, 1, 2, 3}, options);
+    auto t = std::chrono::steady_clock::now();
+    const SurfaceDistance surface(*c.mesh);
+    const SdfGrid grid(*c.mesh, surface, 0.003, kPenetrationGridMargin);
+    const TouchMeter touch(*c.hand, surface);
+    setup_s.push_back(Seconds(t));
+    t = std::chrono::steady_clock::now();
+    double ik = 0;
+    for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(c.chains)) {
+      std::vector<ContactChain> chains;
+      for (size_t k = first; k < first + static_cast<size_t>(c.chains); ++k) {
+        ContactChain chain{p.grasps[k].contacts, p.grasps[k].normals};
+        for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = p.grasps[k].flag[i] ? 1.0 : kNoContactWeight;
+        chains.push_back(std::move(chain));
+      }
+      ik += SolveAndChoose(solver, &touch, chains, {&surface, Bounds(*c.mesh).center(), &grid}, true).ik_seconds;
+    }
+    const double pose_step = Seconds(t);
+    net_s.push_back(p.seconds);
+    ik_s.push_back(ik);
+    touch_s.push_back(pose_step - ik);
+    nodes.push_back(static_cast<double>(grid.computed_nodes()));
+  }
+  state.counters["net_ms"] = 1000 * Median(net_s);
+  state.counters["setup_ms"] = 1000 * Median(setup_s);
+  state.counters["ik_ms"] = 1000 * Median(ik_s);
+  state.counters["touch_ms"] = 1000 * Median(touch_s);
+  state.counters["grid_nodes"] = Median(nodes);
+}
+
+}  // namespace
+
+void RegisterBenchmarks() {
+  // As geomatch-learn does (app/learn/main.cpp): every core, unless OMP_NUM_THREADS says otherwise.
+  if (!std::getenv("OMP_NUM_THREADS")) torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const DataRoot data = DataDir("");
+  const std::string object = data ? "ycb+mustard_bottle" : "cylinder";
+  const auto mesh = std::make_shared<TriMesh>(LoadMesh(ResolveObject(object, data)));
+  for (const std::string& name : KnownHands(data)) {
+    const auto hand = std::make_shared<HandModel>(LoadHand(name, data));
+    const auto file = DefaultKeypointFile(*hand);
+    if (!file) continue;
+    const auto keypoints = std::make_shared<KeypointSet>(LoadKeypoints(*file, *hand));
+    if (!keypoints->palm_center) continue;
+    for (const int chains : {1, 8}) {
+      benchmark::RegisterBenchmark(("Predict/" + name + "/chains:" + std::to_string(chains)).c_str(), BM_Predict,
+                                   PredictCase{hand, keypoints, mesh, object, chains})
+          ->Unit(benchmark::kMillisecond)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime();
+    }
+  }
+}
+
+}  // namespace geomatch
