@@ -8,10 +8,12 @@
 // 70-110 ms here instead of 4-25 ms, each run coming after the previous run's IK (measured
 // 2026-12-20; a predict process runs its network first, when it is not affected).
 //
-// Predict/<hand>/chains:C   C contact chains per grasp (1: the paper's arg-max chain; 8: predict
-//                           --candidates 8). Time: the 4 grasps. Counters, medians over the run's
-//                           iterations, in ms: net_ms, setup_ms (SurfaceDistance, SdfGrid, TouchMeter),
-//                           ik_ms, touch_ms; grid_nodes: the grid nodes computed (tree searches).
+// Predict/<hand>/chains:C/j:J   C contact chains per grasp (1: the paper's arg-max chain; 8: predict
+//                           --candidates 8), the pose step on J threads (predict -j). Time: the 4
+//                           grasps. Counters, medians over the run's iterations, in ms: net_ms,
+//                           setup_ms (SurfaceDistance, SdfGrid, TouchMeter), pose_ms (IK and the touch
+//                           choice, wall), ik_ms (IK summed over the threads); grid_nodes: the grid
+//                           nodes computed (a tree search each).
 // The network is the cpu preset, seeded, untrained, unless GEOMATCH_BENCH_MODEL names a checkpoint
 // (then its config, and only the hands it was trained for make sense): the network's time does
 // not depend on its weights, but IK's depends on the contacts, which are arbitrary for an
@@ -46,6 +48,7 @@ struct PredictCase {
   std::shared_ptr<TriMesh> mesh;
   std::string object;
   int chains = 1;
+  int threads = 1;  // of the pose step (predict -j)
 };
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -82,7 +85,7 @@ void BM_Predict(benchmark::State& state, PredictCase c) {
   IkOptions ik_options;
   ik_options.penetration = true;
   const IkSolver solver(*c.hand, *c.keypoints, ik_options);
-  std::vector<double> net_s, setup_s, ik_s, touch_s, nodes;
+  std::vector<double> net_s, setup_s, ik_s, pose_s, nodes;
   for (auto _ : state) {
     const Prediction p = PredictContacts(net, net_hand, net_object, {0, 1, 2, 3}, options);
     auto t = std::chrono::steady_clock::now();
@@ -91,26 +94,30 @@ void BM_Predict(benchmark::State& state, PredictCase c) {
     const TouchMeter touch(*c.hand, surface);
     setup_s.push_back(Seconds(t));
     t = std::chrono::steady_clock::now();
-    double ik = 0;
+    std::vector<std::vector<ContactChain>> grasps;
     for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(c.chains)) {
-      std::vector<ContactChain> chains;
+      std::vector<ContactChain>& chains = grasps.emplace_back();
       for (size_t k = first; k < first + static_cast<size_t>(c.chains); ++k) {
         ContactChain chain{p.grasps[k].contacts, p.grasps[k].normals};
         for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = p.grasps[k].flag[i] ? 1.0 : kNoContactWeight;
         chains.push_back(std::move(chain));
       }
-      ik += SolveAndChoose(solver, &touch, chains, {&surface, Bounds(*c.mesh).center(), &grid}, true).ik_seconds;
+    }
+    double ik = 0;  // summed over the threads
+    for (const ChosenPose& pose :
+         SolveAndChooseEach(solver, &touch, grasps, {&surface, Bounds(*c.mesh).center(), &grid}, true, c.threads)) {
+      ik += pose.ik_seconds;
     }
     const double pose_step = Seconds(t);
     net_s.push_back(p.seconds);
     ik_s.push_back(ik);
-    touch_s.push_back(pose_step - ik);
+    pose_s.push_back(pose_step);
     nodes.push_back(static_cast<double>(grid.computed_nodes()));
   }
   state.counters["net_ms"] = 1000 * Median(net_s);
   state.counters["setup_ms"] = 1000 * Median(setup_s);
   state.counters["ik_ms"] = 1000 * Median(ik_s);
-  state.counters["touch_ms"] = 1000 * Median(touch_s);
+  state.counters["pose_ms"] = 1000 * Median(pose_s);
   state.counters["grid_nodes"] = Median(nodes);
 }
 
@@ -128,9 +135,9 @@ void RegisterBenchmarks() {
     if (!file) continue;
     const auto keypoints = std::make_shared<KeypointSet>(LoadKeypoints(*file, *hand));
     if (!keypoints->palm_center) continue;
-    for (const int chains : {1, 8}) {
-      benchmark::RegisterBenchmark(("Predict/" + name + "/chains:" + std::to_string(chains)).c_str(), BM_Predict,
-                                   PredictCase{hand, keypoints, mesh, object, chains})
+    for (const auto& [chains, threads] : {std::pair{1, 1}, {1, 2}, {8, 2}}) {
+      const std::string label = "Predict/" + name + "/chains:" + std::to_string(chains) + "/j:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(label.c_str(), BM_Predict, PredictCase{hand, keypoints, mesh, object, chains, threads})
           ->Unit(benchmark::kMillisecond)
           ->MeasureProcessCPUTime()
           ->UseRealTime();

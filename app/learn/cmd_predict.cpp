@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <thread>
 
 #include "app/cli_util.h"
 #include "app/command_table.h"
@@ -38,6 +39,7 @@ struct PredictArgs {
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1, sample_top = 0;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));  // pose-step threads
   uint64_t seed = 0;
 };
 
@@ -200,19 +202,22 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   file.model = a.model;
   std::vector<const PredictedGrasp*> picked;
   double ik_seconds = 0;
+  std::vector<std::vector<ContactChain>> grasps;  // each rank's chains
   for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(a.candidates)) {
-    std::vector<ContactChain> chains;
+    std::vector<ContactChain>& chains = grasps.emplace_back();
     for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
       const PredictedGrasp& g = p.grasps[c];
       ContactChain chain{g.contacts, g.normals};
       for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
       chains.push_back(std::move(chain));
     }
-    const ChosenPose pose =
-        SolveAndChoose(solver, &touch_meter, chains, object, a.approach_choice == "touch");
-    ik_seconds += pose.ik_seconds;
-    picked.push_back(&p.grasps[first + pose.chain]);
-    file.grasps.push_back(PredictedEntry(HandRefFor(hand, a.out), a.object, *picked.back(), pose));
+  }
+  const std::vector<ChosenPose> poses =
+      SolveAndChooseEach(solver, &touch_meter, grasps, object, a.approach_choice == "touch", a.jobs);
+  for (size_t r = 0; r < poses.size(); ++r) {
+    ik_seconds += poses[r].ik_seconds;
+    picked.push_back(&p.grasps[r * static_cast<size_t>(a.candidates) + poses[r].chain]);
+    file.grasps.push_back(PredictedEntry(HandRefFor(hand, a.out), a.object, *picked.back(), poses[r]));
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteGraspsFile(a.out, file);
@@ -250,6 +255,9 @@ void AddPredictCommand(CLI::App& app) {
   predict->add_option("--seed", p.seed, "seed of the cloud sampling and of --candidates' sampled chains")
       ->capture_default_str();
   predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
+  predict->add_option("-j,--jobs", p.jobs, "threads for the pose step, one grasp each (the poses do not depend on it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   predict->add_flag("--reach", p.reach,
                     "each AR step's arg-max only over vertices within the hand's keypoint reach of the earlier contacts");
   predict->add_option("--reach-slack", p.reach_slack, "give on the --reach test (m)")

@@ -1,5 +1,10 @@
 #include "core/ik/pose_step.h"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
 #include "core/common/error.h"
 
 namespace geomatch {
@@ -27,6 +32,33 @@ ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const
   const size_t best = touch ? touch->Best(poses, &out.touch) : 0;
   out.chain = chain_of[best];
   out.ik = std::move(solved[best]);
+  return out;
+}
+
+std::vector<ChosenPose> SolveAndChooseEach(const IkSolver& solver, const TouchMeter* touch,
+                                           const std::vector<std::vector<ContactChain>>& grasps,
+                                           const PoseStepObject& object, bool each_approach, int threads) {
+  if (threads < 1) throw Error("the pose step needs at least one thread");
+  std::vector<ChosenPose> out(grasps.size());
+  std::vector<std::exception_ptr> errors(grasps.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t g = next++; g < grasps.size(); g = next++) {
+      try {
+        out[g] = SolveAndChoose(solver, touch, grasps[g], object, each_approach);
+      } catch (...) {
+        errors[g] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const size_t extra = std::min(grasps.size(), static_cast<size_t>(threads)) - (grasps.empty() ? 0 : 1);
+  for (size_t t = 0; t < extra; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
   return out;
 }
 

@@ -38,4 +38,12 @@ struct ChosenPose {
 ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const std::vector<ContactChain>& chains,
                           const PoseStepObject& object, bool each_approach);
 
+// SolveAndChoose for each grasp's chains, on up to `threads` threads (each grasp is one task; the
+// solver, touch meter and object are only read, and the grid computes a node the same way on any
+// thread), so the poses do not depend on `threads`. Results in the order of `grasps`; the first
+// grasp's error, if any, is rethrown after every thread has stopped.
+std::vector<ChosenPose> SolveAndChooseEach(const IkSolver& solver, const TouchMeter* touch,
+                                           const std::vector<std::vector<ContactChain>>& grasps,
+                                           const PoseStepObject& object, bool each_approach, int threads);
+
 }  // namespace geomatch

@@ -30,7 +30,7 @@ while read -r hand object rest; do
     if [ -s "$file" ]; then
       skipped=$((skipped + 1))
     else
-      "${GEOMATCH:-geomatch}" predict --hand "$hand" --object "$object" "$@" -o "$file"
+      "${GEOMATCH:-geomatch}" predict --hand "$hand" --object "$object" -j "${SLURM_CPUS_PER_TASK:-1}" "$@" -o "$file"
       done=$((done + 1))
     fi
   fi

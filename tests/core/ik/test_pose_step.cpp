@@ -73,5 +73,31 @@ TEST(PoseStep, WithoutATouchMeterTheFirstChainsLowestCostPoseIsKept) {
   EXPECT_THROW(SolveAndChoose(solver, nullptr, {}, object, false), Error);
 }
 
+TEST(PoseStep, GraspsOnSeveralThreadsGetTheSamePosesInTheirOrder) {
+  const Scene s;
+  const IkSolver solver(s.hand, s.keypoints, s.Options());
+  const TouchMeter touch(s.hand, s.surface);
+  const SdfGrid grid(s.mesh, s.surface, 0.003, kPenetrationGridMargin);  // one lazy grid shared by the threads
+  const PoseStepObject object{&s.surface, Bounds(s.mesh).center(), &grid};
+  const std::vector<std::vector<ContactChain>> grasps = {
+      {Chain(s, true)}, {Chain(s, false), Chain(s, true)}, {Chain(s, false)}, {Chain(s, true), Chain(s, false)}};
+  const std::vector<ChosenPose> one = SolveAndChooseEach(solver, &touch, grasps, object, true, 1);
+  const std::vector<ChosenPose> three = SolveAndChooseEach(solver, &touch, grasps, object, true, 3);
+  ASSERT_EQ(one.size(), grasps.size());
+  ASSERT_EQ(three.size(), grasps.size());
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    EXPECT_EQ(one[g].chain, three[g].chain) << g;
+    EXPECT_EQ(one[g].ik.q, three[g].ik.q) << g;  // bit for bit
+    const ChosenPose alone = SolveAndChoose(solver, &touch, grasps[g], object, true);
+    EXPECT_EQ(alone.ik.q, one[g].ik.q) << g;
+  }
+  // A grasp without chains fails the whole step, after the others ran, with the pose step's error.
+  std::vector<std::vector<ContactChain>> bad = grasps;
+  bad[2].clear();
+  EXPECT_THROW(SolveAndChooseEach(solver, &touch, bad, object, true, 2), Error);
+  EXPECT_THROW(SolveAndChooseEach(solver, &touch, grasps, object, true, 0), Error);
+  EXPECT_TRUE(SolveAndChooseEach(solver, &touch, {}, object, true, 2).empty());
+}
+
 }  // namespace
 }  // namespace geomatch
