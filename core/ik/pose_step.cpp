@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <system_error>
 #include <thread>
 
 #include "core/common/error.h"
@@ -53,7 +54,13 @@ std::vector<ChosenPose> SolveAndChooseEach(const IkSolver& solver, const TouchMe
   };
   std::vector<std::thread> pool;
   const size_t extra = std::min(grasps.size(), static_cast<size_t>(threads)) - (grasps.empty() ? 0 : 1);
-  for (size_t t = 0; t < extra; ++t) pool.emplace_back(work);
+  for (size_t t = 0; t < extra; ++t) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error&) {  // no more threads to be had: the ones running do the rest
+      break;
+    }
+  }
   work();
   for (std::thread& t : pool) t.join();
   for (const std::exception_ptr& e : errors) {
