@@ -1,8 +1,11 @@
 #include "core/hand/keypoints.h"
 
+#include <cstdio>
+
 #include "core/common/error.h"
 #include "core/common/sanity.h"
 #include "core/common/json_io.h"
+#include "core/hand/kinematics.h"
 
 namespace geomatch {
 namespace {
@@ -35,6 +38,46 @@ void ValidateLinkPoint(const LinkPoint& lp, const HandModel& hand, const std::st
   if (!SaneCoordinates(lp.p_link)) throw Error(where + ": point is over 10 km from its link's origin");
 }
 
+// The link a fixed joint hangs `link` from, or -1.
+int FixedParent(const HandModel& hand, int link) {
+  const int j = hand.links()[link].parent_joint;
+  return j >= 0 && hand.joints()[j].type == JointType::kFixed ? hand.joints()[j].parent_link : -1;
+}
+
+int RigidRoot(const HandModel& hand, int link) {
+  while (FixedParent(hand, link) >= 0) link = FixedParent(hand, link);
+  return link;
+}
+
+// The box, in `link`'s frame, around the visual meshes of the link and of every link fixed to it
+// (one rigid body): where a point on that link's surface can be. Empty when none has a mesh.
+Eigen::AlignedBox3d RigidBodyBox(const HandModel& hand, int link, const std::vector<Eigen::Isometry3d>& T) {
+  Eigen::AlignedBox3d box;
+  const int root = RigidRoot(hand, link);
+  for (int l = 0; l < static_cast<int>(hand.links().size()); ++l) {
+    if (RigidRoot(hand, l) != root) continue;
+    for (const Visual& v : hand.links()[l].visuals) {
+      const Eigen::Isometry3d to_link = T[link].inverse() * T[l] * v.T_link_visual;
+      for (int k = 0; k < v.mesh.NumVertices(); ++k) box.extend(to_link * v.mesh.vertices.row(k).transpose());
+    }
+  }
+  return box;
+}
+
+// A keypoint far from its link's body is a typo or a wrong frame (a point in millimetres, or in
+// another link's frame), and IK would chase it: refused, with the distance.
+void CheckOnBody(const LinkPoint& lp, const HandModel& hand, const std::vector<Eigen::Isometry3d>& T, const std::string& where) {
+  const Eigen::AlignedBox3d box = RigidBodyBox(hand, hand.LinkIndex(lp.link), T);
+  if (box.isEmpty()) return;  // a link without meshes: nothing to measure against
+  const double off = box.exteriorDistance(lp.p_link);
+  if (off > kMaxKeypointOffset) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": point is %.0f mm outside the box of link '%s''s meshes (at most %.0f mm)",
+                  1000 * off, lp.link.c_str(), 1000 * kMaxKeypointOffset);
+    throw Error(where + text);
+  }
+}
+
 }  // namespace
 
 void ValidateKeypoints(const KeypointSet& set, const HandModel& hand, const std::string& where) {
@@ -49,6 +92,9 @@ void ValidateKeypoints(const KeypointSet& set, const HandModel& hand, const std:
     ValidateLinkPoint(set.keypoints[i], hand, where + ": keypoint " + std::to_string(i));
   }
   if (set.palm_center) ValidateLinkPoint(*set.palm_center, hand, where + ": palm_center");
+  const std::vector<Eigen::Isometry3d> T = LinkTransforms(hand, RestPose(hand));
+  for (size_t i = 0; i < set.keypoints.size(); ++i) CheckOnBody(set.keypoints[i], hand, T, where + ": keypoint " + std::to_string(i));
+  if (set.palm_center) CheckOnBody(*set.palm_center, hand, T, where + ": palm_center");
   // Each keypoint is its own contact: two at one spot (a click on an existing keypoint's sphere
   // used to stack a second one there) would make the network's two targets one.
   for (size_t i = 0; i < set.keypoints.size(); ++i) {

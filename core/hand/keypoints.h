@@ -18,6 +18,9 @@ namespace geomatch {
 constexpr int kNumKeypoints = 6;
 // Two keypoints on one link closer than this are the same point (refused).
 constexpr double kMinKeypointSeparation = 0.001;  // m
+// A keypoint (or the palm centre) farther than this outside the box around its link's meshes
+// (with the links fixed to it) is refused; the bundled files' keypoints are within 3 mm of the surface.
+constexpr double kMaxKeypointOffset = 0.01;  // m
 
 struct LinkPoint {
   std::string link;
@@ -31,7 +34,7 @@ struct KeypointSet {
 };
 
 // Parses and validates against `hand`: exactly kNumKeypoints entries, known links, finite
-// coordinates, hand name matching. Throws geomatch::Error naming the file and the entry.
+// coordinates near their link's meshes (kMaxKeypointOffset), hand name matching. Throws geomatch::Error naming the file and the entry.
 KeypointSet LoadKeypoints(const std::filesystem::path& path, const HandModel& hand);
 // The same from parsed JSON; `where` names the source in messages.
 KeypointSet KeypointsFromJson(const nlohmann::json& j, const HandModel& hand, const std::string& where);

@@ -14,9 +14,10 @@ using testing::TempDir;
 KeypointSet SixOnGripper() {
   KeypointSet set;
   set.hand = "gripper3";
-  for (const char* link : {"a_distal", "b_distal", "c_distal", "a_proximal", "b_proximal", "palm"}) {
+  for (const char* link : {"a_distal", "b_distal", "c_distal", "a_proximal", "b_proximal"}) {
     set.keypoints.push_back({link, Eigen::Vector3d(-0.007, 0, 0.03)});
   }
+  set.keypoints.push_back({"palm", Eigen::Vector3d(0.005, 0, 0.01)});
   set.palm_center = LinkPoint{"palm", Eigen::Vector3d(0, 0, 0.01)};
   return set;
 }
@@ -45,6 +46,20 @@ TEST(Keypoints, SaveLoadRoundTripAndMoveWithTheJoints) {
       hand, back, LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), bent)));
   EXPECT_GT((moved.row(0) - rest.row(0)).norm(), 0.005);   // on a_distal
   EXPECT_LT((moved.row(1) - rest.row(1)).norm(), 1e-12);   // on b_distal
+}
+
+TEST(Keypoints, APointFarFromItsLinkIsRefusedWithItsDistance) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  KeypointSet set = SixOnGripper();
+  set.keypoints[3].p_link.x() += 0.05;  // 5 cm off a_proximal: a wrong frame or unit
+  ExpectError([&] { ValidateKeypoints(set, hand, "kp.json"); }, "kp.json: keypoint 3: point is");
+  ExpectError([&] { ValidateKeypoints(set, hand, "kp.json"); }, "outside the box of link 'a_proximal'");
+  set = SixOnGripper();
+  set.palm_center->p_link = Eigen::Vector3d(0, 0, 1000);  // 1 km
+  ExpectError([&] { ValidateKeypoints(set, hand, "kp.json"); }, "kp.json: palm_center: point is");
+  set = SixOnGripper();
+  set.keypoints[3].p_link.x() += 0.005;  // within the allowance
+  EXPECT_NO_THROW(ValidateKeypoints(set, hand, "kp.json"));
 }
 
 // The reach table bounds every configuration of the hand, not only the ones it was drawn from.
