@@ -33,7 +33,6 @@
 #include "core/formats/contacts_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
-#include "core/ik/pose_step.h"
 #include "core/model/checkpoint.h"
 #include "core/model/geomatch_net.h"
 #include "core/model/model_config.h"
@@ -94,18 +93,9 @@ void BM_Predict(benchmark::State& state, PredictCase c) {
     const TouchMeter touch(*c.hand, surface);
     setup_s.push_back(Seconds(t));
     t = std::chrono::steady_clock::now();
-    std::vector<std::vector<ContactChain>> grasps;
-    for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(c.chains)) {
-      std::vector<ContactChain>& chains = grasps.emplace_back();
-      for (size_t k = first; k < first + static_cast<size_t>(c.chains); ++k) {
-        ContactChain chain{p.grasps[k].contacts, p.grasps[k].normals};
-        for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = p.grasps[k].flag[i] ? 1.0 : kNoContactWeight;
-        chains.push_back(std::move(chain));
-      }
-    }
     double ik = 0;  // summed over the threads
-    for (const ChosenPose& pose :
-         SolveAndChooseEach(solver, &touch, grasps, {&surface, Bounds(*c.mesh).center(), &grid}, true, c.threads)) {
+    for (const ChosenPose& pose : SolveAndChooseEach(solver, &touch, PoseStepChains(p, c.chains, kNoContactWeight),
+                                                     {&surface, Bounds(*c.mesh).center(), &grid}, true, c.threads)) {
       ik += pose.ik_seconds;
     }
     const double pose_step = Seconds(t);

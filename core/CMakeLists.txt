@@ -107,7 +107,7 @@ add_library(geomatch_model
 # measured in geomatch-learn, 40 GFLOP/s where OpenBLAS gives 160-180. Naming OpenBLAS next to
 # LibTorch puts it first in the lookup order of every program with the model.
 find_library(GEOMATCH_OPENBLAS NAMES libopenblas.so.0 openblas REQUIRED)
-target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data ${TORCH_LIBRARIES} ${GEOMATCH_OPENBLAS})
+target_link_libraries(geomatch_model PUBLIC geomatch_model_config geomatch_data geomatch_ik ${TORCH_LIBRARIES} ${GEOMATCH_OPENBLAS})
 target_compile_definitions(geomatch_model PRIVATE GEOMATCH_GIT_REVISION="${GEOMATCH_GIT_REVISION}")
 # Every LibTorch translation unit parses torch/torch.h; a precompiled header parses it once per
 # target (measured here: a TU in 73 s without it, 36 s with it, on a loaded machine), and debug

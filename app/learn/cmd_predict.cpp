@@ -202,18 +202,8 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   file.model = a.model;
   std::vector<const PredictedGrasp*> picked;
   double ik_seconds = 0;
-  std::vector<std::vector<ContactChain>> grasps;  // each rank's chains
-  for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(a.candidates)) {
-    std::vector<ContactChain>& chains = grasps.emplace_back();
-    for (size_t c = first; c < first + static_cast<size_t>(a.candidates); ++c) {
-      const PredictedGrasp& g = p.grasps[c];
-      ContactChain chain{g.contacts, g.normals};
-      for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = g.flag[i] ? 1.0 : a.unflagged_weight;
-      chains.push_back(std::move(chain));
-    }
-  }
-  const std::vector<ChosenPose> poses =
-      SolveAndChooseEach(solver, &touch_meter, grasps, object, a.approach_choice == "touch", a.jobs);
+  const std::vector<ChosenPose> poses = SolveAndChooseEach(solver, &touch_meter, PoseStepChains(p, a.candidates, a.unflagged_weight),
+                                                           object, a.approach_choice == "touch", a.jobs);
   for (size_t r = 0; r < poses.size(); ++r) {
     ik_seconds += poses[r].ik_seconds;
     picked.push_back(&p.grasps[r * static_cast<size_t>(a.candidates) + poses[r].chain]);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
@@ -129,6 +130,24 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   }
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return p;
+}
+
+std::vector<std::vector<ContactChain>> PoseStepChains(const Prediction& p, int candidates, double unflagged_weight) {
+  if (candidates < 1 || p.grasps.size() % static_cast<size_t>(candidates) != 0) {
+    throw Error("a prediction of " + std::to_string(p.grasps.size()) + " chains is not made of " + std::to_string(candidates) +
+                " per rank");
+  }
+  std::vector<std::vector<ContactChain>> grasps;
+  for (size_t first = 0; first < p.grasps.size(); first += static_cast<size_t>(candidates)) {
+    std::vector<ContactChain>& chains = grasps.emplace_back();
+    for (size_t c = first; c < first + static_cast<size_t>(candidates); ++c) {
+      const PredictedGrasp& g = p.grasps[c];
+      ContactChain chain{g.contacts, g.normals};
+      for (int i = 0; i < kNumKeypoints; ++i) chain.weights[i] = g.flag[i] ? 1.0 : unflagged_weight;
+      chains.push_back(std::move(chain));
+    }
+  }
+  return grasps;
 }
 
 }  // namespace geomatch

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/hand/keypoint_reach.h"
+#include "core/ik/pose_step.h"
 #include "core/model/net_inputs.h"
 
 namespace geomatch {
@@ -55,5 +56,10 @@ struct PredictOptions {
 
 Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,
                            const PredictOptions& options = {});
+
+// The pose step's input (core/ik/pose_step.h) for a prediction made with `candidates` chains per
+// rank: one list of chains per rank, in rank order; a keypoint weighs 1 in IK where its contact
+// is flagged, else `unflagged_weight`.
+std::vector<std::vector<ContactChain>> PoseStepChains(const Prediction& p, int candidates, double unflagged_weight);
 
 }  // namespace geomatch

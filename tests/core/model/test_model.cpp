@@ -241,6 +241,23 @@ TEST(GeoMatchNet, CandidateChainsStartWithTheArgMaxAndSampleAmongTheLikeliest) {
 // ArLogits never builds the module's input; its result must be the module applied to the
 // concatenation the paper describes, for batched samples and for several contact sets against
 // one encoded object (inference).
+TEST(GeoMatchNet, PoseStepChainsGroupEachRanksCandidatesAndWeighUnflaggedContactsLess) {
+  Prediction p;
+  for (int g = 0; g < 4; ++g) {
+    PredictedGrasp grasp;
+    grasp.contacts.setConstant(g);
+    grasp.flag[g] = true;
+    p.grasps.push_back(grasp);
+  }
+  const auto grasps = PoseStepChains(p, 2, 0.3);
+  ASSERT_EQ(grasps.size(), 2u);
+  ASSERT_EQ(grasps[1].size(), 2u);
+  EXPECT_EQ(grasps[1][1].contacts(0, 0), 3);  // rank 1, candidate 1: grasp 3
+  EXPECT_EQ(grasps[1][1].weights[3], 1.0);
+  EXPECT_EQ(grasps[1][1].weights[0], 0.3);
+  EXPECT_THROW(PoseStepChains(p, 3, 0.3), Error);
+}
+
 TEST(GeoMatchNet, ArModulesMatchTheMlpOnTheConcatenatedInput) {
   const ModelConfig c = Tiny();
   const TrainingSet& set = SharedSet();
