@@ -104,6 +104,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
   }
   // A field over the object's cloud is painted on its surface (--heatmap surface or both).
   const bool paint = !o.object.empty() && !scalars.empty() && o.heatmap != "points";
+  const bool dots = !paint || o.heatmap == "both";
   std::optional<TriMesh> object_mesh;
   if (!o.object.empty()) {
     object_mesh = LoadMesh(ResolveObject(o.object, data));
@@ -144,7 +145,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
       AddKeypointMarkers(scene, KeypointPositions(*hand, set, T), 0.012f * (b.max - b.min).norm());
     }
   }
-  if (cloud && !(paint && o.heatmap == "surface")) {
+  if (cloud && dots) {
     const Eigen::Vector3d extent = cloud->points.colwise().maxCoeff() - cloud->points.colwise().minCoeff();
     AddHeatmap(scene, cloud->points, scalars, colormap, o.scalar_title,
                static_cast<float>(std::max(extent.norm(), 1e-3) * (paint ? 0.004 : 0.007)));

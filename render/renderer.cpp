@@ -199,8 +199,12 @@ Renderer::GpuMesh& Renderer::Upload(const std::shared_ptr<const MeshGeometry>& g
   gl_.BindBuffer(GL_ARRAY_BUFFER, slot->vbo);
   // Positions, then the colours if there are one per vertex.
   slot->colored = !geometry->colors.empty() && geometry->colors.size() == geometry->positions.size();
-  std::vector<float> data = geometry->positions;
-  if (slot->colored) data.insert(data.end(), geometry->colors.begin(), geometry->colors.end());
+  std::vector<float> packed;  // only a coloured mesh needs the copy
+  if (slot->colored) {
+    packed = geometry->positions;
+    packed.insert(packed.end(), geometry->colors.begin(), geometry->colors.end());
+  }
+  const std::vector<float>& data = slot->colored ? packed : geometry->positions;
   gl_.BufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STATIC_DRAW);
   gl_.EnableVertexAttribArray(0);
   gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);

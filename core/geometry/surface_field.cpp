@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <unordered_map>
 
@@ -11,6 +12,11 @@
 namespace geomatch {
 namespace {
 
+// An undirected edge as a map key.
+uint64_t EdgeKey(int a, int b) {
+  return (static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b));
+}
+
 // One round: split every triangle with an edge longer than max_edge into four.
 TriMesh SplitLong(const TriMesh& mesh, double max_edge) {
   std::vector<Eigen::Vector3d> vertices;
@@ -18,8 +24,7 @@ TriMesh SplitLong(const TriMesh& mesh, double max_edge) {
   for (int v = 0; v < mesh.NumVertices(); ++v) vertices.push_back(mesh.vertices.row(v).transpose());
   std::unordered_map<uint64_t, int> midpoint;  // edge (low index, high index) -> new vertex
   auto mid = [&](int a, int b) {
-    const uint64_t key = (static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b));
-    const auto [it, added] = midpoint.try_emplace(key, static_cast<int>(vertices.size()));
+    const auto [it, added] = midpoint.try_emplace(EdgeKey(a, b), static_cast<int>(vertices.size()));
     if (added) vertices.push_back(0.5 * (vertices[a] + vertices[b]));
     return it->second;
   };
@@ -42,8 +47,7 @@ TriMesh SplitLong(const TriMesh& mesh, double max_edge) {
   // T-junction. Such triangles are split in two at each midpoint their edges got, until none is left.
   auto midpoint_on = [&](const Eigen::Vector3i& t, int* edge) {
     for (int e = 0; e < 3; ++e) {
-      const int a = t[e], b = t[(e + 1) % 3];
-      const auto it = midpoint.find((static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b)));
+      const auto it = midpoint.find(EdgeKey(t[e], t[(e + 1) % 3]));
       if (it != midpoint.end()) {
         *edge = e;
         return it->second;

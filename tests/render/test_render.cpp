@@ -68,25 +68,29 @@ render::Scene GripperWithKeypoints() {
   return scene;
 }
 
+// The bundled sphere and a field over 2048 of its surface samples: their height z.
+struct SphereField {
+  TriMesh sphere = LoadMesh(ResolveObject("sphere", std::nullopt));
+  PointCloud cloud = SampleSurface(sphere, 2048, 0).cloud;
+  std::vector<float> z;
+  SphereField() {
+    for (int i = 0; i < cloud.Size(); ++i) z.push_back(static_cast<float>(cloud.points(i, 2)));
+  }
+};
+
 render::Scene SphereHeatmap() {
-  const TriMesh sphere = LoadMesh(ResolveObject("sphere", std::nullopt));
+  const SphereField f;
   render::Scene scene;
-  app::AddObject(scene, app::ToGeometry(sphere));
-  const PointCloud cloud = SampleSurface(sphere, 2048, 0).cloud;
-  std::vector<float> z(cloud.Size());
-  for (int i = 0; i < cloud.Size(); ++i) z[i] = static_cast<float>(cloud.points(i, 2));
-  app::AddHeatmap(scene, cloud.points, z, render::Colormap::kViridis, "z (m)", 0.0015f);
+  app::AddObject(scene, app::ToGeometry(f.sphere));
+  app::AddHeatmap(scene, f.cloud.points, f.z, render::Colormap::kViridis, "z (m)", 0.0015f);
   return scene;
 }
 
 // The same field painted on the sphere's surface (interpolated at its refined mesh's vertices).
 render::Scene SpherePainted() {
-  const TriMesh sphere = LoadMesh(ResolveObject("sphere", std::nullopt));
-  const PointCloud cloud = SampleSurface(sphere, 2048, 0).cloud;
-  std::vector<float> z(cloud.Size());
-  for (int i = 0; i < cloud.Size(); ++i) z[i] = static_cast<float>(cloud.points(i, 2));
+  const SphereField f;
   render::Scene scene;
-  app::AddPaintedObject(scene, app::PaintedGeometry(sphere, cloud.points, z, render::Colormap::kViridis), z,
+  app::AddPaintedObject(scene, app::PaintedGeometry(f.sphere, f.cloud.points, f.z, render::Colormap::kViridis), f.z,
                         render::Colormap::kViridis, "z (m)");
   return scene;
 }
