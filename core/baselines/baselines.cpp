@@ -137,13 +137,15 @@ const char* BaselineMethodName(BaselineMethod method) {
 
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
                                           const BaselineObject& object, int count, uint64_t seed, int candidates,
-                                          bool approach_by_touch) {
+                                          bool approach_by_touch, const std::vector<size_t>& tries_wanted) {
   if (!object.surface) throw Error("baseline grasps need the object's surface");
   if (method == BaselineMethod::kRandomContacts && (!object.cloud || !object.cloud->HasNormals() || object.cloud->Size() == 0)) {
     throw Error("random-contact grasps need the object's cloud with normals");
   }
   if (count < 1) throw Error("baseline grasp count must be at least 1");
   if (candidates < 1) throw Error("baseline candidates must be at least 1");
+  const std::vector<size_t> tries = tries_wanted.empty() ? std::vector<size_t>{static_cast<size_t>(candidates)} : tries_wanted;
+  if (tries.back() > static_cast<size_t>(candidates)) throw Error("baseline tries cannot exceed its candidates");
   IkOptions options;
   options.penetration = true;
   const IkSolver solver(hand, keypoints, options);
@@ -157,7 +159,7 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
   for (int g = 0; g < count; ++g) {
     const auto t0 = std::chrono::steady_clock::now();
     auto rng_of = [&](int c) { return Rng(c == 0 ? GraspSeed(seed, g) : GraspSeed(GraspSeed(seed, g), c)); };
-    BaselineGrasp grasp;
+    std::vector<BaselineGrasp> best(tries.size());
     if (method == BaselineMethod::kRandomContacts) {
       // The pose step GeoMatch's predictions go through, with random chains for the AR ones.
       std::vector<ContactChain> chains;
@@ -165,23 +167,31 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
         Rng rng = rng_of(c);
         chains.push_back(RandomChain(object, rng));
       }
-      const ChosenPose chosen = SolveAndChoose(solver, touch, chains, {object.surface, object.centre, object.grid}, each_approach);
-      grasp.q = chosen.ik.q;
-      grasp.contacts = chains[chosen.chain].contacts;
-      grasp.candidate = static_cast<int>(chosen.chain);
-    } else {
-      std::vector<BaselineGrasp> tries;
-      std::vector<Eigen::VectorXd> poses;
-      for (int c = 0; c < candidates; ++c) {
-        Rng rng = rng_of(c);
-        tries.push_back(ApproachAndClose(hand, keypoints, solver, cloud, object, rng));
-        tries.back().candidate = c;
-        poses.push_back(tries.back().q);
+      const std::vector<ChosenPose> chosen =
+          SolveAndChooseFirst(solver, touch, chains, {object.surface, object.centre, object.grid}, each_approach, tries);
+      for (size_t i = 0; i < tries.size(); ++i) {
+        best[i].q = chosen[i].ik.q;
+        best[i].contacts = chains[chosen[i].chain].contacts;
+        best[i].candidate = static_cast<int>(chosen[i].chain);
       }
-      grasp = std::move(tries[touch ? touch->Best(poses) : 0]);
+    } else {
+      std::vector<BaselineGrasp> made;
+      std::vector<Eigen::VectorXd> poses;
+      for (int c = 0; c < static_cast<int>(tries.back()); ++c) {
+        Rng rng = rng_of(c);
+        made.push_back(ApproachAndClose(hand, keypoints, solver, cloud, object, rng));
+        made.back().candidate = c;
+        poses.push_back(made.back().q);
+      }
+      const std::vector<size_t> chosen = touch ? touch->BestOfFirst(poses, tries) : std::vector<size_t>(tries.size(), 0);
+      for (size_t i = 0; i < tries.size(); ++i) best[i] = made[chosen[i]];
     }
-    grasp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    out.push_back(std::move(grasp));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (size_t i = 0; i < tries.size(); ++i) {
+      best[i].tries = static_cast<int>(tries[i]);
+      best[i].seconds = seconds;
+      out.push_back(std::move(best[i]));
+    }
   }
   return out;
 }

@@ -31,6 +31,7 @@ struct BaselineGrasp {
   Eigen::VectorXd q;                                   // MultiDex layout
   Eigen::Matrix<double, kNumKeypoints, 3> contacts;    // the points aimed at (random) or reached
   int candidate = 0;                                   // which of the tries was kept
+  int tries = 1;                                       // how many tries it was the best of
   double seconds = 0;
 };
 
@@ -45,8 +46,11 @@ const char* BaselineMethodName(BaselineMethod method);
 // With `approach_by_touch` (as predict's default --approach-choice touch), a random-contact try's
 // IK gives a pose per approach (IkSolver::SolveEachApproach) and those compete by touch too;
 // without it, the try keeps IkSolver::Solve's lowest-cost pose.
+// With `tries` (ascending, the last at most `candidates`), each grasp instead gives one result per
+// entry k, the best of its first k tries (SolveAndChooseFirst), grasp-major: the k = candidates
+// result is the grasp without `tries`, and the k = 1 one the grasp with candidates 1.
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
                                           const BaselineObject& object, int count, uint64_t seed, int candidates = 1,
-                                          bool approach_by_touch = true);
+                                          bool approach_by_touch = true, const std::vector<size_t>& tries = {});
 
 }  // namespace geomatch

@@ -100,6 +100,8 @@ GraspEntry RecordFromJson(const fs::path& path, const nlohmann::json& j, size_t 
   g.index = r.OptInt("index");
   g.rank = r.OptInt("rank");
   g.candidate = r.OptInt("candidate");
+  g.tries = r.OptInt("tries");
+  if (g.tries && *g.tries < 1) r.Fail("has \"tries\" below 1");
   g.reach_fallbacks = r.OptInt("reach_fallbacks");
   g.seconds = r.OptNumber("seconds");
   g.ik_max_error = r.OptNumber("ik_max_error_m");
@@ -147,6 +149,7 @@ nlohmann::json RecordToJson(const GraspEntry& g) {
   if (g.index) j["index"] = *g.index;
   if (g.rank) j["rank"] = *g.rank;
   if (g.candidate) j["candidate"] = *g.candidate;
+  if (g.tries) j["tries"] = *g.tries;
   if (g.reach_fallbacks) j["reach_fallbacks"] = *g.reach_fallbacks;
   if (g.seconds) j["seconds"] = *g.seconds;
   if (g.ik_max_error) j["ik_max_error_m"] = *g.ik_max_error;

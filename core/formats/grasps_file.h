@@ -4,7 +4,7 @@
 //
 //   {"model": "<checkpoint>"?, "method": "random|approach"?, "seed": S?,
 //    "grasps": [{"hand": "<name>", "object": "<name>", "q": [t(3), r6(6), joints...],
-//                optional: "method", "index", "rank", "candidate", "seconds",
+//                optional: "method", "index", "rank", "candidate", "tries", "seconds",
 //                "touch": {"points", "directions", "surround", "max_penetration_m"},
 //                "contacts": [[x, y, z] x 6], "normals": [[x, y, z] x 6],   (object frame, m)
 //                "flags": [bool x 6], "likelihoods": [p x 6], "vertices": [v x 6],
@@ -37,6 +37,7 @@ struct GraspEntry {
   // What the method that made the grasp records; absent fields are not written.
   std::optional<std::string> method, ik_approach;
   std::optional<int> index, rank, candidate, reach_fallbacks;
+  std::optional<int> tries;  // the grasp is the best-touching of this many tries (predict/baseline --tries)
   std::optional<double> seconds, ik_max_error;
   std::optional<TouchRecord> touch;
   std::optional<KeypointRows> contacts, normals;

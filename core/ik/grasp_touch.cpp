@@ -75,17 +75,33 @@ GraspTouch TouchMeter::Measure(const Eigen::VectorXd& q) const { return MeasureT
 
 size_t TouchMeter::Best(const std::vector<Eigen::VectorXd>& poses, GraspTouch* touch) const {
   if (poses.empty()) throw Error("TouchMeter::Best needs at least one pose");
-  size_t best = 0;
-  GraspTouch best_touch = Measure(poses[0]);
-  for (size_t i = 1; i < poses.size(); ++i) {
-    const GraspTouch t = Measure(poses[i]);
-    if (TouchesBetter(t, best_touch)) {
-      best = i;
-      best_touch = t;
-    }
-  }
-  if (touch) *touch = best_touch;
+  std::vector<GraspTouch> touches;
+  const size_t best = BestOfFirst(poses, {poses.size()}, &touches).front();
+  if (touch) *touch = touches.front();
   return best;
+}
+
+std::vector<size_t> TouchMeter::BestOfFirst(const std::vector<Eigen::VectorXd>& poses, const std::vector<size_t>& ends,
+                                            std::vector<GraspTouch>* touches) const {
+  std::vector<size_t> out;
+  if (touches) touches->clear();
+  size_t best = 0, measured = 0;
+  GraspTouch best_touch;
+  for (size_t n : ends) {
+    if (n < std::max<size_t>(measured, 1) || n > poses.size()) {
+      throw Error("TouchMeter::BestOfFirst: the prefix lengths must ascend within 1.." + std::to_string(poses.size()));
+    }
+    for (; measured < n; ++measured) {
+      const GraspTouch t = Measure(poses[measured]);
+      if (measured == 0 || TouchesBetter(t, best_touch)) {
+        best = measured;
+        best_touch = t;
+      }
+    }
+    out.push_back(best);
+    if (touches) touches->push_back(best_touch);
+  }
+  return out;
 }
 
 }  // namespace geomatch

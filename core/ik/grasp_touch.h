@@ -54,6 +54,11 @@ class TouchMeter {
   // The index of the best-touching pose (the first of equals; `poses` must not be empty);
   // `touch`, if given, gets its measure.
   size_t Best(const std::vector<Eigen::VectorXd>& poses, GraspTouch* touch = nullptr) const;
+  // For each n of `ends` (ascending, each within 1..poses.size()), the index Best would return
+  // among the first n poses alone, measuring every pose once; `touches`, if given, gets the chosen
+  // poses' measures.
+  std::vector<size_t> BestOfFirst(const std::vector<Eigen::VectorXd>& poses, const std::vector<size_t>& ends,
+                                  std::vector<GraspTouch>* touches = nullptr) const;
 
  private:
   const HandModel& hand_;

@@ -38,6 +38,14 @@ struct ChosenPose {
 ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const std::vector<ContactChain>& chains,
                           const PoseStepObject& object, bool each_approach);
 
+// The best of the first k chains for each k of `tries` (ascending, within 1..chains.size()),
+// from one solve of each chain: entry i is what SolveAndChoose would give for the first tries[i]
+// chains alone, and its ik_seconds counts those chains' solves only. This is how a grasp's
+// success against its number of tries is measured at equal effort (demo --tries).
+std::vector<ChosenPose> SolveAndChooseFirst(const IkSolver& solver, const TouchMeter* touch,
+                                            const std::vector<ContactChain>& chains, const PoseStepObject& object,
+                                            bool each_approach, const std::vector<size_t>& tries);
+
 // SolveAndChoose for each grasp's chains, on up to `threads` threads (each grasp is one task; the
 // solver, touch meter and object are only read, and the grid computes a node the same way on any
 // thread), so the poses do not depend on `threads`. Results in the order of `grasps`; the first
@@ -45,5 +53,10 @@ ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const
 std::vector<ChosenPose> SolveAndChooseEach(const IkSolver& solver, const TouchMeter* touch,
                                            const std::vector<std::vector<ContactChain>>& grasps,
                                            const PoseStepObject& object, bool each_approach, int threads);
+// The same with SolveAndChooseFirst's choice per grasp: result[g][i] for the first tries[i] chains.
+std::vector<std::vector<ChosenPose>> SolveAndChooseEachFirst(const IkSolver& solver, const TouchMeter* touch,
+                                                             const std::vector<std::vector<ContactChain>>& grasps,
+                                                             const PoseStepObject& object, bool each_approach,
+                                                             const std::vector<size_t>& tries, int threads);
 
 }  // namespace geomatch

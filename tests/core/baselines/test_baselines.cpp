@@ -121,6 +121,34 @@ TEST(Baselines, CandidatesKeepTheBestTouchingTry) {
   EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), 1, 0, 0), Error);
 }
 
+// --tries: one result per try count k, each the grasp --candidates k makes (bit for bit), from
+// one run of the largest k; both methods.
+TEST(Baselines, TriesGiveTheBestOfEachFirstKAsCandidatesKWould) {
+  const Fixture f;
+  const std::vector<size_t> tries = {1, 2, 4};
+  for (BaselineMethod method : {BaselineMethod::kRandomContacts, BaselineMethod::kApproachAndClose}) {
+    const int count = 3;
+    const auto curve = BaselineGrasps(method, f.hand, f.keypoints, f.Object(), count, 5, 4, true, tries);
+    ASSERT_EQ(curve.size(), count * tries.size());
+    int improved = 0;
+    for (size_t i = 0; i < tries.size(); ++i) {
+      const auto alone = BaselineGrasps(method, f.hand, f.keypoints, f.Object(), count, 5, static_cast<int>(tries[i]));
+      for (int g = 0; g < count; ++g) {
+        const BaselineGrasp& b = curve[g * tries.size() + i];
+        EXPECT_EQ(b.tries, static_cast<int>(tries[i]));
+        EXPECT_EQ(b.candidate, alone[g].candidate) << BaselineMethodName(method) << " grasp " << g << " k " << tries[i];
+        EXPECT_EQ(b.q, alone[g].q) << BaselineMethodName(method) << " grasp " << g << " k " << tries[i];
+        if (i > 0) improved += b.candidate != curve[g * tries.size() + i - 1].candidate;
+      }
+    }
+    EXPECT_GT(improved, 0) << BaselineMethodName(method) << ": more tries never changed a grasp; the test shows nothing";
+  }
+  EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), 1, 0, 2, true, {1, 4}),
+               Error);
+  EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, f.Object(), 1, 0, 4, true, {2, 1}),
+               Error);
+}
+
 // Choosing the IK approach by touch: the same contacts, and a pose that touches no worse than the
 // lowest-cost one (which is one of the approaches' poses).
 TEST(Baselines, ApproachByTouchKeepsTheBetterTouchingApproach) {

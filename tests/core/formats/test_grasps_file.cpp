@@ -30,6 +30,7 @@ GraspEntry FullEntry() {
   g.index = 3;
   g.rank = 20;
   g.candidate = 2;
+  g.tries = 4;
   g.reach_fallbacks = 1;
   g.seconds = 0.25;
   g.ik_max_error = 0.004;
@@ -72,6 +73,7 @@ TEST(GraspsFile, EveryFieldRoundTrips) {
   EXPECT_EQ(g.index, want.index);
   EXPECT_EQ(g.rank, want.rank);
   EXPECT_EQ(g.candidate, want.candidate);
+  EXPECT_EQ(g.tries, want.tries);
   EXPECT_EQ(g.reach_fallbacks, want.reach_fallbacks);
   EXPECT_EQ(g.seconds, want.seconds);
   EXPECT_EQ(g.ik_max_error, want.ik_max_error);
@@ -120,6 +122,7 @@ TEST(GraspsFile, BadEntriesNameTheFileTheGraspAndTheField) {
       {R"({"grasps": [{"hand": "h", "object": "o", )" + q + R"(, "contacts": [[0,0,0]]}]})", "\"contacts\" to list 6"},
       {R"({"grasps": [{"hand": "h", "object": "o", )" + q + R"(, "rank": 1.5}]})", "\"rank\" that is not an integer"},
       {R"({"grasps": [{"hand": "h", "object": "o", )" + q + R"(, "touch": {"points": 1}}]})", "touch.directions"},
+      {R"({"grasps": [{"hand": "h", "object": "o", )" + q + R"(, "tries": 0}]})", "\"tries\" below 1"},
       {R"({"seed": -1, "grasps": [{"hand": "h", "object": "o", )" + q + "}]}", "\"seed\" must be a non-negative"},
       {R"("just text")", "expected {\"grasps\""},
   };

@@ -99,5 +99,43 @@ TEST(PoseStep, GraspsOnSeveralThreadsGetTheSamePosesInTheirOrder) {
   EXPECT_TRUE(SolveAndChooseEach(solver, &touch, {}, object, true, 2).empty());
 }
 
+// The best of the first k chains for several k from one solve: each is SolveAndChoose on those
+// chains alone, its time counts only their solves, and bad counts are refused.
+TEST(PoseStep, TheBestOfTheFirstKChainsIsWhatThoseChainsAloneGive) {
+  const Scene s;
+  const IkSolver solver(s.hand, s.keypoints, s.Options());
+  const TouchMeter touch(s.hand, s.surface);
+  const PoseStepObject object{&s.surface, Bounds(s.mesh).center()};
+  const std::vector<ContactChain> chains = {Chain(s, false), Chain(s, false), Chain(s, true)};
+  const std::vector<size_t> tries = {1, 2, 3};
+  const std::vector<ChosenPose> first = SolveAndChooseFirst(solver, &touch, chains, object, true, tries);
+  ASSERT_EQ(first.size(), tries.size());
+  for (size_t i = 0; i < tries.size(); ++i) {
+    const std::vector<ContactChain> prefix(chains.begin(), chains.begin() + static_cast<long>(tries[i]));
+    const ChosenPose alone = SolveAndChoose(solver, &touch, prefix, object, true);
+    EXPECT_EQ(first[i].chain, alone.chain) << "k " << tries[i];
+    EXPECT_EQ(first[i].ik.q, alone.ik.q) << "k " << tries[i];
+    EXPECT_EQ(first[i].touch.surround, alone.touch.surround) << "k " << tries[i];
+    if (i > 0) {
+      EXPECT_GT(first[i].ik_seconds, first[i - 1].ik_seconds);
+    }
+  }
+  // Chains 0 and 1 are the same, so k = 2 keeps the first (ties are not better); the spread
+  // chain, the one a gripper can wrap, is the third, so only k = 3 reaches it.
+  EXPECT_EQ(first[1].chain, 0u);
+  EXPECT_EQ(first[2].chain, 2u);
+  EXPECT_THROW(SolveAndChooseFirst(solver, &touch, chains, object, true, {0}), Error);
+  EXPECT_THROW(SolveAndChooseFirst(solver, &touch, chains, object, true, {4}), Error);
+  EXPECT_THROW(SolveAndChooseFirst(solver, &touch, chains, object, true, {2, 1}), Error);
+  EXPECT_THROW(touch.BestOfFirst({first[0].ik.q}, {2}), Error);
+  // Per grasp on threads, the same.
+  const auto each = SolveAndChooseEachFirst(solver, &touch, {chains, chains}, object, true, tries, 2);
+  ASSERT_EQ(each.size(), 2u);
+  for (const auto& g : each) {
+    ASSERT_EQ(g.size(), tries.size());
+    for (size_t i = 0; i < tries.size(); ++i) EXPECT_EQ(g[i].ik.q, first[i].ik.q);
+  }
+}
+
 }  // namespace
 }  // namespace geomatch
