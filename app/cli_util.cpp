@@ -71,6 +71,27 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
+std::vector<size_t> ParseTries(const std::string& text, const std::string& option) {
+  std::vector<size_t> tries;
+  for (const std::string& item : SplitList(text)) {
+    size_t used = 0;
+    int k = 0;
+    try {
+      k = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || k < 1 || k > 64) {
+      throw Error("bad " + option + " '" + text + "': '" + item + "' is not a try count within 1..64");
+    }
+    tries.push_back(static_cast<size_t>(k));
+  }
+  if (tries.empty()) throw Error(option + " needs at least one try count (like 1,2,4,8,16)");
+  std::sort(tries.begin(), tries.end());
+  tries.erase(std::unique(tries.begin(), tries.end()), tries.end());
+  return tries;
+}
+
 std::string ObjectKey(const std::string& name) {
   return name.find('/') != std::string::npos || std::filesystem::path(name).has_extension()
              ? std::filesystem::path(name).stem().string()

@@ -24,6 +24,9 @@ std::pair<int, int> ParseShard(const std::string& text);
 std::vector<std::string> ReadObjectList(const std::string& text);
 // "a,b,c" -> {"a", "b", "c"} (empty items dropped).
 std::vector<std::string> SplitList(const std::string& text);
+// --tries "1,2,4,8,16": try counts, each within 1..64, sorted and without repeats (throws naming
+// `option` for anything else). Their largest is how many chains or draws a grasp gets.
+std::vector<size_t> ParseTries(const std::string& text, const std::string& option = "--tries");
 // The key a data set files an object under: a mesh path's stem, else the name itself.
 std::string ObjectKey(const std::string& name_or_mesh);
 // Default worker count: all cores.

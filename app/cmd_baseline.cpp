@@ -17,7 +17,8 @@ namespace geomatch::app {
 namespace {
 
 struct BaselineArgs {
-  std::string method = "approach", hand, object, keypoints, out, approach_choice = "touch", penetration_field = "grid";
+  std::string method = "approach", hand, object, keypoints, out, approach_choice = "touch", penetration_field = "grid",
+              tries;
   int count = 4, candidates = 1;
   uint64_t seed = 0;
   bool eval = false;
@@ -38,8 +39,10 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   if (a.penetration_field == "grid") object.grid = &grid;
   object.cloud = &cloud;
   object.centre = Bounds(mesh).center();
+  const std::vector<size_t> tries = a.tries.empty() ? std::vector<size_t>{} : ParseTries(a.tries);
+  const int candidates = tries.empty() ? a.candidates : static_cast<int>(tries.back());
   const std::vector<BaselineGrasp> grasps =
-      BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, a.candidates, a.approach_choice == "touch");
+      BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, candidates, a.approach_choice == "touch", tries);
   GraspsFile file;
   file.method = BaselineMethodName(method);
   file.seed = a.seed;
@@ -47,19 +50,22 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   std::vector<std::string> labels;
   double seconds = 0;
   for (size_t g = 0; g < grasps.size(); ++g) {
+    const size_t grasp = tries.empty() ? g : g / tries.size();  // the grasp (seed and index) it is of
     GraspEntry e;
     e.hand = HandRefFor(hand, a.out);
     e.object = a.object;
     e.method = file.method;
-    e.index = static_cast<int>(g);
+    e.index = static_cast<int>(grasp);
     e.candidate = grasps[g].candidate;
+    if (!tries.empty()) e.tries = grasps[g].tries;
     e.q = grasps[g].q;
     e.contacts = grasps[g].contacts;
     e.seconds = grasps[g].seconds;
     file.grasps.push_back(std::move(e));
     poses.push_back(grasps[g].q);
-    labels.push_back("grasp " + std::to_string(g));
-    seconds += grasps[g].seconds;
+    labels.push_back("grasp " + std::to_string(grasp) +
+                     (tries.empty() ? std::string() : ", best of " + std::to_string(grasps[g].tries)));
+    if (tries.empty() || g % tries.size() == 0) seconds += grasps[g].seconds;  // once per grasp
   }
   WriteGraspsFile(a.out, file);
   std::cout << grasps.size() << " " << BaselineMethodName(method) << " grasps for " << hand.name() << " on " << a.object
@@ -77,10 +83,14 @@ void AddBaselineCommand(CLI::App& app) {
   cmd->add_option("--object", a.object, "object name or mesh")->required();
   cmd->add_option("--count", a.count, "grasps")->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed (grasp g uses seed and g)")->capture_default_str();
-  cmd->add_option("--candidates", a.candidates,
+  auto* candidates = cmd->add_option("--candidates", a.candidates,
                   "tries per grasp; keep the one that touches the object best (as predict --candidates)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--tries", a.tries,
+                  "for each grasp, one result per try count k (like 1,2,4,8,16): the best-touching of its first k "
+                  "tries (what --candidates k gives), from max(k) tries; recorded as \"tries\"")
+      ->excludes(candidates);
   cmd->add_option("--approach-choice", a.approach_choice,
                   "random: which IK approach's pose a try keeps, cost or touch (as predict --approach-choice)")
       ->capture_default_str()

@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch",
-              penetration_field = "grid";
+              penetration_field = "grid", tries;
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1, sample_top = 0;
@@ -167,6 +167,9 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   PrepareOutput(a.out);
   if (!a.maps.empty()) PrepareOutput(a.maps);
   const std::vector<int> ranks = ParseRanks(a.topk);
+  // --tries: every rank gives the best of its first k chains for each k (SolveAndChooseFirst).
+  const std::vector<size_t> tries = a.tries.empty() ? std::vector<size_t>{} : ParseTries(a.tries);
+  const int candidates = tries.empty() ? a.candidates : static_cast<int>(tries.back());
   const CheckpointHeader header = ReadCheckpointHeader(a.model);
   const HandModel hand = LoadHand(a.hand, root);
   const CheckedHand checked = CheckHandAgainstModel(a, header, hand);
@@ -184,7 +187,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       a.reach ? std::optional<KeypointReach>(ComputeKeypointReach(hand, checked.keypoints)) : std::nullopt;
   if (reach) options.reach = &*reach;
   options.reach_slack = a.reach_slack;
-  options.candidates = a.candidates;
+  options.candidates = candidates;
   options.sample_top = a.sample_top;
   options.seed = a.seed;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
@@ -202,12 +205,16 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   file.model = a.model;
   std::vector<const PredictedGrasp*> picked;
   double ik_seconds = 0;
-  const std::vector<ChosenPose> poses = SolveAndChooseEach(solver, &touch_meter, PoseStepChains(p, a.candidates, a.unflagged_weight),
-                                                           object, a.approach_choice == "touch", a.jobs);
+  const std::vector<std::vector<ChosenPose>> poses =
+      SolveAndChooseEachFirst(solver, &touch_meter, PoseStepChains(p, candidates, a.unflagged_weight), object,
+                              a.approach_choice == "touch", tries, a.jobs);
   for (size_t r = 0; r < poses.size(); ++r) {
-    ik_seconds += poses[r].ik_seconds;
-    picked.push_back(&p.grasps[r * static_cast<size_t>(a.candidates) + poses[r].chain]);
-    file.grasps.push_back(PredictedEntry(HandRefFor(hand, a.out), a.object, *picked.back(), poses[r]));
+    ik_seconds += poses[r].back().ik_seconds;  // the last try count's solves include the others'
+    for (size_t i = 0; i < poses[r].size(); ++i) {
+      picked.push_back(&p.grasps[r * static_cast<size_t>(candidates) + poses[r][i].chain]);
+      file.grasps.push_back(PredictedEntry(HandRefFor(hand, a.out), a.object, *picked.back(), poses[r][i]));
+      if (!tries.empty()) file.grasps.back().tries = static_cast<int>(tries[i]);
+    }
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteGraspsFile(a.out, file);
@@ -223,7 +230,8 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
     std::vector<std::string> labels;
     for (size_t g = 0; g < file.grasps.size(); ++g) {
       poses.push_back(file.grasps[g].q);
-      labels.push_back("rank " + std::to_string(picked[g]->rank));
+      const auto& t = file.grasps[g].tries;
+      labels.push_back("rank " + std::to_string(picked[g]->rank) + (t ? ", best of " + std::to_string(*t) : std::string()));
     }
     ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);
   }
@@ -265,12 +273,16 @@ void AddPredictCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"cost", "touch"}));
   AddPenetrationFieldOption(predict, &p.penetration_field);
-  predict->add_option("--candidates", p.candidates,
+  auto* candidates_option = predict->add_option("--candidates", p.candidates,
                       "contact chains per rank: the arg-max one and C-1 that draw each AR step in proportion to "
                       "the vertices' probability (over all, or the --sample-top likeliest); the grasp is the IK pose "
                       "that touches the object best (see README)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  predict->add_option("--tries", p.tries,
+                      "for each rank, one grasp per try count k (like 1,2,4,8,16): the best-touching of its first k "
+                      "chains (the choice --candidates k makes), from one solve of max(k) chains; recorded as \"tries\"")
+      ->excludes(candidates_option);
   predict->add_option("--sample-top", p.sample_top,
                       "--candidates' sampled chains draw each AR step in proportion to the vertices' probability, "
                       "among this many most likely ones (0: among all)")

@@ -205,4 +205,16 @@ std::vector<GraspOutcome> ReportOutcomes(const nlohmann::json& j, const std::fil
   return out;
 }
 
+RateInterval WilsonInterval(int successes, int n, double z) {
+  if (n < 0 || successes < 0 || successes > n) {
+    throw Error("a success rate needs 0 <= successes <= trials (got " + std::to_string(successes) + " of " +
+                std::to_string(n) + ")");
+  }
+  if (n == 0) return {};
+  const double p = static_cast<double>(successes) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 }  // namespace geomatch

@@ -45,6 +45,13 @@ struct HandSummary {
 // Summaries per hand; `num_joints` gives each hand's DOF count (q = 9 + DOF values).
 std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& outcomes);
 
+// The Wilson score interval of a success rate: successes of n trials, at z standard normal
+// quantiles (1.96: 95%). Fractions in [0, 1]; {0, 1} for n = 0.
+struct RateInterval {
+  double low = 0, high = 1;
+};
+RateInterval WilsonInterval(int successes, int n, double z = 1.959964);
+
 nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::string& shard);
 // A Markdown table laid out like the paper's Table 1 (success %, diversity (a) / (b)), plus a
 // per-object table.

@@ -82,5 +82,26 @@ TEST(GraspEval, AFileThatIsNotAReportIsAOneLineError) {
   }
 }
 
+// Wilson score intervals against values worked by hand from the formula (z = 1.96).
+TEST(GraspEval, WilsonIntervalsMatchWorkedValues) {
+  const RateInterval seven_of_eight = WilsonInterval(7, 8);
+  EXPECT_NEAR(seven_of_eight.low, 0.5291, 1e-4);
+  EXPECT_NEAR(seven_of_eight.high, 0.9776, 1e-4);
+  const RateInterval none = WilsonInterval(0, 4);  // never below 0; the upper end z^2 / (n + z^2)
+  EXPECT_NEAR(none.low, 0, 1e-12);
+  EXPECT_NEAR(none.high, 0.4899, 1e-4);
+  const RateInterval all = WilsonInterval(20, 20);
+  EXPECT_NEAR(all.low, 0.8389, 1e-4);
+  EXPECT_NEAR(all.high, 1, 1e-12);
+  const RateInterval half = WilsonInterval(50, 100);  // symmetric about one half
+  EXPECT_NEAR(half.low + half.high, 1, 1e-12);
+  EXPECT_NEAR(half.high - half.low, 0.1923, 2e-4);
+  const RateInterval empty = WilsonInterval(0, 0);
+  EXPECT_EQ(empty.low, 0);
+  EXPECT_EQ(empty.high, 1);
+  EXPECT_THROW(WilsonInterval(3, 2), Error);
+  EXPECT_THROW(WilsonInterval(-1, 2), Error);
+}
+
 }  // namespace
 }  // namespace geomatch
