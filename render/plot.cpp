@@ -79,26 +79,54 @@ std::vector<double> PlotTicks(double lo, double hi, int count, int* decimals) {
   return out;
 }
 
-Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, const std::string& x_label,
-               int width, int height) {
+Image LinePlot(const std::vector<PlotSeries>& series_in, const std::string& title, const std::string& x_label,
+               int width, int height, const PlotAxes& axes) {
   Image im{width, height, std::vector<uint8_t>(static_cast<size_t>(width) * height * 4, 255)};
-  const int left = 70, right = width - 20, top = 40, bottom = height - 50;
+  // The legend sits in rows between the title and the plot, where it hides no data.
+  const int left = 70, right = width - 20, bottom = height - 50;
+  std::vector<std::pair<float, int>> legend_at;  // per series: x and row
+  {
+    float x = left;
+    int row = 0;
+    for (const PlotSeries& s : series_in) {
+      const float w = 32 + TextWidth(s.name, 1.5f) + 24;
+      if (x > left && x + w > right) x = left, ++row;
+      legend_at.emplace_back(x, row);
+      x += w;
+    }
+  }
+  const int top = 40 + (legend_at.empty() ? 0 : 20 * (legend_at.back().second + 1));
+  // On a log2 axis the series are drawn against log2(x); non-positive x are dropped.
+  std::vector<PlotSeries> series = series_in;
+  if (axes.log2_x) {
+    for (PlotSeries& s : series) {
+      for (double& x : s.x) x = x > 0 ? std::log2(x) : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  auto at = [](const std::vector<double>& v, size_t i) { return i < v.size() ? v[i] : std::numeric_limits<double>::quiet_NaN(); };
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const PlotSeries& s : series) {
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       xmin = std::min(xmin, s.x[i]);
       xmax = std::max(xmax, s.x[i]);
-      ymin = std::min(ymin, s.y[i]);
-      ymax = std::max(ymax, s.y[i]);
+      for (double y : {s.y[i], at(s.low, i), at(s.high, i)}) {
+        if (!std::isfinite(y)) continue;
+        ymin = std::min(ymin, y);
+        ymax = std::max(ymax, y);
+      }
     }
   }
   if (xmin > xmax) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
   if (xmax - xmin < 1e-12) xmax = xmin + 1;
   if (ymax - ymin < 1e-12) ymax = ymin + 1;
   const double pad = 0.05 * (ymax - ymin);
-  ymin -= pad;
-  ymax += pad;
+  ymin = std::isfinite(axes.y_min) ? axes.y_min : ymin - pad;
+  ymax = std::isfinite(axes.y_max) ? axes.y_max : ymax + pad;
+  if (axes.log2_x) {  // half a step of room either side, so the end points and their bars show
+    xmin -= 0.25;
+    xmax += 0.25;
+  }
   auto px = [&](double x) { return left + (x - xmin) / (xmax - xmin) * (right - left); };
   auto py = [&](double y) { return bottom - (y - ymin) / (ymax - ymin) * (bottom - top); };
   const Eigen::Vector4f axis(0.2f, 0.2f, 0.2f, 1), grid(0.85f, 0.85f, 0.85f, 1);
@@ -108,9 +136,15 @@ Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, 
     const std::string label = Number(y, y_decimals);
     Text(im, label, left - 8 - TextWidth(label, 1.5f), static_cast<float>(py(y) - 6), 1.5f, axis);
   }
-  for (double x : PlotTicks(xmin, xmax, 6, &x_decimals)) {
+  std::vector<double> x_ticks;
+  if (axes.log2_x) {
+    for (double e = std::ceil(xmin); e <= xmax; ++e) x_ticks.push_back(e);
+  } else {
+    x_ticks = PlotTicks(xmin, xmax, 6, &x_decimals);
+  }
+  for (double x : x_ticks) {
     Line(im, px(x), top, px(x), bottom, grid, 1);
-    const std::string label = Number(x, x_decimals);
+    const std::string label = axes.log2_x ? Number(std::exp2(x), 0) : Number(x, x_decimals);
     // Centred under the tick, kept inside the image.
     const float w = TextWidth(label, 1.5f);
     const float at = std::clamp(static_cast<float>(px(x)) - w / 2, 2.0f, width - 2 - w);
@@ -120,16 +154,30 @@ Image LinePlot(const std::vector<PlotSeries>& series, const std::string& title, 
   Line(im, left, top, left, bottom, axis);
   Text(im, title, left, 10, 2.0f, axis);
   Text(im, x_label, (left + right) / 2.0f - TextWidth(x_label, 1.5f) / 2, static_cast<float>(height - 22), 1.5f, axis);
-  float legend_y = top + 8;
   for (const PlotSeries& s : series) {
     for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
+      if (!std::isfinite(s.x[i - 1]) || !std::isfinite(s.x[i]) || !std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
       Line(im, px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), s.color);
     }
     if (s.x.size() == 1 && !s.y.empty()) Line(im, px(s.x[0]) - 3, py(s.y[0]), px(s.x[0]) + 3, py(s.y[0]), s.color, 3);
-    Line(im, right - 150, legend_y + 6, right - 125, legend_y + 6, s.color, 3);
-    Text(im, s.name, right - 118, legend_y, 1.5f, axis);
-    legend_y += 20;
+    // Interval bars with caps, a little lighter than the line, each series' a few pixels aside
+    // so that bars at one x do not hide each other.
+    const double shift = 6.0 * (static_cast<double>(&s - series.data()) - (series.size() - 1) / 2.0);
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      const double lo = at(s.low, i), hi = at(s.high, i);
+      if (!std::isfinite(s.x[i]) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+      const Eigen::Vector4f bar(s.color[0], s.color[1], s.color[2], 0.6f);
+      const double x = px(s.x[i]) + shift;
+      Line(im, x, py(lo), x, py(hi), bar, 1);
+      Line(im, x - 3, py(lo), x + 3, py(lo), bar, 1);
+      Line(im, x - 3, py(hi), x + 3, py(hi), bar, 1);
+    }
+  }
+  for (size_t i = 0; i < series.size(); ++i) {
+    const auto [x, row] = legend_at[i];
+    const float y = 36.0f + 20.0f * row;
+    Line(im, x, y + 6, x + 25, y + 6, series[i].color, 3);
+    Text(im, series[i].name, x + 32, y, 1.5f, axis);
   }
   return im;
 }

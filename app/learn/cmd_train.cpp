@@ -21,8 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 void WriteLossCurve(const fs::path& path, const std::vector<EpochMetrics>& history) {
-  render::PlotSeries train{"train loss", {}, {}, Eigen::Vector4f(0.15f, 0.4f, 0.85f, 1)};
-  render::PlotSeries val{"validation loss", {}, {}, Eigen::Vector4f(0.9f, 0.4f, 0.1f, 1)};
+  render::PlotSeries train{"train loss", {}, {}, Eigen::Vector4f(0.15f, 0.4f, 0.85f, 1), {}, {}};
+  render::PlotSeries val{"validation loss", {}, {}, Eigen::Vector4f(0.9f, 0.4f, 0.1f, 1), {}, {}};
   for (const EpochMetrics& m : history) {
     train.x.push_back(m.epoch);
     train.y.push_back(m.train_loss);

@@ -242,6 +242,47 @@ TEST(Plot, TicksFallOnRoundNumbersWithinTheRange) {
   EXPECT_EQ(render::PlotTicks(2, 2, 5, &decimals), (std::vector<double>{2}));  // an empty range: one tick
 }
 
+// Interval bars on a log2 x axis (the comparison's success against tries): the bars are the only
+// difference from the same plot without them, each sits at its point's log2 position, and one
+// spans its interval's rows.
+TEST(Plot, IntervalBarsSitAtTheirPointsOnALog2Axis) {
+  render::PlotSeries s;
+  s.name = "method";
+  s.x = {1, 2, 4, 8, 16};
+  s.y = {50, 50, 50, 50, 50};
+  render::PlotAxes axes;
+  axes.log2_x = true;
+  axes.y_min = 0;
+  axes.y_max = 100;
+  const int width = 600, height = 400;
+  const render::Image plain = render::LinePlot({s}, "t", "tries", width, height, axes);
+  s.low = {40, 40, 20, 40, 40};
+  s.high = {60, 60, 80, 60, 60};
+  const render::Image bars = render::LinePlot({s}, "t", "tries", width, height, axes);
+  // The plot's frame (plot.cpp): left 70, right width - 20, one legend row under the title, and
+  // half a step of room either side of log2 x in [0, 4].
+  const int left = 70, right = width - 20, top = 60, bottom = height - 50;
+  auto px = [&](double log2x) { return left + (log2x + 0.25) / 4.5 * (right - left); };
+  auto py = [&](double y) { return bottom - y / 100 * (bottom - top); };
+  int differing = 0, low_row = -1, high_row = height;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      if (std::equal(plain.Pixel(x, y), plain.Pixel(x, y) + 3, bars.Pixel(x, y))) continue;
+      ++differing;
+      double nearest = 1e9;
+      for (int e = 0; e <= 4; ++e) nearest = std::min(nearest, std::abs(x - px(e)));
+      EXPECT_LE(nearest, 4.5) << "a changed pixel at x " << x << " is no point's bar";
+      if (std::abs(x - px(2)) < 1.5) {
+        low_row = std::max(low_row, y);
+        high_row = std::min(high_row, y);
+      }
+    }
+  }
+  EXPECT_GT(differing, 5 * 20) << "no bars were drawn";
+  EXPECT_NEAR(low_row, py(20), 2.5);
+  EXPECT_NEAR(high_row, py(80), 2.5);
+}
+
 TEST(RenderBackends, UnknownNamesListTheValidOnes) {
   try {
     render::CreateContext("vulkan", {});
