@@ -13,6 +13,7 @@ add_executable(geomatch
   demo/demo_plan.cpp
   demo/demo_runner.cpp
   demo/demo_report.cpp
+  demo/demo_tries.cpp
   demo/cmd_onboard.cpp
   cmd_make_object.cpp
   cmd_render.cpp

@@ -40,10 +40,14 @@ class DemoJob {
       : a_(a), root_(std::move(root)), out_(fs::absolute(a.out)) {
     plan_ = MakePlan(a_, root_, out_);
     ex_ = MakeExperiments(a_, plan_, out_);
+    curve_ = MakeTriesCurve(a_);
     const int synth_steps = a_.dataset.empty() ? static_cast<int>(plan_.hands.size()) : 0;
+    const int curve_steps = curve_.enabled() ? static_cast<int>(curve_.seeds.size() - 1 +
+                                                                CurveMethods().size() * curve_.protocols.size())
+                                             : 0;
     run_ = std::make_unique<Runner>(self, out_ / "logs",
                                     synth_steps + ex_.Trainings(plan_, a_) + static_cast<int>(plan_.hands.size()) + 3 +
-                                        static_cast<int>(ex_.variants.size()) + 1);
+                                        static_cast<int>(ex_.variants.size()) + curve_steps + 1);
     if (root_) data_ = {"--data", root_->string()};
     jobs_ = std::to_string(a_.jobs > 0 ? a_.jobs : DefaultJobs());
     dataset_ = a_.dataset.empty() ? out_ / "dataset" : fs::path(a_.dataset);
@@ -60,6 +64,7 @@ class DemoJob {
       for (const std::string& o : plan_.test) PredictHeldOut(h, o);
     }
     ShakeTests();
+    CurveTests();
     Report(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
 
@@ -83,7 +88,9 @@ class DemoJob {
   void PredictHeldOut(const std::string& hand, const std::string& object);
   void Snapshots(const std::string& hand, const std::string& object, const std::string& stem, const fs::path& pred,
                  const fs::path& maps);
+  void CurvePredictions(const std::string& hand, const std::string& object, const std::string& stem);
   void ShakeTests();
+  void CurveTests();
   void Report(double seconds);
 
   const DemoArgs& a_;
@@ -97,6 +104,9 @@ class DemoJob {
   std::map<std::string, std::vector<fs::path>> files_;  // method -> grasps files
   std::vector<Snapshot> snaps_;
   std::vector<MethodResult> methods_;
+  TriesCurve curve_;
+  std::map<std::string, std::vector<std::pair<fs::path, uint64_t>>> curve_files_;  // method -> (grasps file, seed)
+  CurveResults curve_results_;
 };
 
 // A data set for every hand on the training objects.
@@ -116,6 +126,12 @@ void DemoJob::TrainModels() {
   std::string hands;
   for (const std::string& h : plan_.hands) hands += (hands.empty() ? "" : ",") + h;
   Train("train the cpu preset for " + std::to_string(plan_.epochs) + " epochs", "train", hands, out_ / "model");
+  // The comparison's other training seeds (the main model is its first).
+  for (size_t i = 1; i < curve_.seeds.size(); ++i) {
+    const std::string seed = std::to_string(curve_.seeds[i]);
+    Train("train the cpu preset with seed " + seed + " (the comparison against tries)", "train-seed" + seed, hands,
+          curve_.ModelDir(out_, i), {"--seed", seed});
+  }
   // Table 2: the same training on each hand's grasps alone (model-<hand>/).
   if (ex_.single) {
     for (const std::string& h : plan_.hands) {
@@ -173,7 +189,28 @@ void DemoJob::PredictHeldOut(const std::string& h, const std::string& o) {
     run_->Run("", std::string(method) + "-" + stem, baseline(method, {}, b));
     files_[method].push_back(b);
   }
+  if (curve_.enabled()) CurvePredictions(h, o, stem);
   Snapshots(h, o, stem, pred, maps);
+}
+
+// The comparison's grasps on one held-out object: per seed, every method's best of its first k
+// tries for each k (predict/baseline --tries), as many grasps as the main table's.
+void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const std::string& stem) {
+  for (size_t i = 0; i < curve_.seeds.size(); ++i) {
+    const std::string seed = std::to_string(curve_.seeds[i]);
+    for (const CurveMethod& m : CurveMethods()) {
+      const fs::path grasps = out_ / "grasps" / (stem + ".tries-" + m.key + "-s" + seed + ".json");
+      std::vector<std::string> args;
+      if (m.key == "geomatch") {
+        args = {"predict", "--model", (curve_.ModelDir(out_, i) / "best.pt").string(), "--topk", plan_.ranks};
+      } else {
+        args = {"baseline", "--method", m.key, "--count", std::to_string(plan_.grasps)};
+      }
+      args.insert(args.end(), {"--hand", h, "--object", o, "--tries", curve_.TriesList(), "--seed", seed, "-o", grasps.string()});
+      run_->Run("", "tries-" + m.key + "-" + stem + "-s" + seed, WithData(args));
+      curve_files_[m.key].emplace_back(grasps, curve_.seeds[i]);
+    }
+  }
 }
 
 // The rank-0 grasp and keypoint 0's likelihood map, rendered.
@@ -220,8 +257,30 @@ void DemoJob::ShakeTests() {
   }
 }
 
+// Each method's comparison grasps, every seed joined, shake-tested under each protocol.
+void DemoJob::CurveTests() {
+  if (!curve_.enabled()) return;
+  for (const CurveMethod& m : CurveMethods()) {
+    std::vector<fs::path> files;
+    std::vector<uint64_t> seed_of;
+    for (const auto& [file, seed] : curve_files_[m.key]) {
+      files.push_back(file);
+      seed_of.insert(seed_of.end(), ReadGrasps(file).size(), seed);
+    }
+    const fs::path joined = out_ / ("grasps-tries-" + m.key + ".json");
+    WriteGraspsFile(joined, JoinGraspsFiles(files, joined), -1);
+    for (const std::string& protocol : curve_.protocols) {
+      const fs::path report = out_ / ("eval-tries-" + m.key + "-" + protocol + ".json");
+      run_->Run("shake test (" + protocol + "): " + m.label + ", best of " + curve_.TriesList() + " tries",
+                "eval-tries-" + m.key + "-" + protocol,
+                WithData({"eval", "--grasps", joined.string(), "--protocol", protocol, "-j", jobs_, "-o", report.string()}));
+      AddCurveReport(joined, report, seed_of, m.key, protocol, &curve_results_);
+    }
+  }
+}
+
 void DemoJob::Report(double total) {
-  WriteReport(out_, plan_, methods_, snaps_, run_->seconds(), total);
+  WriteReport(out_, plan_, methods_, snaps_, run_->seconds(), total, curve_, curve_results_);
   run_->Title("report");
   std::cout << "\nsuccess on " << plan_.test.size() << " held-out object(s), " << plan_.grasps
             << " grasps per hand and object:\n";
@@ -270,6 +329,14 @@ void AddDemoCommand(CLI::App& app) {
                   "N draws for the baselines)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--tries", a.tries,
+                  "also compare the methods at equal effort: success against tries per grasp (like 1,2,4,8,16), each "
+                  "grasp the best-touching of its first k tries, with 95% intervals and curves in the report");
+  cmd->add_option("--seeds", a.seeds, "with --tries: training seeds (42, 43, ...; also the methods' sampling seeds)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10));
+  cmd->add_option("--protocols", a.protocols, "with --tries: the physics tests to compare under (gendexgrasp,gravity)")
+      ->capture_default_str();
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

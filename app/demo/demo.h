@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/demo/demo_tries.h"
 #include "core/data/catalog.h"
 #include "core/eval/grasp_eval.h"
 
@@ -16,7 +17,8 @@ namespace fs = std::filesystem;
 struct DemoArgs {
   std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset, ranks = "0,10,20,30,50,75,100,150",
               new_hand;
-  int per_object = 0, epochs = 0, jobs = 0, candidates = 1;
+  std::string tries, protocols = "gendexgrasp,gravity";  // the comparison at equal effort (demo_tries.h)
+  int per_object = 0, epochs = 0, jobs = 0, candidates = 1, seeds = 3;
   bool real = false, quick = false, robustness = false, single = false, ablations = false;
 };
 
@@ -104,8 +106,9 @@ struct Snapshot {
   int rank = 0;
 };
 
-// out/report.md and out/index.html.
+// out/report.md and out/index.html, with the comparison against tries when `curve` is enabled.
 void WriteReport(const fs::path& out, const Plan& plan, const std::vector<MethodResult>& methods,
-                 const std::vector<Snapshot>& snaps, const std::map<std::string, double>& seconds, double total);
+                 const std::vector<Snapshot>& snaps, const std::map<std::string, double>& seconds, double total,
+                 const TriesCurve& curve, const CurveResults& curve_results);
 
 }  // namespace geomatch::app

@@ -80,7 +80,8 @@ std::string Percent(int a, int b) {
 }
 
 void WriteReport(const fs::path& out, const Plan& plan, const std::vector<MethodResult>& methods,
-                 const std::vector<Snapshot>& snaps, const std::map<std::string, double>& seconds, double total) {
+                 const std::vector<Snapshot>& snaps, const std::map<std::string, double>& seconds, double total,
+                 const TriesCurve& curve, const CurveResults& curve_results) {
   std::ostringstream md, html;
   md << "# GeoMatch main job\n\n"
      << "Hands: " << plan.hands.size() << "; ";
@@ -95,6 +96,7 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
      << " of P_F). Success = the object held through the six pushes of the shake test (docs/PROTOCOL.md).\n\n";
   std::ostringstream tables_html;
   WriteTables(plan, methods, md, tables_html);
+  WriteCurveSection(out, curve, curve_results, plan.hands, md, tables_html);
   md << "## Per object (GeoMatch)\n\n| hand | object | held |\n|---|---|---|\n";
   for (const auto& [hand, s] : methods[0].per_hand) {
     for (const auto& [object, c] : s.per_object) md << "| " << hand << " | " << ObjectKey(object) << " | " << c.first << "/" << c.second << " |\n";

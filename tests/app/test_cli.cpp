@@ -206,6 +206,44 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
                      "--new-hand 'gripper9' must be one of");
 }
 
+// The comparison at equal effort (demo --tries) at its smallest: two try counts, two training
+// seeds, both physics protocols; every method's best-of-k grasps tested under each, and the
+// report's tables and curves.
+TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
+  TempDir dir;
+  const auto out = dir / "demo";
+  const CliRun run = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("train the cpu preset with seed 43"), std::string::npos) << run.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "model-seed43/best.pt"));
+  for (const char* method : {"geomatch", "random", "approach"}) {
+    for (const char* protocol : {"gendexgrasp", "gravity"}) {
+      // 2 hands x 1 held-out object x 2 grasps x 2 seeds, each at k = 1 and k = 2.
+      std::ifstream r(out / (std::string("eval-tries-") + method + "-" + protocol + ".json"));
+      const auto report = nlohmann::json::parse(r);
+      EXPECT_EQ(report["grasps"].size(), 16u) << method << " " << protocol;
+      EXPECT_EQ(report["shake_test_protocol"], protocol);
+    }
+    std::ifstream g(out / (std::string("grasps-tries-") + method + ".json"));
+    const auto joined = nlohmann::json::parse(g);
+    int one = 0;
+    for (const auto& e : joined["grasps"]) one += e["tries"] == 1;
+    EXPECT_EQ(one, 8) << method;
+  }
+  std::ifstream in(out / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* text : {"## Success against tries, gendexgrasp protocol", "## Success against tries, gravity protocol",
+                           "| **all** | GeoMatch | ", "| random contacts + IK | 43 | ", "GeoMatch with 1 against random with 2",
+                           "](tries/gravity.png)", "](tries/gendexgrasp-gripper3.png)"}) {
+    EXPECT_NE(md.find(text), std::string::npos) << text << "\n" << md;
+  }
+  for (const char* png : {"tries/gendexgrasp.png", "tries/gravity.png", "tries/gravity-gripper2.png"}) {
+    EXPECT_TRUE(IsPng(out / png)) << png;
+  }
+  ExpectOneLineError(Geomatch("demo --quick --tries 0 -o " + (dir / "bad").string()), "not a try count");
+  ExpectOneLineError(Geomatch("demo --quick --tries 1 --protocols shaken -o " + (dir / "bad").string()), "shaken");
+}
+
 // Issue 26: onboarding a new hand from its URDF alone, at its smallest: a copied mimic gripper,
 // suggested keypoints, a tiny data set, one epoch from scratch (no --model), one held-out
 // object; then a rerun that redoes nothing it finished.
@@ -677,6 +715,25 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   EXPECT_EQ(m["grasps"][0]["marginals"].size(), 5u);
   // The predictions are a grasps file geomatch eval takes.
   EXPECT_EQ(Geomatch("eval --grasps " + grasps.string() + " -j 1 -o " + (dir / "r.json").string()).code, 0);
+  {  // --tries: per rank, the best of the first k chains for each k; k = 1 is the plain grasp.
+    const auto curve = dir / "curve.json";
+    const CliRun tried = Geomatch("predict --model " + (run / "best.pt").string() +
+                                  " --hand gripper2 --object box --topk 0,20 --tries 1,3 -o " + curve.string());
+    ASSERT_EQ(tried.code, 0) << tried.output;
+    std::ifstream cin(curve);
+    const auto c = nlohmann::json::parse(cin)["grasps"];
+    ASSERT_EQ(c.size(), 4u);
+    for (size_t g = 0; g < 4; ++g) {
+      EXPECT_EQ(c[g]["tries"], g % 2 ? 3 : 1) << g;
+      EXPECT_EQ(c[g]["rank"], g < 2 ? 0 : 20) << g;
+      EXPECT_LT(c[g]["candidate"].get<int>(), c[g]["tries"].get<int>()) << g;
+    }
+    EXPECT_EQ(c[0]["q"], j["grasps"][0]["q"]);
+    EXPECT_EQ(c[2]["q"], j["grasps"][1]["q"]);
+    ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
+                                " --hand gripper2 --object box --tries 1,65 -o " + (dir / "x.json").string()),
+                       "'65' is not a try count within 1..64");
+  }
   // Bad models and mismatched hands are one-line errors.
   std::ofstream(dir / "bad.pt") << "garbage";
   ExpectOneLineError(Geomatch("predict --model " + (dir / "bad.pt").string() + " --hand gripper2 --object box -o " +
