@@ -95,6 +95,37 @@ std::vector<GraspOutcome> RunWorkers(const Loaded& loaded, const std::vector<Gra
   return outcomes;
 }
 
+// RunWorkers on each distinct grasp of `indices` once. A batch of best-of-k grasps
+// (predict/baseline --tries) repeats a pose wherever more tries found nothing better: each
+// distinct (hand, object, q) is tested once and its outcome copied, which is exact because a
+// grasp's test is a function of the grasp alone.
+std::vector<GraspOutcome> RunDistinct(const Loaded& loaded, const std::vector<GraspEntry>& grasps,
+                                      const std::vector<int>& indices, int jobs, const SimOptions& options) {
+  std::map<std::string, int> first_of;
+  std::vector<int> distinct, copies_of(grasps.size(), -1);
+  for (int i : indices) {
+    const GraspEntry& g = grasps[i];
+    const std::string key = g.hand + '\n' + g.object + '\n' +
+                            std::string(reinterpret_cast<const char*>(g.q.data()), sizeof(double) * g.q.size());
+    const auto [it, fresh] = first_of.emplace(key, i);
+    if (fresh) distinct.push_back(i);
+    copies_of[i] = it->second;
+  }
+  if (distinct.size() < indices.size()) {
+    std::cerr << "eval: " << indices.size() - distinct.size() << " grasps repeat an earlier pose; each pose is tested once\n";
+  }
+  const auto tested = RunWorkers(loaded, grasps, distinct, jobs, options);
+  std::map<int, const GraspOutcome*> by_index;
+  for (const GraspOutcome& o : tested) by_index[o.index] = &o;
+  std::vector<GraspOutcome> outcomes;
+  for (int i : indices) {
+    outcomes.push_back(*by_index.at(copies_of[i]));
+    outcomes.back().index = i;
+    if (copies_of[i] != i) outcomes.back().seconds = 0;  // no physics ran for the copy
+  }
+  return outcomes;
+}
+
 // The kept grasps of a data set (of one hand, if given), objects by the name they were made from.
 std::vector<GraspEntry> DatasetGrasps(const std::string& dir, const std::string& hand) {
   const GraspDataset dataset = GraspDataset::Open(dir);
@@ -231,31 +262,7 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
   std::cerr << "eval: " << indices.size() << " of " << grasps.size() << " grasps (shard " << a.shard << ") on "
             << std::min<int>(jobs, indices.size()) << " worker(s)\n";
-  // A batch of best-of-k grasps (predict/baseline --tries) repeats a pose wherever more tries
-  // found nothing better: each distinct (hand, object, q) is tested once and its outcome copied,
-  // which is exact because a grasp's test is a function of the grasp alone.
-  std::map<std::string, int> first_of;
-  std::vector<int> distinct, copies_of(grasps.size(), -1);
-  for (int i : indices) {
-    const GraspEntry& g = grasps[i];
-    const std::string key = g.hand + '\n' + g.object + '\n' +
-                            std::string(reinterpret_cast<const char*>(g.q.data()), sizeof(double) * g.q.size());
-    const auto [it, fresh] = first_of.emplace(key, i);
-    if (fresh) distinct.push_back(i);
-    copies_of[i] = it->second;
-  }
-  if (distinct.size() < indices.size()) {
-    std::cerr << "eval: " << indices.size() - distinct.size() << " grasps repeat an earlier pose; each pose is tested once\n";
-  }
-  const auto tested = RunWorkers(loaded, grasps, distinct, jobs, ProtocolOptions(ParseProtocol(a.protocol)));
-  std::map<int, const GraspOutcome*> by_index;
-  for (const GraspOutcome& o : tested) by_index[o.index] = &o;
-  std::vector<GraspOutcome> outcomes;
-  for (int i : indices) {
-    outcomes.push_back(*by_index.at(copies_of[i]));
-    outcomes.back().index = i;
-    if (copies_of[i] != i) outcomes.back().seconds = 0;  // no physics ran for the copy
-  }
+  const auto outcomes = RunDistinct(loaded, grasps, indices, jobs, ProtocolOptions(ParseProtocol(a.protocol)));
   WriteReports(a, outcomes, a.shard, BatchIdentity(grasps, a.dataset.empty() ? a.grasps : a.dataset));
 }
 

@@ -53,6 +53,29 @@ void Line(Image& im, double x0, double y0, double x1, double y1, const Eigen::Ve
   }
 }
 
+// v[i], or NaN past its end (a series without intervals has none).
+double At(const std::vector<double>& v, size_t i) { return i < v.size() ? v[i] : std::numeric_limits<double>::quiet_NaN(); }
+
+// A series' line, and its interval bars with caps, a little lighter than the line, `shift`
+// pixels aside.
+template <typename Px, typename Py>
+void DrawSeries(Image& im, const PlotSeries& s, const Px& px, const Py& py, double shift) {
+  for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
+    if (!std::isfinite(s.x[i - 1]) || !std::isfinite(s.x[i]) || !std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
+    Line(im, px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), s.color);
+  }
+  if (s.x.size() == 1 && !s.y.empty()) Line(im, px(s.x[0]) - 3, py(s.y[0]), px(s.x[0]) + 3, py(s.y[0]), s.color, 3);
+  const Eigen::Vector4f bar(s.color[0], s.color[1], s.color[2], 0.6f);
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    const double lo = At(s.low, i), hi = At(s.high, i);
+    if (!std::isfinite(s.x[i]) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+    const double x = px(s.x[i]) + shift;
+    Line(im, x, py(lo), x, py(hi), bar, 1);
+    Line(im, x - 3, py(lo), x + 3, py(lo), bar, 1);
+    Line(im, x - 3, py(hi), x + 3, py(hi), bar, 1);
+  }
+}
+
 std::string Number(double v, int decimals) {
   char text[32];
   if (std::abs(v) >= 1e5 || decimals > 4) {
@@ -103,14 +126,13 @@ Image LinePlot(const std::vector<PlotSeries>& series_in, const std::string& titl
       for (double& x : s.x) x = x > 0 ? std::log2(x) : std::numeric_limits<double>::quiet_NaN();
     }
   }
-  auto at = [](const std::vector<double>& v, size_t i) { return i < v.size() ? v[i] : std::numeric_limits<double>::quiet_NaN(); };
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const PlotSeries& s : series) {
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       xmin = std::min(xmin, s.x[i]);
       xmax = std::max(xmax, s.x[i]);
-      for (double y : {s.y[i], at(s.low, i), at(s.high, i)}) {
+      for (double y : {s.y[i], At(s.low, i), At(s.high, i)}) {
         if (!std::isfinite(y)) continue;
         ymin = std::min(ymin, y);
         ymax = std::max(ymax, y);
@@ -154,24 +176,9 @@ Image LinePlot(const std::vector<PlotSeries>& series_in, const std::string& titl
   Line(im, left, top, left, bottom, axis);
   Text(im, title, left, 10, 2.0f, axis);
   Text(im, x_label, (left + right) / 2.0f - TextWidth(x_label, 1.5f) / 2, static_cast<float>(height - 22), 1.5f, axis);
-  for (const PlotSeries& s : series) {
-    for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!std::isfinite(s.x[i - 1]) || !std::isfinite(s.x[i]) || !std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
-      Line(im, px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), s.color);
-    }
-    if (s.x.size() == 1 && !s.y.empty()) Line(im, px(s.x[0]) - 3, py(s.y[0]), px(s.x[0]) + 3, py(s.y[0]), s.color, 3);
-    // Interval bars with caps, a little lighter than the line, each series' a few pixels aside
-    // so that bars at one x do not hide each other.
-    const double shift = 6.0 * (static_cast<double>(&s - series.data()) - (series.size() - 1) / 2.0);
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      const double lo = at(s.low, i), hi = at(s.high, i);
-      if (!std::isfinite(s.x[i]) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
-      const Eigen::Vector4f bar(s.color[0], s.color[1], s.color[2], 0.6f);
-      const double x = px(s.x[i]) + shift;
-      Line(im, x, py(lo), x, py(hi), bar, 1);
-      Line(im, x - 3, py(lo), x + 3, py(lo), bar, 1);
-      Line(im, x - 3, py(hi), x + 3, py(hi), bar, 1);
-    }
+  for (size_t i = 0; i < series.size(); ++i) {
+    // Each series' interval bars a few pixels aside, so that bars at one x do not hide each other.
+    DrawSeries(im, series[i], px, py, 6.0 * (static_cast<double>(i) - (series.size() - 1) / 2.0));
   }
   for (size_t i = 0; i < series.size(); ++i) {
     const auto [x, row] = legend_at[i];
