@@ -409,9 +409,16 @@ TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
   const auto grasps = dir.Write("grasps.json", TwoBoxGraspsJson());
   const CliRun run = Geomatch("eval --grasps " + grasps.string() + " -j 2 -o " + (dir / "all.json").string());
   ASSERT_EQ(run.code, 0) << run.output;
-  EXPECT_NE(run.output.find("4/4 grasps"), std::string::npos) << run.output;  // progress
+  // Grasps 2 and 3 repeat 0 and 1: each pose is tested once (progress counts the tests), and
+  // the copies get the first test's outcome.
+  EXPECT_NE(run.output.find("2/2 grasps"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("2 grasps repeat an earlier pose"), std::string::npos) << run.output;
   std::ifstream in(dir / "all.json");
   const auto all = nlohmann::json::parse(in);
+  for (int i = 2; i < 4; ++i) {
+    EXPECT_EQ(all["grasps"][i]["index"], i);
+    EXPECT_EQ(all["grasps"][i]["displacement_m"], all["grasps"][i - 2]["displacement_m"]);
+  }
   EXPECT_DOUBLE_EQ(all["hands"]["gripper2"]["success_rate"].get<double>(), 50.0);
   ASSERT_EQ(all["grasps"].size(), 4u);
   EXPECT_TRUE(all["grasps"][0]["success"].get<bool>());
