@@ -117,8 +117,8 @@ void DemoJob::Synthesise() {
     run_->Run("synthesise " + std::to_string(plan_.per_object) + " grasps per object for " + h + " on " +
                   std::to_string(plan_.train.size()) + " objects",
               "synth-" + h,
-              WithData({"synth", "--hand", h, "--objects", list, "--per-object", std::to_string(plan_.per_object), "-j",
-                        jobs_, "-o", dataset_.string()}));
+              WithData({"synth", "--hand", h, "--objects", list, "--per-object", std::to_string(plan_.per_object),
+                        "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o", dataset_.string()}));
   }
 }
 
@@ -313,6 +313,11 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--dataset", a.dataset, "train on this existing data set instead of synthesising one");
   cmd->add_option("--per-object", a.per_object, "synthesised grasps per hand and object (default 40; quick 2)");
   cmd->add_option("--epochs", a.epochs, "training epochs (default 30; quick 1)");
+  cmd->add_option("--keypoint-radius", a.keypoint_radius,
+                  "synthesise with contacts only this near (m) a keypoint of the same finger or the palm, so the "
+                  "training labels mark where the hand touches (synth --keypoint-radius; 0: anywhere)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.2));
   cmd->add_option("--ranks", a.ranks, "keypoint-0 ranks of the GeoMatch grasps (one each; baselines make as many)")
       ->capture_default_str();
   cmd->add_option("--new-hand", a.new_hand,

@@ -19,6 +19,7 @@ struct DemoArgs {
               new_hand;
   std::string tries, protocols = "gendexgrasp,gravity";  // the comparison at equal effort (demo_tries.h)
   int per_object = 0, epochs = 0, jobs = 0, candidates = 1, seeds = 3;
+  double keypoint_radius = 0;  // synth --keypoint-radius (m): training grasps whose keypoints touch
   bool real = false, quick = false, robustness = false, single = false, ablations = false;
 };
 
@@ -27,6 +28,7 @@ struct Plan {
   std::vector<std::string> train, test;  // object names or mesh paths
   std::string dataset;                    // an existing data set to train on (else synthesised)
   int per_object = 0, epochs = 0;
+  double keypoint_radius = 0;  // of the synthesis (m; 0: contacts anywhere on a finger)
   std::string ranks;  // of keypoint 0's vertex: one GeoMatch grasp each per hand and object
   int grasps = 0;     // per hand and object and method
 };

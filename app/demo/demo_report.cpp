@@ -86,7 +86,9 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   md << "# GeoMatch main job\n\n"
      << "Hands: " << plan.hands.size() << "; ";
   if (plan.dataset.empty()) {
-    md << "training objects: " << plan.train.size() << " (" << plan.per_object << " synthesised grasps each per hand)";
+    md << "training objects: " << plan.train.size() << " (" << plan.per_object << " synthesised grasps each per hand";
+    if (plan.keypoint_radius > 0) md << ", contacts within " << 1000 * plan.keypoint_radius << " mm of a keypoint";
+    md << ")";
   } else {
     md << "trained on the existing data set " << plan.dataset;
   }

@@ -212,7 +212,9 @@ TEST(Cli, DemoRunsTheWholeMainJobOnTheBuiltinDefault) {
 TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   TempDir dir;
   const auto out = dir / "demo";
-  const CliRun run = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity -o " + out.string());
+  // Trained on grasps whose contacts lie within 15 mm of a keypoint (synth --keypoint-radius).
+  const CliRun run = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity --keypoint-radius 0.015 -o " +
+                              out.string());
   ASSERT_EQ(run.code, 0) << run.output;
   EXPECT_NE(run.output.find("train the cpu preset with seed 43"), std::string::npos) << run.output;
   EXPECT_TRUE(std::filesystem::exists(out / "model-seed43/best.pt"));
@@ -234,7 +236,8 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const char* text : {"## Success against tries, gendexgrasp protocol", "## Success against tries, gravity protocol",
                            "| **all** | GeoMatch | ", "| random contacts + IK | 43 | ", "GeoMatch with 1 against random with 2",
-                           "](tries/gravity.png)", "](tries/gendexgrasp-gripper3.png)"}) {
+                           "](tries/gravity.png)", "](tries/gendexgrasp-gripper3.png)",
+                           "grasps each per hand, contacts within 15 mm of a keypoint)"}) {
     EXPECT_NE(md.find(text), std::string::npos) << text << "\n" << md;
   }
   for (const char* png : {"tries/gendexgrasp.png", "tries/gravity.png", "tries/gravity-gripper2.png"}) {
