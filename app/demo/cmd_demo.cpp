@@ -171,22 +171,23 @@ void DemoJob::PredictHeldOut(const std::string& h, const std::string& o) {
     args.insert(args.end(), extra.begin(), extra.end());
     return WithData(args);
   };
-  run_->Run("", "predict-" + stem, predict(ex_.main_model, {"--maps", maps.string()}, pred));
+  run_->RunOnce("", "predict-" + stem, predict(ex_.main_model, {"--maps", maps.string()}, pred), pred);
   files_["geomatch"].push_back(pred);
   for (const Variant& v : ex_.variants) {
     if (!v.only_hand.empty() && v.only_hand != h) continue;
     const fs::path grasps = out_ / "grasps" / (stem + "." + v.key + ".json");
     if (!v.baseline.empty()) {
-      run_->Run("", v.key + "-" + stem, baseline(v.baseline, v.flags, grasps));
+      run_->RunOnce("", v.key + "-" + stem, baseline(v.baseline, v.flags, grasps), grasps);
     } else {
       const fs::path model = v.model.empty() ? out_ / ("model-" + h) / "best.pt" : v.model;
-      run_->Run("", "predict-" + v.key.substr(std::string("geomatch-").size()) + "-" + stem, predict(model, v.flags, grasps));
+      run_->RunOnce("", "predict-" + v.key.substr(std::string("geomatch-").size()) + "-" + stem, predict(model, v.flags, grasps),
+                    grasps);
     }
     files_[v.key].push_back(grasps);
   }
   for (const char* method : {"random", "approach"}) {
     const fs::path b = out_ / "grasps" / (stem + "." + method + ".json");
-    run_->Run("", std::string(method) + "-" + stem, baseline(method, {}, b));
+    run_->RunOnce("", std::string(method) + "-" + stem, baseline(method, {}, b), b);
     files_[method].push_back(b);
   }
   if (curve_.enabled()) CurvePredictions(h, o, stem);
@@ -207,7 +208,7 @@ void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const
         args = {"baseline", "--method", m.key, "--count", std::to_string(plan_.grasps)};
       }
       args.insert(args.end(), {"--hand", h, "--object", o, "--tries", curve_.TriesList(), "--seed", seed, "-o", grasps.string()});
-      run_->Run("", "tries-" + m.key + "-" + stem + "-s" + seed, WithData(args));
+      run_->RunOnce("", "tries-" + m.key + "-" + stem + "-s" + seed, WithData(args), grasps);
       curve_files_[m.key].emplace_back(grasps, curve_.seeds[i]);
     }
   }
@@ -232,10 +233,11 @@ void DemoJob::Snapshots(const std::string& h, const std::string& o, const std::s
   if (const auto keypoints = DefaultKeypointFile(LoadHand(h, root_))) {
     render.insert(render.end(), {"--keypoints", keypoints->string()});
   }
-  run_->Run("", "render-" + stem, WithData(render));
-  run_->Run("", "heatmap-" + stem,
-            WithData({"render", "--object", o, "--cloud", ply.string(), "--scalar", values.string(), "--scalar-title",
-                      "P_F keypoint 0", "--view", "iso,top", "--size", "800x400", "-o", (out_ / s.heatmap_png).string()}));
+  run_->RunOnce("", "render-" + stem, WithData(render), out_ / s.grasp_png, {pose});
+  run_->RunOnce("", "heatmap-" + stem,
+                WithData({"render", "--object", o, "--cloud", ply.string(), "--scalar", values.string(), "--scalar-title",
+                          "P_F keypoint 0", "--view", "iso,top", "--size", "800x400", "-o", (out_ / s.heatmap_png).string()}),
+                out_ / s.heatmap_png, {ply, values});
   snaps_.push_back(s);
 }
 
@@ -250,8 +252,8 @@ void DemoJob::ShakeTests() {
   for (const auto& [method, label, group] : labels) {
     const fs::path joined = out_ / ("grasps-" + method + ".json"), report = out_ / ("eval-" + method + ".json");
     WriteGraspsFile(joined, JoinGraspsFiles(files_[method], joined), -1);
-    run_->Run("shake test: " + label, "eval-" + method,
-              WithData({"eval", "--grasps", joined.string(), "-j", jobs_, "-o", report.string()}));
+    run_->RunOnce("shake test: " + label, "eval-" + method,
+                  WithData({"eval", "--grasps", joined.string(), "-j", jobs_, "-o", report.string()}), report, {joined});
     methods_.push_back(Summary(label, report));
     methods_.back().group = group;
   }
@@ -271,9 +273,10 @@ void DemoJob::CurveTests() {
     WriteGraspsFile(joined, JoinGraspsFiles(files, joined), -1);
     for (const std::string& protocol : curve_.protocols) {
       const fs::path report = out_ / ("eval-tries-" + m.key + "-" + protocol + ".json");
-      run_->Run("shake test (" + protocol + "): " + m.label + ", best of " + curve_.TriesList() + " tries",
-                "eval-tries-" + m.key + "-" + protocol,
-                WithData({"eval", "--grasps", joined.string(), "--protocol", protocol, "-j", jobs_, "-o", report.string()}));
+      run_->RunOnce("shake test (" + protocol + "): " + m.label + ", best of " + curve_.TriesList() + " tries",
+                    "eval-tries-" + m.key + "-" + protocol,
+                    WithData({"eval", "--grasps", joined.string(), "--protocol", protocol, "-j", jobs_, "-o", report.string()}),
+                    report, {joined});
       AddCurveReport(joined, report, seed_of, m.key, protocol, &curve_results_);
     }
   }
@@ -290,6 +293,7 @@ void DemoJob::Report(double total) {
     std::cout << "  " << std::left << std::setw(static_cast<int>(width + 2)) << m.label << Percent(m.successes, m.grasps)
               << "\n";
   }
+  if (run_->reused() > 0) std::cout << run_->reused() << " steps were done by an earlier run and not redone\n";
   std::cout << "report: " << (out_ / "index.html").string() << " and report.md (" << std::lround(total) << " s)\n";
 }
 

@@ -91,14 +91,10 @@ class OnboardJob {
     args.insert(args.end(), data_.begin(), data_.end());
     return args;
   }
-  // A step whose output is written atomically: done once it exists.
+  // A step done once: an earlier run with the same arguments wrote its output (Runner::RunOnce).
   void RunOnce(const std::string& title, const std::string& name, const std::vector<std::string>& args,
                const fs::path& output) {
-    if (fs::exists(output)) {
-      if (!title.empty()) run_->Title(title + " (done before)");
-      return;
-    }
-    run_->Run(title, name, With(args));
+    run_->RunOnce(title, name, With(args), output);
   }
 
   void Check();

@@ -84,13 +84,19 @@ class Runner {
   // Runs `geomatch <args>`: stdout to logs/<NN>-<name>.log, stderr (progress bars, errors) to
   // ours. Throws on failure, naming the step and its log.
   void Run(const std::string& title, const std::string& name, const std::vector<std::string>& args);
+  // Run, unless a run with the same arguments and the same `inputs` (by content) already wrote
+  // `output`: the step's record, <output>.done, says what made it. Outputs are written
+  // atomically, so a step killed half way is redone. Returns whether it ran.
+  bool RunOnce(const std::string& title, const std::string& name, const std::vector<std::string>& args,
+               const fs::path& output, const std::vector<fs::path>& inputs = {});
+  int reused() const { return reused_; }
   // A step of the plan that runs no command of its own (or several untitled ones).
   void Title(const std::string& title);
   const std::map<std::string, double>& seconds() const { return seconds_; }
 
  private:
   fs::path self_, logs_;
-  int steps_, done_ = 0, count_ = 0;
+  int steps_, done_ = 0, count_ = 0, reused_ = 0;
   std::map<std::string, double> seconds_;
 };
 

@@ -1,9 +1,13 @@
 // The main job's runner: each step is one of the project's own commands in a child process.
 #include <chrono>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "app/demo/demo.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/data/grasp_dataset.h"
 #include "core/common/subprocess.h"
 
 namespace geomatch::app {
@@ -27,6 +31,31 @@ void Runner::Run(const std::string& title, const std::string& name, const std::v
   }
   // Time per kind of step ("predict", "render", ...), for the report.
   seconds_[name.substr(0, name.find('-'))] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+namespace {
+std::string FileText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+bool Runner::RunOnce(const std::string& title, const std::string& name, const std::vector<std::string>& args,
+                     const fs::path& output, const std::vector<fs::path>& inputs) {
+  std::string record;
+  for (const std::string& a : args) record += a + "\n";
+  for (const fs::path& f : inputs) record += "input " + f.string() + " " + HashText(FileText(f)) + "\n";
+  const fs::path done = output.string() + ".done";
+  if (fs::exists(output) && fs::exists(done) && FileText(done) == record) {
+    if (!title.empty()) Title(title + " (done before)");
+    ++reused_;
+    return false;
+  }
+  Run(title, name, args);
+  WriteTextAtomically(done, record);
+  return true;
 }
 
 void Runner::Title(const std::string& title) { std::cerr << "[" << ++done_ << "/" << steps_ << "] " << title << "\n"; }

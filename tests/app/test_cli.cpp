@@ -243,6 +243,19 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   for (const char* png : {"tries/gendexgrasp.png", "tries/gravity.png", "tries/gravity-gripper2.png"}) {
     EXPECT_TRUE(IsPng(out / png)) << png;
   }
+  // The same command again redoes nothing it finished (each step's record names its arguments and
+  // inputs); other try counts redo the comparison's steps only.
+  const CliRun again = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity --keypoint-radius 0.015 -o " +
+                                out.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("shake test (gravity): approach and close, best of 1,2 tries (done before)"), std::string::npos)
+      << again.output;
+  EXPECT_EQ(again.output.find("eval: "), std::string::npos) << again.output;
+  const CliRun other = Geomatch("demo --quick --tries 1,3 --seeds 2 --protocols gravity --keypoint-radius 0.015 -o " +
+                                out.string());
+  ASSERT_EQ(other.code, 0) << other.output;
+  EXPECT_NE(other.output.find("shake test: GeoMatch (done before)"), std::string::npos) << other.output;
+  EXPECT_EQ(other.output.find("best of 1,3 tries (done before)"), std::string::npos) << other.output;
   ExpectOneLineError(Geomatch("demo --quick --tries 0 -o " + (dir / "bad").string()), "not a try count");
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --protocols shaken -o " + (dir / "bad").string()), "shaken");
 }
