@@ -1,5 +1,6 @@
 // geomatch render: headless snapshots (OSMesa by default) of a hand, an object, a heatmap cloud
 // and keypoints, from one or several named views tiled into one PNG.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "core/sim/shake_test.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "render/text.h"
 
 namespace geomatch::app {
 namespace {
@@ -166,7 +168,12 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     scene.camera = camera.ToCamera();
     scene.texts.clear();
     if (views.size() > 1) scene.texts.push_back({views[i], {12, 10}});
-    if (!shake_caption.empty()) scene.texts.push_back({shake_caption, {12, views.size() > 1 ? 34.0f : 10.0f}});
+    if (!shake_caption.empty()) {
+      // Smaller type where the caption would run past the tile (two views side by side).
+      render::TextDraw caption{shake_caption, {12, views.size() > 1 ? 34.0f : 10.0f}};
+      caption.scale = std::min(caption.scale, (tile_w - 24) / render::TextWidth(shake_caption, 1.0f));
+      scene.texts.push_back(caption);
+    }
     render::Blit(canvas, renderer.Render(scene, tile_w, tile_h), int(i % columns) * tile_w,
                  int(i / columns) * tile_h);
   }
