@@ -25,6 +25,14 @@
 namespace geomatch::app {
 namespace {
 
+// A caption at (12, y), in smaller type where it would run past a view `width` pixels wide (two
+// views side by side).
+render::TextDraw FittedCaption(const std::string& text, float y, int width) {
+  render::TextDraw caption{text, {12, y}};
+  caption.scale = std::min(caption.scale, (width - 24) / render::TextWidth(text, 1.0f));
+  return caption;
+}
+
 struct RenderOptions {
   std::string hand, pose, object, cloud, scalar, keypoints, out;
   std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
@@ -168,12 +176,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     scene.camera = camera.ToCamera();
     scene.texts.clear();
     if (views.size() > 1) scene.texts.push_back({views[i], {12, 10}});
-    if (!shake_caption.empty()) {
-      // Smaller type where the caption would run past the tile (two views side by side).
-      render::TextDraw caption{shake_caption, {12, views.size() > 1 ? 34.0f : 10.0f}};
-      caption.scale = std::min(caption.scale, (tile_w - 24) / render::TextWidth(shake_caption, 1.0f));
-      scene.texts.push_back(caption);
-    }
+    if (!shake_caption.empty()) scene.texts.push_back(FittedCaption(shake_caption, views.size() > 1 ? 34.0f : 10.0f, tile_w));
     render::Blit(canvas, renderer.Render(scene, tile_w, tile_h), int(i % columns) * tile_w,
                  int(i / columns) * tile_h);
   }
