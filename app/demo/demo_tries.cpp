@@ -184,7 +184,10 @@ void WriteCurveSection(const fs::path& out, const TriesCurve& curve, const Curve
       const RateInterval gi = WilsonInterval(g_all.successes, g_all.grasps), ri = WilsonInterval(r_all.successes, r_all.grasps);
       md << "- with " << k1 << " tr" << (k1 == 1 ? "y" : "ies") << " each: GeoMatch ahead on " << ahead << " of " << compared
          << " hands (" << per_hand << "); pooled " << Cell(g_all) << " vs " << Cell(r_all) << ": the intervals "
-         << (gi.low > ri.high || ri.low > gi.high ? "do not overlap" : "overlap") << ".\n";
+         << (gi.low > ri.high ? "do not overlap (GeoMatch ahead)"
+             : ri.low > gi.high ? "do not overlap (GeoMatch behind)"
+                                : "overlap")
+         << ".\n";
       for (size_t k : curve.tries) {
         if (!std::count(curve.tries.begin(), curve.tries.end(), 2 * k)) continue;
         const RateCount &g = Find(geo->second.at(""), static_cast<int>(k)), &r = Find(rnd->second.at(""), static_cast<int>(2 * k));
