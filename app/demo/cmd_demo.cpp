@@ -270,14 +270,15 @@ void DemoJob::CurveTests() {
       seed_of.insert(seed_of.end(), ReadGrasps(file).size(), seed);
     }
     const fs::path joined = out_ / ("grasps-tries-" + m.key + ".json");
-    WriteGraspsFile(joined, JoinGraspsFiles(files, joined), -1);
+    const GraspsFile joined_file = JoinGraspsFiles(files, joined);  // read once, for every protocol
+    WriteGraspsFile(joined, joined_file, -1);
     for (const std::string& protocol : curve_.protocols) {
       const fs::path report = out_ / ("eval-tries-" + m.key + "-" + protocol + ".json");
       run_->RunOnce("shake test (" + protocol + "): " + m.label + ", best of " + curve_.TriesList() + " tries",
                     "eval-tries-" + m.key + "-" + protocol,
                     WithData({"eval", "--grasps", joined.string(), "--protocol", protocol, "-j", jobs_, "-o", report.string()}),
                     report, {joined});
-      AddCurveReport(joined, report, seed_of, m.key, protocol, &curve_results_);
+      AddCurveReport(joined_file.grasps, report, seed_of, m.key, protocol, &curve_results_);
     }
   }
 }

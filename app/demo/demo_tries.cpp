@@ -45,16 +45,12 @@ const std::vector<CurveMethod>& CurveMethods() {
   return m;
 }
 
-void AddCurveReport(const fs::path& grasps_file, const fs::path& report, const std::vector<uint64_t>& seed_of,
+void AddCurveReport(const std::vector<GraspEntry>& grasps, const fs::path& report, const std::vector<uint64_t>& seed_of,
                     const std::string& method, const std::string& protocol, CurveResults* results) {
-  const std::vector<GraspEntry> grasps = ReadGrasps(grasps_file);
-  if (grasps.size() != seed_of.size()) {
-    ThrowFileError(grasps_file, "holds " + std::to_string(grasps.size()) + " grasps, the comparison made " +
-                                    std::to_string(seed_of.size()));
-  }
+  if (grasps.size() != seed_of.size()) throw Error("the comparison's grasps and their seeds differ in number");
   for (const GraspOutcome& o : ReadReportOutcomes(report)) {
     if (o.index < 0 || o.index >= static_cast<int>(grasps.size()) || !grasps[o.index].tries) {
-      ThrowFileError(report, "grasp " + std::to_string(o.index) + " is not a best-of-k grasp of " + grasps_file.string());
+      ThrowFileError(report, "grasp " + std::to_string(o.index) + " is not one of the comparison's best-of-k grasps");
     }
     const int k = *grasps[o.index].tries;
     for (const std::string& hand : {o.hand, std::string()}) {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/grasps_file.h"
+
 namespace geomatch::app {
 
 namespace fs = std::filesystem;
@@ -45,9 +47,9 @@ struct CurveResults {
   std::map<std::string, std::map<std::string, std::map<uint64_t, std::map<int, RateCount>>>> by_seed;
 };
 
-// Adds one method's shake-test report under one protocol: `grasps` is the joined grasps file
-// whose entries record "tries", `seed_of` the seed of each of its entries, in order.
-void AddCurveReport(const fs::path& grasps, const fs::path& report, const std::vector<uint64_t>& seed_of,
+// Adds one method's shake-test report under one protocol: `grasps` are the entries of the
+// grasps file that was tested (each records "tries"), `seed_of` the seed of each, in order.
+void AddCurveReport(const std::vector<GraspEntry>& grasps, const fs::path& report, const std::vector<uint64_t>& seed_of,
                     const std::string& method, const std::string& protocol, CurveResults* results);
 
 // The report's section: per protocol a table (rate and interval per hand, method and try

@@ -56,7 +56,6 @@ std::vector<ChosenPose> SolveAndChooseFirst(const IkSolver& solver, const TouchM
 
 ChosenPose SolveAndChoose(const IkSolver& solver, const TouchMeter* touch, const std::vector<ContactChain>& chains,
                           const PoseStepObject& object, bool each_approach) {
-  if (chains.empty()) throw Error("the pose step needs at least one contact chain");
   return std::move(SolveAndChooseFirst(solver, touch, chains, object, each_approach, {chains.size()}).front());
 }
 
