@@ -13,6 +13,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/grasp_assets.h"
 #include "app/progress.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
@@ -33,11 +34,7 @@ struct EvalArgs {
   int jobs = 0;
 };
 
-struct Loaded {
-  std::map<std::string, std::unique_ptr<HandModel>> hands;
-  std::map<std::string, SimHand> sim;
-  std::map<std::string, SimObject> objects;
-};
+using Loaded = GraspAssets;
 
 GraspOutcome Evaluate(const Loaded& l, const GraspEntry& g, int index, const SimOptions& options) {
   const ShakeResult r = RunShakeTest(l.sim.at(g.hand), l.objects.at(g.object), g.q, options);
@@ -237,27 +234,7 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
     const GraspEntry& g = grasps[i];
     if (static_cast<int>(i % shard_n) != shard_i) continue;
     indices.push_back(static_cast<int>(i));
-    // Before any physics, and naming the file and the grasp: an unknown hand or object, a bad
-    // URDF or mesh, or a degenerate pose is the file's fault, not a failed grasp.
-    try {
-      if (!loaded.hands.count(g.hand)) {
-        // A URDF path in a grasps file is relative to that file.
-        auto hand = std::make_unique<HandModel>(LoadHand(a.dataset.empty() ? ResolveHandRef(g.hand, a.grasps) : g.hand, root));
-        loaded.sim[g.hand] = PrepareSimHand(*hand);
-        loaded.hands[g.hand] = std::move(hand);
-      }
-      const HandModel& hand = *loaded.hands[g.hand];
-      if (g.q.size() != PoseSize(hand)) {
-        throw Error("pose has " + std::to_string(g.q.size()) + " values, hand '" + g.hand + "' needs " +
-                    std::to_string(PoseSize(hand)));
-      }
-      CheckPose(hand, g.q);
-      if (!loaded.objects.count(g.object)) {
-        loaded.objects.emplace(g.object, MakeSimObject(g.object, LoadMesh(ResolveObject(g.object, root))));
-      }
-    } catch (const Error& e) {
-      ThrowFileError(a.dataset.empty() ? a.grasps : a.dataset, "grasp " + std::to_string(i) + ": " + e.what());
-    }
+    LoadGraspAssets(g, static_cast<int>(i), a.dataset.empty() ? a.grasps : a.dataset, a.dataset.empty(), root, &loaded);
   }
   const int jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
   std::cerr << "eval: " << indices.size() << " of " << grasps.size() << " grasps (shard " << a.shard << ") on "
