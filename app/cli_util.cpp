@@ -41,6 +41,13 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {i, n};
 }
 
+std::string ReadFileText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 std::filesystem::path SelfExecutable(const std::string& command) {

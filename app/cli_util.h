@@ -29,6 +29,8 @@ std::vector<std::string> SplitList(const std::string& text);
 std::vector<size_t> ParseTries(const std::string& text, const std::string& option = "--tries");
 // The key a data set files an object under: a mesh path's stem, else the name itself.
 std::string ObjectKey(const std::string& name_or_mesh);
+// A file's bytes ("" when it cannot be read).
+std::string ReadFileText(const std::filesystem::path& path);
 // Default worker count: all cores.
 int DefaultJobs();
 // This program's own executable (the main job and onboarding run their steps as its children);

@@ -4,11 +4,13 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/cli_util.h"
 #include "app/demo/demo.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/data/grasp_dataset.h"
 #include "core/common/subprocess.h"
+#include "core/sim/shake_test.h"
 
 namespace geomatch::app {
 
@@ -33,22 +35,14 @@ void Runner::Run(const std::string& title, const std::string& name, const std::v
   seconds_[name.substr(0, name.find('-'))] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-namespace {
-std::string FileText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-}  // namespace
-
 bool Runner::RunOnce(const std::string& title, const std::string& name, const std::vector<std::string>& args,
                      const fs::path& output, const std::vector<fs::path>& inputs) {
-  std::string record;
+  // The test's revision too: a step's physics verdicts are only as current as the build's test.
+  std::string record = "shake test revision " + std::to_string(kShakeTestRevision) + "\n";
   for (const std::string& a : args) record += a + "\n";
-  for (const fs::path& f : inputs) record += "input " + f.string() + " " + HashText(FileText(f)) + "\n";
+  for (const fs::path& f : inputs) record += "input " + f.string() + " " + HashText(ReadFileText(f)) + "\n";
   const fs::path done = output.string() + ".done";
-  if (fs::exists(output) && fs::exists(done) && FileText(done) == record) {
+  if (fs::exists(output) && fs::exists(done) && ReadFileText(done) == record) {
     if (!title.empty()) Title(title + " (done before)");
     ++reused_;
     return false;
