@@ -72,6 +72,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(geomatch_sim
   sim/shake_test.cpp
   sim/shake_world.cpp
+  sim/sim_contacts.cpp
   sim/ode_util.cpp)
 target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
 

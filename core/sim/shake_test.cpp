@@ -25,6 +25,7 @@ Protocol ParseProtocol(const std::string& name) {
 
 SimOptions ProtocolOptions(Protocol protocol) {
   SimOptions o;
+  o.softness_step = o.step / o.substeps;
   if (protocol == Protocol::kGenDexGrasp) return o;
   o.protocol = Protocol::kGravity;
   o.step = 1.0 / 60;
@@ -39,6 +40,7 @@ SimOptions ProtocolOptions(Protocol protocol) {
   o.trial_steps = 100;
   o.settle_steps = 0;
   o.push_steps = 0;
+  o.softness_step = o.step / o.substeps;
   return o;
 }
 

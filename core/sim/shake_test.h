@@ -53,6 +53,17 @@ struct SimOptions {
   double step = 1.0 / 60;          // protocol step (s)
   int substeps = 4;                // ODE steps per protocol step: dt = 1/240 s
   int solver_iterations = 40;      // QuickStep iterations
+  // Of the contacts ODE finds between one hand sphere and the object (at most 4), the deepest
+  // this many are kept: each is three rows of the solver's problem.
+  int contacts_per_sphere = 4;
+  // At most this many contacts per hand body and ODE step (0: all): the deepest, then each next
+  // the farthest from those kept, so they span the patch where the link touches.
+  int contacts_per_body = 0;
+  // The ODE step (s) at which the world's and the contacts' ERP and CFM below are meant; at any
+  // other step they are converted so that the spring and damper they stand for stay the same
+  // (ODE's ERP and CFM are per step: kp = ERP / (h CFM), kd = (1 - ERP) / CFM). 0: at this
+  // step. ProtocolOptions sets the protocol's own step, so a finer step is the same physics.
+  double softness_step = 0;
   int settle_steps = 200;
   int push_steps = 50;
   double push_acceleration = 0.5;  // m/s^2 (force 5000 V at density 10000)

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <mutex>
 
 #include "core/common/error.h"
 #include "core/hand/kinematics.h"
 #include "core/sim/ode_util.h"
+#include "core/sim/sim_contacts.h"
 
 namespace geomatch::sim_detail {
 namespace {
@@ -60,20 +62,25 @@ class World {
   std::vector<double> vertices;
   std::vector<dTriIndex> indices;
   dSurfaceParameters surface{};
+  int contacts_per_sphere = 4;
+  int contacts_per_body = 0;  // 0: all
+  std::vector<FoundContact> found;  // this ODE step's contacts, before they become joints
   int contact_count = 0;
 };
 
+// Collects what ODE finds between the object (a) and one hand sphere (b): the deepest
+// `contacts_per_sphere` of its (at most 4) contacts. AttachContacts makes them joints.
 void NearCallback(void* data, dGeomID a, dGeomID b) {
   auto* w = static_cast<World*>(data);
   constexpr int kMax = 4;
   dContact contact[kMax];
-  const int n = dCollide(a, b, kMax, &contact[0].geom, sizeof(dContact));
-  for (int i = 0; i < n; ++i) {
-    contact[i].surface = w->surface;
-    const dJointID j = dJointCreateContact(w->world, w->contacts, &contact[i]);
-    dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+  int n = dCollide(a, b, kMax, &contact[0].geom, sizeof(dContact));
+  if (n > w->contacts_per_sphere) {
+    std::partial_sort(contact, contact + w->contacts_per_sphere, contact + n,
+                      [](const dContact& x, const dContact& y) { return x.geom.depth > y.geom.depth; });
+    n = w->contacts_per_sphere;
   }
-  w->contact_count += n;
+  for (int i = 0; i < n; ++i) w->found.push_back({contact[i], dGeomGetBody(a), dGeomGetBody(b)});
 }
 
 struct DofDrive {
@@ -147,18 +154,23 @@ struct ShakeWorld::Impl {
   double time = 0;
 };
 
+
 void ShakeWorld::Impl::SetUpWorld() {
   dWorldSetGravity(w.world, 0, 0, 0);
-  dWorldSetERP(w.world, 0.2);
-  dWorldSetCFM(w.world, 1e-6);
+  const auto [erp, cfm] = SoftnessAtStep(0.2, 1e-6, o.softness_step, dt);
+  dWorldSetERP(w.world, erp);
+  dWorldSetCFM(w.world, cfm);
   dWorldSetQuickStepNumIterations(w.world, o.solver_iterations);
   dWorldSetContactMaxCorrectingVel(w.world, kMaxCorrectingSpeed);
   dWorldSetContactSurfaceLayer(w.world, 0.0005);
   dWorldSetAutoDisableFlag(w.world, 0);
+  w.contacts_per_sphere = std::clamp(o.contacts_per_sphere, 1, 4);
+  w.contacts_per_body = std::max(0, o.contacts_per_body);
   w.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
   w.surface.mu = o.friction;
-  w.surface.soft_erp = 0.2;
-  w.surface.soft_cfm = 1e-5;
+  const auto [soft_erp, soft_cfm] = SoftnessAtStep(0.2, 1e-5, o.softness_step, dt);
+  w.surface.soft_erp = soft_erp;
+  w.surface.soft_cfm = soft_cfm;
 }
 
 // The object: a trimesh body with its centre of mass at the body origin.
@@ -435,8 +447,15 @@ bool ShakeWorld::StepOrThrow(const Eigen::Vector3d& force) {
   const double lin_keep = std::exp(-m.o.linear_damping * m.dt), ang_keep = std::exp(-m.o.angular_damping * m.dt);
   for (int s = 0; s < m.o.substeps; ++s) {
     dJointGroupEmpty(w.contacts);
-    w.contact_count = 0;
+    w.found.clear();
     dSpaceCollide2(w.object_geom, reinterpret_cast<dGeomID>(w.hand_space), &w, &NearCallback);
+    CapContacts(w.found, w.contacts_per_body);
+    for (FoundContact& f : w.found) {
+      f.contact.surface = w.surface;
+      const dJointID j = dJointCreateContact(w.world, w.contacts, &f.contact);
+      dJointAttach(j, f.object, f.hand);
+    }
+    w.contact_count = static_cast<int>(w.found.size());
     m.Drive();
     if (force.squaredNorm() > 0) dBodyAddForce(w.object_body, force.x(), force.y(), force.z());
     if (m.direct_solver) {

@@ -43,6 +43,48 @@ TEST(ShakeTest, ParallelJawSqueezingABoxHolds) {
   EXPECT_DOUBLE_EQ(r.refined_q[kPoseJoints + 1], s.hand.UpperLimits()[1]);
 }
 
+TEST(ShakeTest, ContactCapsBoundTheContactsAndKeepTheSqueezeHolding) {
+  // The jaws' spheres press the box's two faces: ODE finds up to 4 contacts per sphere. Keeping
+  // the deepest one per sphere, or a few per jaw spread over its patch, still holds the box.
+  Gripper2AndBox s;
+  const Eigen::VectorXd q = s.Pose(0.0148);
+  const ShakeResult all = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q);
+  SimOptions per_sphere;
+  per_sphere.contacts_per_sphere = 1;
+  const ShakeResult one = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, per_sphere);
+  SimOptions per_body = per_sphere;
+  per_body.contacts_per_body = 3;
+  const ShakeResult capped = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, per_body);
+  EXPECT_TRUE(all.success && one.success && capped.success) << all.failure << one.failure << capped.failure;
+  EXPECT_LE(one.contacts_after_settle, static_cast<int>(s.collision.spheres.size()));
+  // Two jaw bodies touch the box (the palm stays clear of it), three contacts each at most.
+  EXPECT_GE(capped.contacts_after_settle, 2);
+  EXPECT_LE(capped.contacts_after_settle, 2 * 3);
+  // One per body: one per jaw.
+  per_body.contacts_per_body = 1;
+  const ShakeResult single = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, per_body);
+  EXPECT_EQ(single.contacts_after_settle, 2);
+}
+
+TEST(ShakeTest, SoftnessMeantAtTheTestsOwnStepChangesNothingThere) {
+  // ProtocolOptions says the ERP and CFM are meant at the protocol's own step, where they are
+  // used as they are: the same run bit for bit as options that leave the step unsaid.
+  Gripper2AndBox s;
+  const Eigen::VectorXd q = s.Pose(0.0148);
+  const SimOptions unsaid;
+  const SimOptions said = ProtocolOptions(Protocol::kGenDexGrasp);
+  EXPECT_DOUBLE_EQ(said.softness_step, said.step / said.substeps);
+  const ShakeResult a = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, unsaid);
+  const ShakeResult b = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, said);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(a.displacement[k], b.displacement[k]) << kPushNames[k];
+  // At a finer step with the softness kept, the squeeze holds as it does at the test's step.
+  SimOptions finer = said;
+  finer.substeps *= 4;
+  const ShakeResult c = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, finer);
+  EXPECT_TRUE(c.success) << c.failure;
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(c.displacement[k], a.displacement[k], 0.005) << kPushNames[k];
+}
+
 TEST(ShakeTest, TheRefinementClosesAnAlmostTouchingGrasp) {
   // Jaws 4 mm short of the box: within the refinement's 5 mm, so it drives both jaws closed
   // (to their limit) and the grasp holds; switched off, the targets stay where the jaws are.
