@@ -16,6 +16,7 @@ void AddKeypointsCommand(CLI::App& app);
 void AddIkCommand(CLI::App& app);
 void AddContactsCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
+void AddShakeBenchCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddDatasetCommand(CLI::App& app);
 void AddBaselineCommand(CLI::App& app);

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   geomatch::app::AddIkCommand(app);
   geomatch::app::AddContactsCommand(app);
   geomatch::app::AddEvalCommand(app);
+  geomatch::app::AddShakeBenchCommand(app);
   geomatch::app::AddSynthCommand(app);
   geomatch::app::AddDatasetCommand(app);
   geomatch::app::AddBaselineCommand(app);

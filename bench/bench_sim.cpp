@@ -2,6 +2,7 @@
 // time per core, i.e. under 0.42 s). Grasps: IK (with the penetration term) on contacts made
 // by snapping each hand's start keypoints onto a YCB object, as `geomatch contacts` does.
 // Run: GEOMATCH_DATA=../shared/data/gendexgrasp build/bench/bench_sim --benchmark_repetitions=3
+// On real grasps, with the verdicts a finer step gives: geomatch shake-bench (docs/PROTOCOL.md).
 // Without GEOMATCH_DATA: the bundled gripper2 squeezing the bundled box.
 #include <benchmark/benchmark.h>
 
@@ -53,7 +54,7 @@ void RegisterBenchmarks() {
     benchmark::RegisterBenchmark("Shake/gripper2+box", BM_ShakeTest, c)->Unit(benchmark::kMillisecond);
     return;
   }
-  for (const char* name : {"ezgripper", "barrett", "shadowhand"}) {
+  for (const char* name : {"ezgripper", "barrett", "robotiq_3finger", "allegro", "shadowhand"}) {
     Case c = MakeCase(name, "ycb+mustard_bottle", data);
     const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(*c.hand), *c.hand);
     IkOptions options;

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "core/common/json_io.h"
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
@@ -413,11 +414,43 @@ TEST(Cli, IkRejectsBadInputWithoutWritingAnything) {
 }
 
 // gripper2 around the bundled box: jaws squeezing (holds) and wide open (fails).
-std::string TwoBoxGraspsJson() {
+nlohmann::json TwoBoxGrasps() {
   auto grasp = [](double jaw) {
     return nlohmann::json{{"hand", "gripper2"}, {"object", "box"}, {"q", {0, 0, -0.06, 1, 0, 0, 0, 1, 0, jaw, jaw}}};
   };
-  return nlohmann::json{{"grasps", {grasp(0.0148), grasp(0.0), grasp(0.0148), grasp(0.0)}}}.dump();
+  return {grasp(0.0148), grasp(0.0), grasp(0.0148), grasp(0.0)};
+}
+
+std::string TwoBoxGraspsJson() { return nlohmann::json{{"grasps", TwoBoxGrasps()}}.dump(); }
+
+TEST(Cli, ShakeBenchTimesTheTestAndCountsFlipsAgainstAFinerStep) {
+  TempDir dir;
+  const auto grasps = dir.Write("grasps.json", TwoBoxGraspsJson());
+  const auto out = dir / "bench.json";
+  const CliRun run = Geomatch("shake-bench --grasps " + grasps.string() + " --fine 2 --contacts-per-sphere 1 -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  // Two distinct poses of gripper2 (the repeats are left out); the squeeze holds under all three
+  // settings and the open jaws fail under all three.
+  EXPECT_NE(run.output.find("| gripper2 | 2 |"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("| 0 | 0 | 1 / 1 / 1 |"), std::string::npos) << run.output;
+  const nlohmann::json bench = ReadJsonFile(out);
+  ASSERT_EQ(bench["grasps"].size(), 2u);
+  EXPECT_EQ(bench["candidate"]["contacts_per_sphere"], 1);
+  EXPECT_EQ(bench["reference_substeps"], 8);
+  EXPECT_TRUE(bench["grasps"][0]["reference"]["held"].get<bool>());
+  EXPECT_FALSE(bench["grasps"][1]["reference"]["held"].get<bool>());
+  // The reference verdicts of an earlier run are reused, for the same grasps only.
+  const CliRun again = Geomatch("shake-bench --grasps " + grasps.string() + " --fine 2 --per-hand 1 --reference " +
+                                out.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("| gripper2 | 1 |"), std::string::npos) << again.output;
+  const auto other = dir.Write("other.json", nlohmann::json{{"grasps", {TwoBoxGrasps()[1]}}}.dump());
+  ExpectOneLineError(Geomatch("shake-bench --grasps " + other.string() + " --fine 2 --reference " + out.string()),
+                     "is not a shake-bench run of these grasps");
+  ExpectOneLineError(Geomatch("shake-bench --grasps " + grasps.string() + " --fine 4 --reference " + out.string()),
+                     "is not a shake-bench run of these grasps");
+  EXPECT_NE(Geomatch("shake-bench --grasps " + grasps.string() + " --contacts-per-sphere 5").code, 0);
+  ExpectOneLineError(Geomatch("shake-bench --grasps " + (dir / "missing.json").string()), "missing.json");
 }
 
 TEST(Cli, EvalReportsSuccessAndShardsMergeToTheWhole) {
