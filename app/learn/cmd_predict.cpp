@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch",
-              penetration_field = "grid", tries;
+              penetration_field = "grid", tries, first_chain = "argmax";
   double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1, sample_top = 0;
@@ -189,6 +189,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   options.reach_slack = a.reach_slack;
   options.candidates = candidates;
   options.sample_top = a.sample_top;
+  options.sample_first = a.first_chain == "sampled";
   options.seed = a.seed;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
@@ -288,6 +289,11 @@ void AddPredictCommand(CLI::App& app) {
                       "among this many most likely ones (0: among all)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
+  predict->add_option("--first-chain", p.first_chain,
+                      "argmax: a rank's first chain takes each AR step's arg-max (the paper's); sampled: it draws "
+                      "like the others, so every try is a sample")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"argmax", "sampled"}));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

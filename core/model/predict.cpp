@@ -111,7 +111,7 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
     }
     torch::Tensor best = masked.argmax(1);
     for (int64_t i = 0; i < g_count; ++i) {
-      if (p.grasps[i].candidate > 0) best[i].fill_(SampleTop(masked[i].data_ptr<float>(), n, options.sample_top, rng));
+      if (p.grasps[i].candidate > 0 || options.sample_first) best[i].fill_(SampleTop(masked[i].data_ptr<float>(), n, options.sample_top, rng));
     }
     for (int64_t i = 0; i < g_count; ++i) {
       PredictedGrasp& g = p.grasps[i];

@@ -13,7 +13,8 @@
 // With `candidates` C > 1, each rank gets C contact chains that share keypoint 0: the first is
 // the arg-max chain above, the others draw each AR step from the step's vertices in proportion to
 // their probability (seeded; among the `sample_top` most likely only, when it is above 0). The
-// caller picks one, e.g. the chain that touches the object best (predict --candidates).
+// caller picks one, e.g. the chain that touches the object best (predict --candidates). With
+// `sample_first`, chain 0 draws like the others.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -51,6 +52,7 @@ struct PredictOptions {
   double reach_from_probability = kContactProbability;  // earlier contacts this likely constrain the next
   int candidates = 1;                    // contact chains per rank (>= 1)
   int sample_top = 0;                    // sampled chains draw among this many vertices per step (0: all)
+  bool sample_first = false;             // chain 0 draws too (no arg-max chain): every try a sample
   uint64_t seed = 0;                     // of the sampled chains
 };
 

@@ -234,6 +234,20 @@ TEST(GeoMatchNet, CandidateChainsStartWithTheArgMaxAndSampleAmongTheLikeliest) {
     }
   }
   EXPECT_GT(beyond, 0);
+  // With sample_first, chain 0 draws too (keypoint 0 stays the rank's vertex): over a few seeds
+  // some rank's only chain leaves the arg-max.
+  options.candidates = 1;
+  options.sample_first = true;
+  int first_differs = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    options.seed = seed;
+    const Prediction sampled = PredictContacts(net, hand, object, ranks, options);
+    for (size_t g = 0; g < ranks.size(); ++g) {
+      EXPECT_EQ(sampled.grasps[g].vertex[0], plain.grasps[g].vertex[0]);  // keypoint 0 is the rank's vertex
+      first_differs += sampled.grasps[g].vertex != plain.grasps[g].vertex;
+    }
+  }
+  EXPECT_GT(first_differs, 0);
   options.candidates = 0;
   EXPECT_THROW(PredictContacts(net, hand, object, ranks, options), Error);
 }
