@@ -810,6 +810,9 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
                               " --hand gripper2 --object box --candidates 2 --sample-top -1 -o " + (dir / "x.json").string()),
                      "--sample-top");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
+                              " --hand gripper2 --object box --first-chain best -o " + (dir / "x.json").string()),
+                     "--first-chain");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
   // The reach decoding and the IK weights change the grasps, not their number or form.
   const auto reached = dir / "reach.json";
@@ -829,6 +832,16 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
     EXPECT_GE(g["touch"]["surround"].get<double>(), -1);
     EXPECT_LE(g["touch"]["surround"].get<double>(), 1);
   }
+  // With every chain sampled, the one-try grasp keeps keypoint 0's rank and records its try.
+  const auto sampled = dir / "sampled.json";
+  ASSERT_EQ(Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box --topk 0 " +
+                     "--first-chain sampled --tries 1,2 -o " + sampled.string())
+                .code,
+            0);
+  const nlohmann::json s = ReadJsonFile(sampled);
+  ASSERT_EQ(s["grasps"].size(), 2u);
+  EXPECT_EQ(s["grasps"][0]["tries"], 1);
+  EXPECT_EQ(s["grasps"][0]["vertices"][0], j["grasps"][0]["vertices"][0]);
 }
 
 TEST(Cli, MultiDexPicklesImportAndExportThroughGeomatchLearn) {
