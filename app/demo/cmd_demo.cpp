@@ -204,6 +204,7 @@ void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const
       std::vector<std::string> args;
       if (m.key == "geomatch") {
         args = {"predict", "--model", (curve_.ModelDir(out_, i) / "best.pt").string(), "--topk", plan_.ranks};
+        if (plan_.sampled_first) args.insert(args.end(), {"--first-chain", "sampled"});
       } else {
         args = {"baseline", "--method", m.key, "--count", std::to_string(plan_.grasps)};
       }
@@ -347,6 +348,11 @@ void AddDemoCommand(CLI::App& app) {
       ->check(CLI::Range(1, 10));
   cmd->add_option("--protocols", a.protocols, "with --tries: the physics tests to compare under (gendexgrasp,gravity)")
       ->capture_default_str();
+  cmd->add_option("--first-chain", a.first_chain,
+                  "with --tries: GeoMatch's first try is the arg-max chain (the paper's) or, with sampled, a sampled "
+                  "chain like the others (predict --first-chain)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"argmax", "sampled"}));
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

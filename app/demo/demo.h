@@ -18,6 +18,7 @@ struct DemoArgs {
   std::string out = "geomatch-demo", hands, train_objects, test_objects, dataset, ranks = "0,10,20,30,50,75,100,150",
               new_hand;
   std::string tries, protocols = "gendexgrasp,gravity";  // the comparison at equal effort (demo_tries.h)
+  std::string first_chain = "argmax";  // of GeoMatch's tries there (predict --first-chain)
   int per_object = 0, epochs = 0, jobs = 0, candidates = 1, seeds = 3;
   double keypoint_radius = 0;  // synth --keypoint-radius (m): training grasps whose keypoints touch
   bool real = false, quick = false, robustness = false, single = false, ablations = false;
@@ -29,6 +30,7 @@ struct Plan {
   std::string dataset;                    // an existing data set to train on (else synthesised)
   int per_object = 0, epochs = 0;
   double keypoint_radius = 0;  // of the synthesis (m; 0: contacts anywhere on a finger)
+  bool sampled_first = false;  // GeoMatch's tries in the comparison are all sampled chains
   std::string ranks;  // of keypoint 0's vertex: one GeoMatch grasp each per hand and object
   int grasps = 0;     // per hand and object and method
 };

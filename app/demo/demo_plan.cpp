@@ -117,6 +117,7 @@ Plan MakePlan(const DemoArgs& a, const DataRoot& root, const fs::path& out) {
   plan.per_object = a.per_object > 0 ? a.per_object : (a.quick ? 2 : 40);
   plan.epochs = a.epochs > 0 ? a.epochs : (a.quick ? 1 : 30);
   plan.keypoint_radius = a.keypoint_radius;
+  plan.sampled_first = a.first_chain == "sampled";
   if (!a.new_hand.empty() &&
       (std::find(plan.hands.begin(), plan.hands.end(), a.new_hand) == plan.hands.end() || plan.hands.size() < 2)) {
     throw Error("--new-hand '" + a.new_hand + "' must be one of the (at least two) hands of the run");

@@ -95,7 +95,9 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   md << "; held-out objects: ";
   for (size_t i = 0; i < plan.test.size(); ++i) md << (i ? ", " : "") << ObjectKey(plan.test[i]);
   md << ". " << plan.grasps << " grasps per hand, object and method (GeoMatch: keypoint 0 at ranks " << plan.ranks
-     << " of P_F). Success = the object held through the six pushes of the shake test (docs/PROTOCOL.md).\n\n";
+     << " of P_F). Success = the object held through the six pushes of the shake test (docs/PROTOCOL.md).";
+  if (plan.sampled_first) md << " In the comparison against tries every GeoMatch try is a sampled chain (predict --first-chain sampled).";
+  md << "\n\n";
   std::ostringstream tables_html;
   WriteTables(plan, methods, md, tables_html);
   WriteCurveSection(out, curve, curve_results, plan.hands, md, tables_html);
