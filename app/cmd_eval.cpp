@@ -101,10 +101,7 @@ std::vector<GraspOutcome> RunDistinct(const Loaded& loaded, const std::vector<Gr
   std::map<std::string, int> first_of;
   std::vector<int> distinct, copies_of(grasps.size(), -1);
   for (int i : indices) {
-    const GraspEntry& g = grasps[i];
-    const std::string key = g.hand + '\n' + g.object + '\n' +
-                            std::string(reinterpret_cast<const char*>(g.q.data()), sizeof(double) * g.q.size());
-    const auto [it, fresh] = first_of.emplace(key, i);
+    const auto [it, fresh] = first_of.emplace(PoseKey(grasps[i]), i);
     if (fresh) distinct.push_back(i);
     copies_of[i] = it->second;
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "app/cli_util.h"
@@ -54,13 +55,10 @@ Run RunOne(const GraspAssets& assets, const GraspEntry& g, const SimOptions& opt
 std::vector<int> Sample(const std::vector<GraspEntry>& grasps, int per_hand) {
   std::map<std::string, int> taken;
   std::vector<int> out;
-  std::map<std::string, bool> pose_seen;
+  std::set<std::string> seen;
   for (size_t i = 0; i < grasps.size(); ++i) {
     const GraspEntry& g = grasps[i];
-    const std::string key = g.hand + '\n' + g.object + '\n' +
-                            std::string(reinterpret_cast<const char*>(g.q.data()), sizeof(double) * g.q.size());
-    if (taken[g.hand] >= per_hand || pose_seen[key]) continue;
-    pose_seen[key] = true;
+    if (taken[g.hand] >= per_hand || !seen.insert(PoseKey(g)).second) continue;
     ++taken[g.hand];
     out.push_back(static_cast<int>(i));
   }
@@ -115,6 +113,7 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
     if (!assets.hands.count(grasps[i].hand)) hands.push_back(grasps[i].hand);
     LoadGraspAssets(grasps[i], i, a.grasps, true, root, &assets);
   }
+  const std::string grasps_hash = HashText(ReadFileText(a.grasps));
   const SimOptions test = ProtocolOptions(ParseProtocol(a.protocol));
   SimOptions candidate = test, reference = test;
   if (a.contacts_per_sphere > 0) candidate.contacts_per_sphere = a.contacts_per_sphere;
@@ -127,7 +126,7 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
   if (!a.reference.empty()) {
     const nlohmann::json old = ReadJsonFile(a.reference);
     if (old.value("protocol", "") != a.protocol || old.value("reference_substeps", 0) != reference.substeps ||
-        old.value("shake_test_revision", 0) != kShakeTestRevision || old.value("grasps_file", "") != HashText(ReadFileText(a.grasps))) {
+        old.value("shake_test_revision", 0) != kShakeTestRevision || old.value("grasps_file", "") != grasps_hash) {
       ThrowFileError(a.reference, "is not a shake-bench run of these grasps with this protocol, reference step and revision");
     }
     for (const nlohmann::json& g : old.at("grasps")) {
@@ -167,7 +166,7 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
                                                    {"contacts_per_body", candidate.contacts_per_body},
                                                    {"solver_iterations", candidate.solver_iterations},
                                                    {"substeps", candidate.substeps}}},
-                                    {"reference_substeps", reference.substeps}, {"grasps_file", HashText(ReadFileText(a.grasps))},
+                                    {"reference_substeps", reference.substeps}, {"grasps_file", grasps_hash},
                                     {"grasps", per_grasp}});
   }
 }

@@ -7,6 +7,10 @@
 
 namespace geomatch::app {
 
+std::string PoseKey(const GraspEntry& g) {
+  return g.hand + '\n' + g.object + '\n' + std::string(reinterpret_cast<const char*>(g.q.data()), sizeof(double) * g.q.size());
+}
+
 void LoadGraspAssets(const GraspEntry& g, int index, const std::string& file, bool relative_hands, const DataRoot& root,
                      GraspAssets* assets) {
   try {

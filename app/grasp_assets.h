@@ -17,6 +17,9 @@ struct GraspAssets {
   std::map<std::string, SimObject> objects;
 };
 
+// What makes two grasps the same test: hand, object and the exact pose bytes.
+std::string PoseKey(const GraspEntry& grasp);
+
 // Loads grasp `index`'s hand and object into `assets` unless they are there, and checks its pose.
 // Before any physics, and naming `file` and the grasp: an unknown hand or object, a bad URDF or
 // mesh, or a degenerate pose is the file's fault, not a failed grasp. With `relative_hands`, a
