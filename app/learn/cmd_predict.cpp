@@ -36,7 +36,7 @@ namespace fs = std::filesystem;
 struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch",
               penetration_field = "grid", tries, first_chain = "argmax";
-  double noise = 0, reach_slack = 0.01, unflagged_weight = kNoContactWeight;
+  double noise = 0, reach_slack = 0.01, spread = 0, unflagged_weight = kNoContactWeight;
   bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
   int candidates = 1, sample_top = 0;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));  // pose-step threads
@@ -190,6 +190,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   options.candidates = candidates;
   options.sample_top = a.sample_top;
   options.sample_first = a.first_chain == "sampled";
+  options.spread = a.spread;
   options.seed = a.seed;
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
@@ -294,6 +295,11 @@ void AddPredictCommand(CLI::App& app) {
                       "like the others, so every try is a sample")
       ->capture_default_str()
       ->check(CLI::IsMember({"argmax", "sampled"}));
+  predict->add_option("--spread", p.spread,
+                      "each AR step's score is its logit minus this times the one-sidedness the chain would have "
+                      "(length of the mean unit vector from the cloud's centroid to the contacts; 0: the paper's)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

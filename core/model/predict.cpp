@@ -57,6 +57,26 @@ int64_t SampleTop(const float* logits, int64_t n, int top, Rng& rng) {
   return order[0];
 }
 
+// Unit vectors from the cloud's centroid to each point (a point at the centroid gets zero).
+Points Directions(const Points& points) {
+  Points u = points.rowwise() - points.colwise().mean();
+  for (Eigen::Index v = 0; v < u.rows(); ++v) {
+    const double length = u.row(v).norm();
+    if (length > 0) u.row(v) /= length;
+  }
+  return u;
+}
+
+// Lowers each vertex's logit by `spread` times the one-sidedness the chain's first k contacts
+// would have with it as contact k (masked vertices stay masked).
+void PenaliseOneSided(const Points& u, const PredictedGrasp& g, int k, double spread, float* logits) {
+  Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+  for (int j = 0; j < k; ++j) sum += u.row(g.vertex[j]);
+  for (Eigen::Index v = 0; v < u.rows(); ++v) {
+    logits[v] -= static_cast<float>(spread * (sum + u.row(v)).norm() / (k + 1));
+  }
+}
+
 }  // namespace
 
 Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObject& object, const std::vector<int>& ranks,
@@ -69,6 +89,7 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
     if (r < 0 || r >= n) throw Error("--topk rank " + std::to_string(r) + " is outside 0.." + std::to_string(n - 1));
   }
   if (options.candidates < 1) throw Error("--candidates must be at least 1");
+  if (!(options.spread >= 0)) throw Error("--spread must be at least 0");
   const int c_count = options.candidates;
   GraphBatch batch;
   batch.object_x = object.x.unsqueeze(0);
@@ -98,16 +119,20 @@ Prediction PredictContacts(GeoMatchNet& net, const NetHand& hand, const NetObjec
   }
   torch::Tensor chosen = torch::tensor(first, torch::kLong).to(x.device()).unsqueeze(1);  // [G, k]
   Rng rng(options.seed);
+  const Points directions = options.spread > 0 ? Directions(object.points) : Points();
   for (int k = 1; k < kNumKeypoints && g_count > 0; ++k) {
     const torch::Tensor previous = x.index_select(0, chosen.reshape({-1})).reshape({g_count, k, 3});
     const torch::Tensor logits = net->ArLogits(e, batch.object_x, k, previous).cpu().contiguous();  // [G, N]
     const torch::Tensor marginal = torch::sigmoid(logits);
-    torch::Tensor masked = options.reach ? logits.clone() : logits;
+    torch::Tensor masked = options.reach || options.spread > 0 ? logits.clone() : logits;
     for (int64_t i = 0; i < g_count && options.reach; ++i) {
       PredictedGrasp& g = p.grasps[i];
       if (!MaskUnreachable(options, object.points, k, g, masked[i].data_ptr<float>())) {
         ++g.reach_fallbacks;
       }
+    }
+    for (int64_t i = 0; i < g_count && options.spread > 0; ++i) {
+      PenaliseOneSided(directions, p.grasps[i], k, options.spread, masked[i].data_ptr<float>());
     }
     torch::Tensor best = masked.argmax(1);
     for (int64_t i = 0; i < g_count; ++i) {

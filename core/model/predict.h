@@ -15,6 +15,11 @@
 // their probability (seeded; among the `sample_top` most likely only, when it is above 0). The
 // caller picks one, e.g. the chain that touches the object best (predict --candidates). With
 // `sample_first`, chain 0 draws like the others.
+//
+// With `spread` s > 0, each AR step scores a vertex by its logit minus s times the one-sidedness
+// the chain would have with it: the length of the mean of the unit vectors from the cloud's
+// centroid to the chain's contacts (0: all around the object, 1: all on one side). The arg-max
+// and the draws use that score; the probabilities, flags and marginals stay the network's own.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -53,6 +58,7 @@ struct PredictOptions {
   int candidates = 1;                    // contact chains per rank (>= 1)
   int sample_top = 0;                    // sampled chains draw among this many vertices per step (0: all)
   bool sample_first = false;             // chain 0 draws too (no arg-max chain): every try a sample
+  double spread = 0;                     // weight of the one-sidedness penalty on the AR steps' logits
   uint64_t seed = 0;                     // of the sampled chains
 };
 

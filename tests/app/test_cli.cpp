@@ -819,6 +819,9 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
                               " --hand gripper2 --object box --first-chain best -o " + (dir / "x.json").string()),
                      "--first-chain");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
+                              " --hand gripper2 --object box --spread -1 -o " + (dir / "x.json").string()),
+                     "--spread");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
   // The reach decoding and the IK weights change the grasps, not their number or form.
   const auto reached = dir / "reach.json";
@@ -838,10 +841,10 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
     EXPECT_GE(g["touch"]["surround"].get<double>(), -1);
     EXPECT_LE(g["touch"]["surround"].get<double>(), 1);
   }
-  // With every chain sampled, the one-try grasp keeps keypoint 0's rank and records its try.
+  // With every chain sampled (and the spread score), the one-try grasp keeps keypoint 0's rank and records its try.
   const auto sampled = dir / "sampled.json";
   ASSERT_EQ(Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box --topk 0 " +
-                     "--first-chain sampled --tries 1,2 -o " + sampled.string())
+                     "--first-chain sampled --spread 1.5 --tries 1,2 -o " + sampled.string())
                 .code,
             0);
   const nlohmann::json s = ReadJsonFile(sampled);

@@ -188,6 +188,38 @@ TEST(GeoMatchNet, PredictionKeepsContactsWithinTheHandsReach) {
   }
 }
 
+// The spread score moves the AR steps' choices, never keypoint 0 or the network's own numbers:
+// a heavy weight puts the contacts around the object (the mean unit vector from the centroid is
+// shorter than the plain arg-max chains'), and the probabilities stay the chosen marginals.
+TEST(GeoMatchNet, SpreadDecodingPutsTheContactsAroundTheObject) {
+  Decoding d;
+  auto& [net, hand, object, ranks, plain] = d;
+  const Eigen::RowVector3d centre = object.points.colwise().mean();
+  const auto one_sided = [&](const PredictedGrasp& g) {
+    Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+    for (int v : g.vertex) sum += (object.points.row(v) - centre).normalized();
+    return sum.norm() / kNumKeypoints;
+  };
+  PredictOptions options;
+  options.spread = 50;
+  const Prediction spread = PredictContacts(net, hand, object, ranks, options);
+  double plain_sum = 0, spread_sum = 0;
+  for (size_t g = 0; g < ranks.size(); ++g) {
+    const PredictedGrasp& s = spread.grasps[g];
+    EXPECT_EQ(s.vertex[0], plain.grasps[g].vertex[0]);
+    for (int k = 1; k < kNumKeypoints; ++k) EXPECT_FLOAT_EQ(s.probability[k], s.marginals[k - 1][s.vertex[k]]);
+    EXPECT_LT(one_sided(s), 0.35) << "rank " << ranks[g];
+    plain_sum += one_sided(plain.grasps[g]);
+    spread_sum += one_sided(s);
+  }
+  EXPECT_LT(spread_sum, plain_sum);
+  options.spread = 0;  // weight 0 is the paper's decoding, chain for chain
+  const Prediction none = PredictContacts(net, hand, object, ranks, options);
+  for (size_t g = 0; g < ranks.size(); ++g) EXPECT_EQ(none.grasps[g].vertex, plain.grasps[g].vertex);
+  options.spread = std::nan("");
+  EXPECT_THROW(PredictContacts(net, hand, object, ranks, options), Error);
+}
+
 // Candidate chains: per rank, chain 0 is the arg-max chain; the others share keypoint 0 and take
 // each AR step from that step's `sample_top` most likely vertices (all by default); a seed
 // repeats them.
