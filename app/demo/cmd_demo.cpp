@@ -205,6 +205,7 @@ void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const
       if (m.key == "geomatch") {
         args = {"predict", "--model", (curve_.ModelDir(out_, i) / "best.pt").string(), "--topk", plan_.ranks};
         if (plan_.sampled_first) args.insert(args.end(), {"--first-chain", "sampled"});
+        if (plan_.spread > 0) args.insert(args.end(), {"--spread", std::to_string(plan_.spread)});
       } else {
         args = {"baseline", "--method", m.key, "--count", std::to_string(plan_.grasps)};
       }
@@ -353,6 +354,11 @@ void AddDemoCommand(CLI::App& app) {
                   "chain like the others (predict --first-chain)")
       ->capture_default_str()
       ->check(CLI::IsMember({"argmax", "sampled"}));
+  cmd->add_option("--spread", a.spread,
+                  "with --tries: GeoMatch's AR steps score a vertex by its logit minus this times the chain's "
+                  "one-sidedness (predict --spread; 0: the paper's decoding)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

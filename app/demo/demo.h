@@ -21,6 +21,7 @@ struct DemoArgs {
   std::string first_chain = "argmax";  // of GeoMatch's tries there (predict --first-chain)
   int per_object = 0, epochs = 0, jobs = 0, candidates = 1, seeds = 3;
   double keypoint_radius = 0;  // synth --keypoint-radius (m): training grasps whose keypoints touch
+  double spread = 0;           // of GeoMatch's tries in the comparison (predict --spread)
   bool real = false, quick = false, robustness = false, single = false, ablations = false;
 };
 
@@ -31,6 +32,7 @@ struct Plan {
   int per_object = 0, epochs = 0;
   double keypoint_radius = 0;  // of the synthesis (m; 0: contacts anywhere on a finger)
   bool sampled_first = false;  // GeoMatch's tries in the comparison are all sampled chains
+  double spread = 0;           // and score the AR steps with this one-sidedness weight
   std::string ranks;  // of keypoint 0's vertex: one GeoMatch grasp each per hand and object
   int grasps = 0;     // per hand and object and method
 };

@@ -118,6 +118,7 @@ Plan MakePlan(const DemoArgs& a, const DataRoot& root, const fs::path& out) {
   plan.epochs = a.epochs > 0 ? a.epochs : (a.quick ? 1 : 30);
   plan.keypoint_radius = a.keypoint_radius;
   plan.sampled_first = a.first_chain == "sampled";
+  plan.spread = a.spread;
   if (!a.new_hand.empty() &&
       (std::find(plan.hands.begin(), plan.hands.end(), a.new_hand) == plan.hands.end() || plan.hands.size() < 2)) {
     throw Error("--new-hand '" + a.new_hand + "' must be one of the (at least two) hands of the run");

@@ -97,6 +97,10 @@ void WriteReport(const fs::path& out, const Plan& plan, const std::vector<Method
   md << ". " << plan.grasps << " grasps per hand, object and method (GeoMatch: keypoint 0 at ranks " << plan.ranks
      << " of P_F). Success = the object held through the six pushes of the shake test (docs/PROTOCOL.md).";
   if (plan.sampled_first) md << " In the comparison against tries every GeoMatch try is a sampled chain (predict --first-chain sampled).";
+  if (plan.spread > 0) {
+    md << " In the comparison against tries GeoMatch's AR steps are scored with a one-sidedness weight of "
+       << plan.spread << " (predict --spread).";
+  }
   md << "\n\n";
   std::ostringstream tables_html;
   WriteTables(plan, methods, md, tables_html);

@@ -252,9 +252,9 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   EXPECT_NE(again.output.find("shake test (gravity): approach and close, best of 1,2 tries (done before)"), std::string::npos)
       << again.output;
   EXPECT_EQ(again.output.find("eval: "), std::string::npos) << again.output;
-  // A sampled first chain changes GeoMatch's tries only: the main table's grasps stay done.
+  // A sampled first chain and the spread score change GeoMatch's tries only: the main table's grasps stay done.
   const CliRun other = Geomatch("demo --quick --tries 1,3 --seeds 2 --protocols gravity --keypoint-radius 0.015 "
-                                "--first-chain sampled -o " + out.string());
+                                "--first-chain sampled --spread 1.5 -o " + out.string());
   ASSERT_EQ(other.code, 0) << other.output;
   EXPECT_NE(other.output.find("shake test: GeoMatch (done before)"), std::string::npos) << other.output;
   EXPECT_EQ(other.output.find("best of 1,3 tries (done before)"), std::string::npos) << other.output;
@@ -262,6 +262,9 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   const std::string omd((std::istreambuf_iterator<char>(oin)), std::istreambuf_iterator<char>());
   EXPECT_NE(omd.find("every GeoMatch try is a sampled chain"), std::string::npos) << omd;
   EXPECT_EQ(md.find("every GeoMatch try is a sampled chain"), std::string::npos);
+  EXPECT_NE(omd.find("scored with a one-sidedness weight of 1.5 (predict --spread)"), std::string::npos) << omd;
+  EXPECT_EQ(md.find("one-sidedness weight"), std::string::npos);
+  ExpectOneLineError(Geomatch("demo --quick --tries 1 --spread -2 -o " + (dir / "bad").string()), "--spread");
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --first-chain best -o " + (dir / "bad").string()), "--first-chain");
   ExpectOneLineError(Geomatch("demo --quick --tries 0 -o " + (dir / "bad").string()), "not a try count");
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --protocols shaken -o " + (dir / "bad").string()), "shaken");
