@@ -265,6 +265,8 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   EXPECT_NE(omd.find("scored with a one-sidedness weight of 1.5 (predict --spread)"), std::string::npos) << omd;
   EXPECT_EQ(md.find("one-sidedness weight"), std::string::npos);
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --spread -2 -o " + (dir / "bad").string()), "--spread");
+  ExpectOneLineError(Geomatch("demo --quick --tries 1 --spread nan -o " + (dir / "bad").string()), "--spread");
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad" / "dataset"));
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --first-chain best -o " + (dir / "bad").string()), "--first-chain");
   ExpectOneLineError(Geomatch("demo --quick --tries 0 -o " + (dir / "bad").string()), "not a try count");
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --protocols shaken -o " + (dir / "bad").string()), "shaken");
