@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/cli_range.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/progress.h"
@@ -380,7 +381,7 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--seed", a.seed, "base seed of all attempts")->capture_default_str();
   cmd->add_option("--keypoint-radius", a.keypoint_radius,
                   "m: contacts only this near a keypoint of the same finger or the palm (0: anywhere on it)")
-      ->check(CLI::Range(0.0, 0.2))
+      ->check(FiniteRange(0.0, 0.2))
       ->capture_default_str();
   cmd->add_option("-j,--jobs", a.jobs, "worker processes (default: all cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", a.shard, "objects i, i+N, ... of the list only (split across machines)")

@@ -20,6 +20,7 @@
 #include <memory>
 #include <sstream>
 
+#include "app/cli_range.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/demo/demo.h"
@@ -324,7 +325,7 @@ void AddDemoCommand(CLI::App& app) {
                   "synthesise with contacts only this near (m) a keypoint of the same finger or the palm, so the "
                   "training labels mark where the hand touches (synth --keypoint-radius; 0: anywhere)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.2));
+      ->check(FiniteRange(0.0, 0.2));
   cmd->add_option("--ranks", a.ranks, "keypoint-0 ranks of the GeoMatch grasps (one each; baselines make as many)")
       ->capture_default_str();
   cmd->add_option("--new-hand", a.new_hand,
@@ -358,7 +359,7 @@ void AddDemoCommand(CLI::App& app) {
                   "with --tries: GeoMatch's AR steps score a vertex by its logit minus this times the chain's "
                   "one-sidedness (predict --spread; 0: the paper's decoding)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(FiniteRange(0.0, 100.0));
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

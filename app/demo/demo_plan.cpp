@@ -112,9 +112,6 @@ Plan MakePlan(const DemoArgs& a, const DataRoot& root, const fs::path& out) {
     plan.test.assign(test.begin(), test.begin() + std::min<size_t>(test.size(), a.quick ? 1 : 4));
   }
   for (const std::string& h : plan.hands) LoadHand(h, root);  // unknown hands fail before any work
-  // CLI11's ranges let NaN through; it would fail only in the comparison, after the training.
-  if (!(a.spread >= 0)) throw Error("--spread must be a number of at least 0");
-  if (!(a.keypoint_radius >= 0)) throw Error("--keypoint-radius must be a number of at least 0");
   fs::create_directories(out);
   if (plan.train.empty() && plan.test.empty()) WriteBuiltinObjects(out / "objects", a.quick, &plan.train, &plan.test);
   plan.per_object = a.per_object > 0 ? a.per_object : (a.quick ? 2 : 40);

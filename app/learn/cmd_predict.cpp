@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "app/cli_range.h"
 #include "app/cli_util.h"
 #include "app/command_table.h"
 #include "app/learn/learn_commands.h"
@@ -299,7 +300,7 @@ void AddPredictCommand(CLI::App& app) {
                       "each AR step's score is its logit minus this times the one-sidedness the chain would have "
                       "(length of the mean unit vector from the cloud's centroid to the contacts; 0: the paper's)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(FiniteRange(0.0, 100.0));
   predict->add_flag("--unseen-hand", p.unseen_hand, "allow a hand the model was not trained on (zero-shot)");
   predict->add_option("--maps", p.maps, "also write the likelihood maps (JSON) for the inspector");
   predict->add_option("-o,--out", p.out, "grasps JSON (geomatch eval --grasps reads it)")->required();

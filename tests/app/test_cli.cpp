@@ -827,6 +827,9 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
                               " --hand gripper2 --object box --spread -1 -o " + (dir / "x.json").string()),
                      "--spread");
+  ExpectOneLineError(Geomatch("predict --model " + (run / "best.pt").string() +
+                              " --hand gripper2 --object box --spread nan -o " + (dir / "x.json").string()),
+                     "--spread");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
   // The reach decoding and the IK weights change the grasps, not their number or form.
   const auto reached = dir / "reach.json";
