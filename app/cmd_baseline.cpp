@@ -1,6 +1,8 @@
 // geomatch baseline: the Table 1 baselines (random contacts + IK, approach and close) for a hand
-// on an object, written as a grasps file `geomatch eval` reads, like `geomatch predict`'s.
+// on an object, and the ceiling of GeoMatch's pose step (true contacts + IK, from a data set's
+// kept grasps), written as a grasps file `geomatch eval` reads, like `geomatch predict`'s.
 #include <iostream>
+#include <optional>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
@@ -8,6 +10,7 @@
 #include "core/baselines/baselines.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/data/grasp_dataset.h"
 #include "core/formats/grasps_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
@@ -18,21 +21,53 @@ namespace {
 
 struct BaselineArgs {
   std::string method = "approach", hand, object, keypoints, out, approach_choice = "touch", penetration_field = "grid",
-              tries;
+              tries, dataset;
   int count = 4, candidates = 1;
   uint64_t seed = 0;
   bool eval = false;
 };
 
+constexpr const char* kTrueContacts = "true-contacts";
+
+// --method true-contacts: up to `count` kept grasps of the hand on the object, with the keypoints
+// the data set labelled them with and its cloud of the object.
+struct TrueContactSource {
+  std::vector<Eigen::VectorXd> poses;
+  std::optional<KeypointSet> keypoints;
+  PointCloud cloud;
+};
+TrueContactSource ReadTrueContacts(const BaselineArgs& a, const HandModel& hand) {
+  if (a.dataset.empty()) throw Error("--method true-contacts needs --dataset (the grasps whose contacts it uses)");
+  if (a.candidates != 1 || !a.tries.empty()) {
+    throw Error("--method true-contacts has one chain per grasp: --candidates and --tries do not apply");
+  }
+  if (!a.keypoints.empty()) throw Error("--method true-contacts uses the data set's keypoints: drop --keypoints");
+  const GraspDataset d = GraspDataset::Open(a.dataset);
+  const auto h = d.manifest().hands.find(hand.name());
+  if (h == d.manifest().hands.end()) ThrowFileError(a.dataset, "has no hand '" + hand.name() + "'");
+  if (!d.manifest().objects.count(a.object)) ThrowFileError(a.dataset, "has no object '" + a.object + "'");
+  TrueContactSource s;
+  for (const GraspRecord* r : d.Kept(hand.name(), a.object)) {
+    if (static_cast<int>(s.poses.size()) < a.count) s.poses.push_back(r->q);
+  }
+  if (s.poses.empty()) ThrowFileError(a.dataset, "has no kept grasps of '" + hand.name() + "' on '" + a.object + "'");
+  s.keypoints.emplace(KeypointsFromJson(h->second.keypoints, hand, a.dataset + " manifest"));
+  s.cloud = d.Cloud(a.object);
+  return s;
+}
+
 void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   PrepareOutput(a.out);
-  const BaselineMethod method = BaselineMethodFromName(a.method);
+  const bool true_contacts = a.method == kTrueContacts;
+  const BaselineMethod method = true_contacts ? BaselineMethod::kRandomContacts : BaselineMethodFromName(a.method);
   if (a.count < 1 || a.count > 10000) throw Error("--count must be within 1..10000");
   const HandModel hand = LoadHand(a.hand, root);
-  const KeypointSet keypoints = LoadKeypoints(KeypointFileFor(hand, a.keypoints), hand);
+  const TrueContactSource source = true_contacts ? ReadTrueContacts(a, hand) : TrueContactSource{};
+  const KeypointSet keypoints =
+      source.keypoints ? *source.keypoints : LoadKeypoints(KeypointFileFor(hand, a.keypoints), hand);
   const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
   const SurfaceDistance surface(mesh);
-  const PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
+  const PointCloud cloud = true_contacts ? source.cloud : SampleSurface(mesh, 2048, a.seed).cloud;
   BaselineObject object;
   object.surface = &surface;
   const SdfGrid grid(mesh, surface, 0.003, kPenetrationGridMargin);
@@ -41,10 +76,12 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   object.centre = Bounds(mesh).center();
   const std::vector<size_t> tries = a.tries.empty() ? std::vector<size_t>{} : ParseTries(a.tries);
   const int candidates = tries.empty() ? a.candidates : static_cast<int>(tries.back());
+  const bool by_touch = a.approach_choice == "touch";
   const std::vector<BaselineGrasp> grasps =
-      BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, candidates, a.approach_choice == "touch", tries);
+      true_contacts ? TrueContactGrasps(hand, keypoints, object, source.poses, by_touch)
+                    : BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, candidates, by_touch, tries);
   GraspsFile file;
-  file.method = BaselineMethodName(method);
+  file.method = true_contacts ? kTrueContacts : BaselineMethodName(method);
   file.seed = a.seed;
   std::vector<Eigen::VectorXd> poses;
   std::vector<std::string> labels;
@@ -68,7 +105,7 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
     if (tries.empty() || g % tries.size() == 0) seconds += grasps[g].seconds;  // once per grasp
   }
   WriteGraspsFile(a.out, file);
-  std::cout << grasps.size() << " " << BaselineMethodName(method) << " grasps for " << hand.name() << " on " << a.object
+  std::cout << grasps.size() << " " << *file.method << " grasps for " << hand.name() << " on " << a.object
             << " in " << std::lround(1000 * seconds) << " ms -> " << a.out << "\n";
   if (a.eval) ShakeAndReport(hand, mesh, a.object, poses, labels, std::cout);
 }
@@ -78,10 +115,16 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
 void AddBaselineCommand(CLI::App& app) {
   static BaselineArgs a;
   auto* cmd = app.add_subcommand("baseline", "Table 1 baselines: random contacts + IK, or approach and close");
-  cmd->add_option("--method", a.method, "random | approach")->capture_default_str();
+  cmd->add_option("--method", a.method,
+                  "random | approach | true-contacts (a data set's kept grasps' contacts through GeoMatch's pose step: "
+                  "what a perfect contact predictor would get)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"random", "approach", kTrueContacts}));
+  cmd->add_option("--dataset", a.dataset, "true-contacts: the data set (geomatch synth) whose kept grasps it uses");
   cmd->add_option("--hand", a.hand, "hand")->required();
   cmd->add_option("--object", a.object, "object name or mesh")->required();
-  cmd->add_option("--count", a.count, "grasps")->capture_default_str();
+  cmd->add_option("--count", a.count, "grasps (true-contacts: at most this many, the data set's first)")
+      ->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed (grasp g uses seed and g)")->capture_default_str();
   auto* candidates = cmd->add_option("--candidates", a.candidates,
                   "tries per grasp; keep the one that touches the object best (as predict --candidates)")

@@ -87,7 +87,7 @@ target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_s
 
 add_library(geomatch_baselines
   baselines/baselines.cpp)
-target_link_libraries(geomatch_baselines PUBLIC geomatch_hand geomatch_ik)
+target_link_libraries(geomatch_baselines PUBLIC geomatch_hand geomatch_ik PRIVATE geomatch_data)
 
 # The network: the only library with LibTorch; linked by geomatch-learn and its tests only.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

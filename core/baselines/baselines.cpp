@@ -7,6 +7,9 @@
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
+#include "core/data/contact_labels.h"
+#include "core/formats/contacts_file.h"
+#include "core/geometry/kd_tree.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/grasp_touch.h"
 #include "core/ik/ik_solver.h"
@@ -192,6 +195,45 @@ std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel
       best[i].seconds = seconds;
       out.push_back(std::move(best[i]));
     }
+  }
+  return out;
+}
+
+std::vector<BaselineGrasp> TrueContactGrasps(const HandModel& hand, const KeypointSet& keypoints,
+                                             const BaselineObject& object,
+                                             const std::vector<Eigen::VectorXd>& grasp_poses, bool approach_by_touch) {
+  if (!object.surface) throw Error("true-contact grasps need the object's surface");
+  if (!object.cloud || !object.cloud->HasNormals() || object.cloud->Size() == 0) {
+    throw Error("true-contact grasps need the object's cloud with normals");
+  }
+  IkOptions options;
+  options.penetration = true;
+  const IkSolver solver(hand, keypoints, options);
+  const std::optional<TouchMeter> touch_meter =
+      approach_by_touch ? std::optional<TouchMeter>(std::in_place, hand, *object.surface) : std::nullopt;
+  const KdTree tree(object.cloud->points);
+  std::vector<BaselineGrasp> out;
+  for (const Eigen::VectorXd& q : grasp_poses) {
+    if (q.size() != PoseSize(hand) || !q.allFinite()) {
+      throw Error("a true-contact grasp pose needs " + std::to_string(PoseSize(hand)) + " finite values for " +
+                  hand.name());
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const ContactLabels labels = ComputeContactLabels(tree, KeypointPositions(hand, keypoints, LinkTransforms(hand, q)));
+    ContactChain chain;
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      chain.contacts.row(i) = object.cloud->points.row(labels.nearest[i]);
+      chain.normals.row(i) = object.cloud->normals.row(labels.nearest[i]);
+      chain.weights[i] = labels.in_contact[i] ? 1.0 : kNoContactWeight;
+    }
+    const ChosenPose chosen = SolveAndChooseFirst(solver, touch_meter ? &*touch_meter : nullptr, {chain},
+                                                  {object.surface, object.centre, object.grid}, approach_by_touch, {1})
+                                  .front();
+    BaselineGrasp g;
+    g.q = chosen.ik.q;
+    g.contacts = chain.contacts;
+    g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.push_back(std::move(g));
   }
   return out;
 }

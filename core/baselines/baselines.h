@@ -6,7 +6,9 @@
 //   approach and close     palm towards the object from a random side (the IK start), moved back
 //                          until no hand point is inside the object, then every joint turned in
 //                          its closing direction until its links touch the object or the joint
-//                          limit stops it (GraspIt's auto-grasp, AdaGrasp's initial grasp).
+//                          limit stops it (GraspIt's auto-grasp, AdaGrasp's initial grasp);
+//   true contacts + IK     the contacts a data set's grasp makes, as the network is taught them,
+//                          through the same IK: what a perfect contact predictor would reach.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -52,5 +54,16 @@ const char* BaselineMethodName(BaselineMethod method);
 std::vector<BaselineGrasp> BaselineGrasps(BaselineMethod method, const HandModel& hand, const KeypointSet& keypoints,
                                           const BaselineObject& object, int count, uint64_t seed, int candidates = 1,
                                           bool approach_by_touch = true, const std::vector<size_t>& tries = {});
+
+// True contacts + IK, one grasp per pose in `grasp_poses` (a data set's kept grasps on this
+// object): keypoint i's contact is the object.cloud point nearest to it at that pose, flagged when
+// closer than kContactThreshold (core/data/contact_labels.h: the AR modules' teacher-forcing
+// targets and the flags they learn). The chain goes through GeoMatch's pose step with one try
+// (SolveAndChooseFirst), unflagged keypoints weighted kNoContactWeight as predict weighs them, so
+// the result is what a network that predicted these contacts and flags exactly would get.
+std::vector<BaselineGrasp> TrueContactGrasps(const HandModel& hand, const KeypointSet& keypoints,
+                                             const BaselineObject& object,
+                                             const std::vector<Eigen::VectorXd>& grasp_poses,
+                                             bool approach_by_touch = true);
 
 }  // namespace geomatch

@@ -655,6 +655,24 @@ TEST(Cli, SynthResumesAfterAKillWithTheSameRecordsAndEvalConfirmsThem) {
   EXPECT_GT(render::DistinctColors(render::ReadPng(dir / "sheet.png")), 50);
   ExpectOneLineError(Geomatch("dataset sheet " + killed.string() + " --hand barrett -o " + (dir / "x.png").string()),
                      "has no hand 'barrett'");
+
+  // Its grasps' own contacts through GeoMatch's pose step (the ceiling of a perfect predictor).
+  const std::string tc = "baseline --method true-contacts --hand gripper2 --object box -o " + (dir / "tc.json").string();
+  const CliRun truth = Geomatch(tc + " --count 2 --eval --dataset " + killed.string());
+  ASSERT_EQ(truth.code, 0) << truth.output;
+  EXPECT_NE(truth.output.find("2 true-contacts grasps for gripper2 on box"), std::string::npos) << truth.output;
+  EXPECT_NE(truth.output.find("shake test: "), std::string::npos) << truth.output;
+  std::ifstream tc_in(dir / "tc.json");
+  const auto tc_file = nlohmann::json::parse(tc_in);
+  EXPECT_EQ(tc_file["method"], "true-contacts");
+  EXPECT_EQ(tc_file["grasps"].size(), 2u);
+  const std::string none = (dir / "none.json").string();
+  ExpectOneLineError(Geomatch("baseline --method true-contacts --hand gripper2 --object box -o " + none), "needs --dataset");
+  ExpectOneLineError(Geomatch("baseline --method true-contacts --hand gripper2 --object sphere --dataset " +
+                              killed.string() + " -o " + none),
+                     "has no object 'sphere'");
+  ExpectOneLineError(Geomatch(tc + " --tries 1,2 --dataset " + killed.string()), "one chain per grasp");
+  EXPECT_FALSE(std::filesystem::exists(none));
 }
 
 TEST(Cli, ContactsSnapsTheKeypointsAndSaysHowFarEachWas) {

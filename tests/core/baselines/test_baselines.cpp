@@ -1,10 +1,12 @@
 // The Table 1 baselines on a bundled hand and object: approach-and-close ends touching the object
 // without entering it and holds in the shake test; random contacts go through IK; both seeded.
 #include <cmath>
+#include <iostream>
 #include <gtest/gtest.h>
 
 #include "core/baselines/baselines.h"
 #include "core/common/error.h"
+#include "core/data/contact_labels.h"
 #include "core/data/catalog.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
@@ -95,6 +97,47 @@ TEST(Baselines, RandomContactsGoThroughIkAndAreSeeded) {
   BaselineObject no_cloud = f.Object();
   no_cloud.cloud = nullptr;
   EXPECT_THROW(BaselineGrasps(BaselineMethod::kRandomContacts, f.hand, f.keypoints, no_cloud, 1, 0), Error);
+}
+
+// True contacts + IK: each keypoint's contact is the cloud point nearest to it at the data set's
+// pose (the AR modules' teacher-forcing target), and the pose step reaches the flagged ones.
+TEST(Baselines, TrueContactsAreTheNearestCloudPointsAndThePoseStepReachesThem) {
+  const Fixture f;
+  std::vector<Eigen::VectorXd> poses;
+  for (const BaselineGrasp& g : BaselineGrasps(BaselineMethod::kApproachAndClose, f.hand, f.keypoints, f.Object(), 3, 11)) {
+    poses.push_back(g.q);
+  }
+  const auto grasps = TrueContactGrasps(f.hand, f.keypoints, f.Object(), poses);
+  ASSERT_EQ(grasps.size(), poses.size());
+  int flagged = 0;
+  double source_gap = 0, reached_gap = 0;  // summed over the flagged keypoints
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    const auto at_source = KeypointPositions(f.hand, f.keypoints, LinkTransforms(f.hand, poses[g]));
+    const auto reached = KeypointPositions(f.hand, f.keypoints, LinkTransforms(f.hand, grasps[g].q));
+    for (int i = 0; i < kNumKeypoints; ++i) {
+      int nearest = 0;
+      (f.cloud.points.rowwise() - at_source.row(i)).rowwise().squaredNorm().minCoeff(&nearest);
+      EXPECT_TRUE(grasps[g].contacts.row(i).isApprox(f.cloud.points.row(nearest))) << "grasp " << g << " keypoint " << i;
+      const double gap = (at_source.row(i) - f.cloud.points.row(nearest)).norm();
+      if (gap < kContactThreshold) {
+        ++flagged;
+        source_gap += gap;
+        reached_gap += (reached.row(i) - grasps[g].contacts.row(i)).norm();
+      }
+    }
+  }
+  ASSERT_GT(flagged, 0) << "no keypoint of the source grasps touched the box: the test shows nothing";
+  // The pose step brings the flagged keypoints about as close to their contacts as the source
+  // grasp had them (its targets sit 5 mm out along the normals, and the hand stays outside).
+  std::cout << "mean gap of " << flagged << " flagged keypoints: source " << source_gap / flagged << " m, reached "
+            << reached_gap / flagged << " m\n";
+  EXPECT_LT(reached_gap / flagged, source_gap / flagged + 0.01);
+  const auto again = TrueContactGrasps(f.hand, f.keypoints, f.Object(), poses);
+  for (size_t g = 0; g < grasps.size(); ++g) EXPECT_TRUE(again[g].q.isApprox(grasps[g].q));
+  Eigen::VectorXd bad = poses[0];
+  bad[9] = std::nan("");
+  EXPECT_THROW(TrueContactGrasps(f.hand, f.keypoints, f.Object(), {bad}), Error);
+  EXPECT_THROW(TrueContactGrasps(f.hand, f.keypoints, f.Object(), {Eigen::VectorXd::Zero(3)}), Error);
 }
 
 // Choosing among tries keeps the best-touching one, and the first try is the single-try grasp.
