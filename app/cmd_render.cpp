@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/cli_range.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/scene_builder.h"
@@ -211,7 +212,7 @@ void AddRenderCommand(CLI::App& app) {
   AddProtocolOption(cmd, &o.protocol, "with --shake-time: the physics test, gendexgrasp or gravity");
   cmd->add_option("--shake-time", o.shake_time,
                   "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)")
-      ->check(CLI::Range(0.0, 8.34));
+      ->check(FiniteRange(0.0, 8.34));
   cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");
   cmd->add_option("-o,--out", o.out, "output PNG")->required();
   std::string* data = AddDataOption(cmd);

@@ -251,7 +251,7 @@ void AddPredictCommand(CLI::App& app) {
   predict->add_option("--object", p.object, "object name or mesh")->required();
   predict->add_option("--topk", p.topk, "ranks of keypoint 0's vertex, one grasp each")->capture_default_str();
   predict->add_option("--keypoints", p.keypoints, "keypoint JSON (default: the hand's own)");
-  predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)")->check(CLI::Range(0.0, 0.1));
+  predict->add_option("--noise", p.noise, "Gaussian noise on the cloud (m, clipped at 1 sigma)")->check(FiniteRange(0.0, 0.1));
   predict->add_flag("--partial", p.partial, "table-top cut: drop the lowest sixth of the cloud");
   predict->add_option("--seed", p.seed, "seed of the cloud sampling and of --candidates' sampled chains")
       ->capture_default_str();
@@ -263,11 +263,11 @@ void AddPredictCommand(CLI::App& app) {
                     "each AR step's arg-max only over vertices within the hand's keypoint reach of the earlier contacts");
   predict->add_option("--reach-slack", p.reach_slack, "give on the --reach test (m)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(FiniteRange(0.0, 1.0));
   predict->add_option("--unflagged-weight", p.unflagged_weight,
                       "IK weight of keypoints whose contact probability is below 0.5 (flagged ones weigh 1)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(FiniteRange(0.0, 1.0));
   predict->add_flag("--no-palm-starts", p.no_palm_starts,
                     "IK starts only from the contacts' centroid approach (as before the palm-contact starts)");
   predict->add_option("--approach-choice", p.approach_choice,
