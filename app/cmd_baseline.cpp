@@ -45,14 +45,15 @@ TrueContactSource ReadTrueContacts(const BaselineArgs& a, const HandModel& hand)
   const GraspDataset d = GraspDataset::Open(a.dataset);
   const auto h = d.manifest().hands.find(hand.name());
   if (h == d.manifest().hands.end()) ThrowFileError(a.dataset, "has no hand '" + hand.name() + "'");
-  if (!d.manifest().objects.count(a.object)) ThrowFileError(a.dataset, "has no object '" + a.object + "'");
+  const std::string object = ObjectKey(a.object);  // as synth names it in the data set
+  if (!d.manifest().objects.count(object)) ThrowFileError(a.dataset, "has no object '" + object + "'");
   TrueContactSource s;
-  for (const GraspRecord* r : d.Kept(hand.name(), a.object)) {
+  for (const GraspRecord* r : d.Kept(hand.name(), object)) {
     if (static_cast<int>(s.poses.size()) < a.count) s.poses.push_back(r->q);
   }
-  if (s.poses.empty()) ThrowFileError(a.dataset, "has no kept grasps of '" + hand.name() + "' on '" + a.object + "'");
+  if (s.poses.empty()) ThrowFileError(a.dataset, "has no kept grasps of '" + hand.name() + "' on '" + object + "'");
   s.keypoints.emplace(KeypointsFromJson(h->second.keypoints, hand, a.dataset + " manifest"));
-  s.cloud = d.Cloud(a.object);
+  s.cloud = d.Cloud(object);
   return s;
 }
 

@@ -26,6 +26,7 @@
 #include "app/demo/demo.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/data/grasp_dataset.h"
 #include "core/formats/grasps_file.h"
 #include "core/formats/likelihood_maps_file.h"
 #include "core/formats/pose_file.h"
@@ -43,8 +44,10 @@ class DemoJob {
     ex_ = MakeExperiments(a_, plan_, out_);
     curve_ = MakeTriesCurve(a_);
     const int synth_steps = a_.dataset.empty() ? static_cast<int>(plan_.hands.size()) : 0;
+    const int ceiling_steps = curve_.ceiling > 0 ? static_cast<int>((plan_.hands.size() + 1) * curve_.protocols.size()) : 0;
     const int curve_steps = curve_.enabled() ? static_cast<int>(curve_.seeds.size() - 1 +
-                                                                CurveMethods().size() * curve_.protocols.size())
+                                                                CurveMethods().size() * curve_.protocols.size()) +
+                                                   ceiling_steps
                                              : 0;
     run_ = std::make_unique<Runner>(self, out_ / "logs",
                                     synth_steps + ex_.Trainings(plan_, a_) + static_cast<int>(plan_.hands.size()) + 3 +
@@ -58,6 +61,7 @@ class DemoJob {
     const auto t0 = std::chrono::steady_clock::now();
     if (a_.dataset.empty()) Synthesise();
     TrainModels();
+    SynthesiseTruth();
     fs::create_directories(out_ / "grasps");
     fs::create_directories(out_ / "snapshots");
     for (const std::string& h : plan_.hands) {
@@ -66,6 +70,7 @@ class DemoJob {
     }
     ShakeTests();
     CurveTests();
+    if (curve_.ceiling > 0) CeilingTests();
     Report(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
 
@@ -85,13 +90,16 @@ class DemoJob {
     run_->Run(title, name, WithData(args));
   }
   void Synthesise();
+  void SynthesiseTruth();
   void TrainModels();
   void PredictHeldOut(const std::string& hand, const std::string& object);
   void Snapshots(const std::string& hand, const std::string& object, const std::string& stem, const fs::path& pred,
                  const fs::path& maps);
   void CurvePredictions(const std::string& hand, const std::string& object, const std::string& stem);
+  void CeilingPredictions(const std::string& hand, const std::string& object, const std::string& stem);
   void ShakeTests();
   void CurveTests();
+  void CeilingTests();
   void Report(double seconds);
 
   const DemoArgs& a_;
@@ -107,13 +115,19 @@ class DemoJob {
   std::vector<MethodResult> methods_;
   TriesCurve curve_;
   std::map<std::string, std::vector<std::pair<fs::path, uint64_t>>> curve_files_;  // method -> (grasps file, seed)
+  std::map<std::string, std::vector<fs::path>> ceiling_files_;                    // protocol -> grasps files
   CurveResults curve_results_;
 };
 
+std::string CommaList(const std::vector<std::string>& items) {
+  std::string list;
+  for (const std::string& item : items) list += (list.empty() ? "" : ",") + item;
+  return list;
+}
+
 // A data set for every hand on the training objects.
 void DemoJob::Synthesise() {
-  std::string list;
-  for (const std::string& o : plan_.train) list += (list.empty() ? "" : ",") + o;
+  const std::string list = CommaList(plan_.train);
   for (const std::string& h : plan_.hands) {
     run_->Run("synthesise " + std::to_string(plan_.per_object) + " grasps per object for " + h + " on " +
                   std::to_string(plan_.train.size()) + " objects",
@@ -123,9 +137,25 @@ void DemoJob::Synthesise() {
   }
 }
 
+// The ceiling's ground truth (--ceiling N): grasps on the held-out objects that hold under each
+// protocol, made as the training data is (same keypoint radius), one data set per protocol.
+void DemoJob::SynthesiseTruth() {
+  if (curve_.ceiling == 0) return;
+  const std::string n = std::to_string(curve_.ceiling);
+  for (const std::string& p : curve_.protocols) {
+    for (const std::string& h : plan_.hands) {
+      run_->Run("synthesise " + n + " grasps per held-out object for " + h + " that hold under the " + p +
+                    " test (the ceiling's ground truth)",
+                "truth-" + p + "-" + h,
+                WithData({"synth", "--hand", h, "--objects", CommaList(plan_.test), "--per-object", n, "--protocol", p,
+                          "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o",
+                          curve_.TruthDir(out_, p).string()}));
+    }
+  }
+}
+
 void DemoJob::TrainModels() {
-  std::string hands;
-  for (const std::string& h : plan_.hands) hands += (hands.empty() ? "" : ",") + h;
+  const std::string hands = CommaList(plan_.hands);
   Train("train the cpu preset for " + std::to_string(plan_.epochs) + " epochs", "train", hands, out_ / "model");
   // The comparison's other training seeds (the main model is its first).
   for (size_t i = 1; i < curve_.seeds.size(); ++i) {
@@ -192,6 +222,7 @@ void DemoJob::PredictHeldOut(const std::string& h, const std::string& o) {
     files_[method].push_back(b);
   }
   if (curve_.enabled()) CurvePredictions(h, o, stem);
+  if (curve_.ceiling > 0) CeilingPredictions(h, o, stem);
   Snapshots(h, o, stem, pred, maps);
 }
 
@@ -214,6 +245,26 @@ void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const
       run_->RunOnce("", "tries-" + m.key + "-" + stem + "-s" + seed, WithData(args), grasps);
       curve_files_[m.key].emplace_back(grasps, curve_.seeds[i]);
     }
+  }
+}
+
+// The ceiling's grasps on one held-out object: each protocol's truth grasps of the hand there,
+// their own contacts through the pose step. An object the synthesis found no grasp on is left out.
+void DemoJob::CeilingPredictions(const std::string& h, const std::string& o, const std::string& stem) {
+  const std::string hand = LoadHand(h, root_).name();  // as synth names it in the data set
+  for (const std::string& p : curve_.protocols) {
+    const fs::path truth = curve_.TruthDir(out_, p);
+    if (GraspDataset::Open(truth).Kept(hand, ObjectKey(o)).empty()) {
+      std::cerr << "  no " << h << " grasp on " << ObjectKey(o) << " holds under the " << p
+                << " test: the ceiling leaves that pair out\n";
+      continue;
+    }
+    const fs::path grasps = out_ / "grasps" / (stem + ".truth-" + p + ".json");
+    run_->RunOnce("", "truth-" + p + "-" + stem,
+                  WithData({"baseline", "--method", "true-contacts", "--dataset", truth.string(), "--count",
+                            std::to_string(curve_.ceiling), "--hand", h, "--object", o, "-o", grasps.string()}),
+                  grasps, {DatasetGraspsPath(truth, hand)});
+    ceiling_files_[p].push_back(grasps);
   }
 }
 
@@ -283,6 +334,26 @@ void DemoJob::CurveTests() {
                     report, {joined});
       AddCurveReport(joined_file.grasps, report, seed_of, m.key, protocol, &curve_results_);
     }
+  }
+}
+
+// The ceiling's grasps under the protocol they were kept under, as one try each.
+void DemoJob::CeilingTests() {
+  for (const std::string& p : curve_.protocols) {
+    const std::string title = "shake test (" + p + "): " + kCeilingMethod.label;
+    if (ceiling_files_[p].empty()) {
+      run_->Title(title + ": no held-out grasp to test");
+      continue;
+    }
+    const fs::path joined = out_ / ("grasps-truth-" + p + ".json"), report = out_ / ("eval-truth-" + p + ".json");
+    GraspsFile file = JoinGraspsFiles(ceiling_files_[p], joined);
+    for (GraspEntry& e : file.grasps) e.tries = 1;
+    WriteGraspsFile(joined, file, -1);
+    run_->RunOnce(title, "eval-truth-" + p,
+                  WithData({"eval", "--grasps", joined.string(), "--protocol", p, "-j", jobs_, "-o", report.string()}),
+                  report, {joined});
+    AddCurveReport(file.grasps, report, std::vector<uint64_t>(file.grasps.size(), 0), kCeilingMethod.key, p,
+                   &curve_results_);
   }
 }
 
@@ -360,6 +431,12 @@ void AddDemoCommand(CLI::App& app) {
                   "one-sidedness (predict --spread; 0: the paper's decoding)")
       ->capture_default_str()
       ->check(FiniteRange(0.0, 100.0));
+  cmd->add_option("--ceiling", a.ceiling,
+                  "with --tries: also synthesise N grasps per hand and held-out object that hold under each protocol, "
+                  "and report their own contacts through the pose step (baseline --method true-contacts): what a "
+                  "perfect contact predictor would get with one try")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
   cmd->add_option("-j,--jobs", a.jobs, "worker processes for synthesis and the shake tests (default: all cores)");
   cmd->add_flag("--real", a.real, "the five GenDexGrasp hands on its objects (needs --data or GEOMATCH_DATA)");
   cmd->add_flag("--quick", a.quick, "a minimal run (2 objects, 2 grasps, 1 epoch) that checks the pipeline");

@@ -26,7 +26,10 @@ std::string TriesCurve::TriesList() const {
 
 TriesCurve MakeTriesCurve(const DemoArgs& a) {
   TriesCurve c;
+  if (a.ceiling < 0 || a.ceiling > 20) throw Error("--ceiling must be within 0..20");
+  if (a.ceiling > 0 && a.tries.empty()) throw Error("--ceiling is part of the comparison: it needs --tries");
   if (a.tries.empty()) return c;
+  c.ceiling = a.ceiling;
   c.tries = ParseTries(a.tries);
   if (a.seeds < 1 || a.seeds > 10) throw Error("--seeds must be within 1..10");
   constexpr uint64_t kFirstSeed = 42;  // the preset's seed: the main model is seeds[0]'s
@@ -44,6 +47,8 @@ const std::vector<CurveMethod>& CurveMethods() {
       {"geomatch", "GeoMatch"}, {"random", "random contacts + IK"}, {"approach", "approach and close"}};
   return m;
 }
+
+const CurveMethod kCeilingMethod = {"true-contacts", "true contacts + IK (a perfect predictor, 1 try)"};
 
 void AddCurveReport(const std::vector<GraspEntry>& grasps, const fs::path& report, const std::vector<uint64_t>& seed_of,
                     const std::string& method, const std::string& protocol, CurveResults* results) {
@@ -87,13 +92,16 @@ const RateCount& Find(const std::map<int, RateCount>& m, int k) {
 void WriteCurvePng(const fs::path& path, const std::string& title, const TriesCurve& curve,
                    const std::map<std::string, std::map<std::string, std::map<int, RateCount>>>& by_method,
                    const std::string& hand, int width, int height) {
-  const Eigen::Vector4f colours[] = {{0.15f, 0.35f, 0.8f, 1}, {0.9f, 0.45f, 0.1f, 1}, {0.2f, 0.6f, 0.25f, 1}};
+  const Eigen::Vector4f colours[] = {
+      {0.15f, 0.35f, 0.8f, 1}, {0.9f, 0.45f, 0.1f, 1}, {0.2f, 0.6f, 0.25f, 1}, {0.55f, 0.2f, 0.6f, 1}};
+  std::vector<CurveMethod> methods = CurveMethods();
+  if (by_method.count(kCeilingMethod.key)) methods.push_back({kCeilingMethod.key, "true contacts + IK (1 try)"});
   std::vector<render::PlotSeries> series;
-  for (size_t m = 0; m < CurveMethods().size(); ++m) {
+  for (size_t m = 0; m < methods.size(); ++m) {
     render::PlotSeries s;
-    s.name = CurveMethods()[m].label;
-    s.color = colours[m % 3];
-    const auto method = by_method.find(CurveMethods()[m].key);
+    s.name = methods[m].label;
+    s.color = colours[m % 4];
+    const auto method = by_method.find(methods[m].key);
     for (size_t k : curve.tries) {
       const RateCount& c = method == by_method.end() || !method->second.count(hand)
                                ? RateCount{}
@@ -137,8 +145,10 @@ void WriteCurveSection(const fs::path& out, const TriesCurve& curve, const Curve
     md << "\n";
     std::vector<std::string> rows = hands;
     rows.push_back("");
+    std::vector<CurveMethod> row_methods = CurveMethods();
+    row_methods.push_back(kCeilingMethod);
     for (const std::string& hand : rows) {
-      for (const CurveMethod& m : CurveMethods()) {
+      for (const CurveMethod& m : row_methods) {
         const auto method = p->second.find(m.key);
         if (method == p->second.end() || !method->second.count(hand)) continue;
         md << "| " << (hand.empty() ? "**all**" : hand) << " | " << m.label << " |";
@@ -184,6 +194,12 @@ void WriteCurveSection(const fs::path& out, const TriesCurve& curve, const Curve
              : ri.low > gi.high ? "do not overlap (GeoMatch behind)"
                                 : "overlap")
          << ".\n";
+      const auto truth = p->second.find(kCeilingMethod.key);
+      if (k1 == 1 && truth != p->second.end() && truth->second.count("")) {
+        md << "- the pose step's ceiling: " << curve.ceiling << " grasp(s) per hand and object that hold under this "
+           << "protocol, their own contacts through the same pose step (baseline --method true-contacts), "
+           << Cell(Find(truth->second.at(""), 1)) << " against random's " << Cell(r_all) << " at 1 try.\n";
+      }
       for (size_t k : curve.tries) {
         if (!std::count(curve.tries.begin(), curve.tries.end(), 2 * k)) continue;
         const RateCount &g = Find(geo->second.at(""), static_cast<int>(k)), &r = Find(rnd->second.at(""), static_cast<int>(2 * k));

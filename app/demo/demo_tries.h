@@ -23,7 +23,12 @@ struct TriesCurve {
   std::vector<size_t> tries;           // empty: no comparison
   std::vector<uint64_t> seeds;         // training seeds (also predict's and the baselines'); [0] = the main model's
   std::vector<std::string> protocols;  // gendexgrasp, gravity
+  // The pose step's ceiling (--ceiling N): N grasps per hand and held-out object that hold under
+  // each protocol (synth --protocol P into <out>/truth-P/), their own contacts through the pose
+  // step (baseline --method true-contacts) and shake-tested under P: a perfect predictor's one try.
+  int ceiling = 0;
   bool enabled() const { return !tries.empty(); }
+  fs::path TruthDir(const fs::path& out, const std::string& protocol) const { return out / ("truth-" + protocol); }
   // The model of seeds[i]: the main model for i = 0, else <out>/model-seed<S>/.
   fs::path ModelDir(const fs::path& out, size_t i) const;
   std::string TriesList() const;  // "1,2,4"
@@ -36,6 +41,8 @@ struct CurveMethod {
   std::string key, label;
 };
 const std::vector<CurveMethod>& CurveMethods();
+// The ceiling's key and label in the results and the report (one try only).
+extern const CurveMethod kCeilingMethod;
 
 struct RateCount {
   int successes = 0, grasps = 0;

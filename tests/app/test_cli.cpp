@@ -214,8 +214,10 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   TempDir dir;
   const auto out = dir / "demo";
   // Trained on grasps whose contacts lie within 15 mm of a keypoint (synth --keypoint-radius).
-  const CliRun run = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity --keypoint-radius 0.015 -o " +
-                              out.string());
+  // --ceiling 1: one held grasp per hand and held-out object under each protocol, its own contacts
+  // through the pose step.
+  const CliRun run = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity --keypoint-radius 0.015 "
+                              "--ceiling 1 -o " + out.string());
   ASSERT_EQ(run.code, 0) << run.output;
   EXPECT_NE(run.output.find("train the cpu preset with seed 43"), std::string::npos) << run.output;
   EXPECT_TRUE(std::filesystem::exists(out / "model-seed43/best.pt"));
@@ -233,9 +235,19 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
     for (const auto& e : joined["grasps"]) one += e["tries"] == 1;
     EXPECT_EQ(one, 8) << method;
   }
+  for (const char* protocol : {"gendexgrasp", "gravity"}) {
+    // 2 hands x 1 held-out object x 1 truth grasp, tested under the protocol it was kept under.
+    std::ifstream r(out / (std::string("eval-truth-") + protocol + ".json"));
+    const auto report = nlohmann::json::parse(r);
+    EXPECT_EQ(report["grasps"].size(), 2u) << protocol;
+    EXPECT_EQ(report["shake_test_protocol"], protocol);
+    EXPECT_TRUE(std::filesystem::exists(out / (std::string("truth-") + protocol) / "manifest.json")) << protocol;
+  }
   std::ifstream in(out / "report.md");
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const char* text : {"## Success against tries, gendexgrasp protocol", "## Success against tries, gravity protocol",
+                           "| **all** | true contacts + IK (a perfect predictor, 1 try) | ",
+                           "- the pose step's ceiling: 1 grasp(s) per hand and object that hold under this protocol",
                            "| **all** | GeoMatch | ", "| random contacts + IK | 43 | ", "GeoMatch with 1 against random with 2",
                            "](tries/gravity.png)", "](tries/gendexgrasp-gripper3.png)",
                            "grasps each per hand, contacts within 15 mm of a keypoint)"}) {
@@ -246,8 +258,8 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   }
   // The same command again redoes nothing it finished (each step's record names its arguments and
   // inputs); other try counts redo the comparison's steps only.
-  const CliRun again = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity --keypoint-radius 0.015 -o " +
-                                out.string());
+  const CliRun again = Geomatch("demo --quick --tries 1,2 --seeds 2 --protocols gendexgrasp,gravity --keypoint-radius 0.015 "
+                                "--ceiling 1 -o " + out.string());
   ASSERT_EQ(again.code, 0) << again.output;
   EXPECT_NE(again.output.find("shake test (gravity): approach and close, best of 1,2 tries (done before)"), std::string::npos)
       << again.output;
@@ -268,6 +280,8 @@ TEST(Cli, DemoComparesTheMethodsAgainstTheirNumberOfTries) {
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --spread nan -o " + (dir / "bad").string()), "--spread");
   EXPECT_FALSE(std::filesystem::exists(dir / "bad" / "dataset"));
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --first-chain best -o " + (dir / "bad").string()), "--first-chain");
+  ExpectOneLineError(Geomatch("demo --quick --ceiling 1 -o " + (dir / "bad").string()), "--ceiling");
+  ExpectOneLineError(Geomatch("demo --quick --tries 1 --ceiling -1 -o " + (dir / "bad").string()), "--ceiling");
   ExpectOneLineError(Geomatch("demo --quick --tries 0 -o " + (dir / "bad").string()), "not a try count");
   ExpectOneLineError(Geomatch("demo --quick --tries 1 --protocols shaken -o " + (dir / "bad").string()), "shaken");
 }
