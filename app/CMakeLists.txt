@@ -57,7 +57,7 @@ add_executable(geomatch-learn
   cli_util.cpp
   progress.cpp
   shake_report.cpp)
-target_link_libraries(geomatch-learn PRIVATE geomatch_model geomatch_ik geomatch_sim geomatch_eval geomatch_render
+target_link_libraries(geomatch-learn PRIVATE geomatch_model geomatch_ik geomatch_sim geomatch_synth geomatch_eval geomatch_render
   CLI11::CLI11)
 target_precompile_headers(geomatch-learn PRIVATE <torch/torch.h>)
 target_compile_options(geomatch-learn PRIVATE -g0)  # as core/model: LibTorch TUs build without debug info

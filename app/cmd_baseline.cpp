@@ -15,6 +15,7 @@
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/ik/ik_solver.h"
+#include "core/synth/grasp_synth.h"
 
 namespace geomatch::app {
 namespace {
@@ -24,7 +25,7 @@ struct BaselineArgs {
               tries, dataset;
   int count = 4, candidates = 1;
   uint64_t seed = 0;
-  bool eval = false;
+  bool eval = false, refine = false;
 };
 
 constexpr const char* kTrueContacts = "true-contacts";
@@ -78,9 +79,19 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   const std::vector<size_t> tries = a.tries.empty() ? std::vector<size_t>{} : ParseTries(a.tries);
   const int candidates = tries.empty() ? a.candidates : static_cast<int>(tries.back());
   const bool by_touch = a.approach_choice == "touch";
-  const std::vector<BaselineGrasp> grasps =
+  std::vector<BaselineGrasp> grasps =
       true_contacts ? TrueContactGrasps(hand, keypoints, object, source.poses, by_touch)
                     : BaselineGrasps(method, hand, keypoints, object, a.count, a.seed, candidates, by_touch, tries);
+  if (a.refine) {
+    std::vector<Eigen::VectorXd> poses;
+    for (const BaselineGrasp& g : grasps) poses.push_back(g.q);
+    std::vector<double> seconds;
+    poses = RefineGrasps(hand, keypoints, a.object, mesh, poses, &seconds);
+    for (size_t g = 0; g < grasps.size(); ++g) {
+      grasps[g].q = poses[g];
+      grasps[g].seconds += seconds[g];
+    }
+  }
   GraspsFile file;
   file.method = true_contacts ? kTrueContacts : BaselineMethodName(method);
   file.seed = a.seed;
@@ -141,6 +152,8 @@ void AddBaselineCommand(CLI::App& app) {
       ->check(CLI::IsMember({"cost", "touch"}));
   AddPenetrationFieldOption(cmd, &a.penetration_field);
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
+  cmd->add_flag("--refine", a.refine,
+                "end the pose step with the synthesis energy's local solve (contacts onto the surface, force closure)");
   cmd->add_flag("--eval", a.eval, "run the shake test on every grasp");
   cmd->add_option("-o,--out", a.out, "grasps JSON (geomatch eval --grasps reads it)")->required();
   std::string* data = AddDataOption(cmd);

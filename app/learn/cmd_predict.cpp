@@ -28,6 +28,7 @@
 #include "core/ik/pose_step.h"
 #include "core/model/checkpoint.h"
 #include "core/model/predict.h"
+#include "core/synth/grasp_synth.h"
 
 namespace geomatch::app {
 namespace {
@@ -38,7 +39,7 @@ struct PredictArgs {
   std::string model, hand, object, out, topk = "0,20,50,100", maps, keypoints, approach_choice = "touch",
               penetration_field = "grid", tries, first_chain = "argmax";
   double noise = 0, reach_slack = 0.01, spread = 0, unflagged_weight = kNoContactWeight;
-  bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false;
+  bool partial = false, eval = false, unseen_hand = false, reach = false, no_palm_starts = false, refine = false;
   int candidates = 1, sample_top = 0;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));  // pose-step threads
   uint64_t seed = 0;
@@ -219,10 +220,21 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
       if (!tries.empty()) file.grasps.back().tries = static_cast<int>(tries[i]);
     }
   }
+  double refine_seconds = 0;
+  if (a.refine) {
+    std::vector<Eigen::VectorXd> poses;
+    for (const GraspEntry& e : file.grasps) poses.push_back(e.q);
+    std::vector<double> seconds;
+    poses = RefineGrasps(hand, checked.keypoints, a.object, mesh, poses, &seconds);
+    for (size_t g = 0; g < poses.size(); ++g) file.grasps[g].q = poses[g];
+    for (double s : seconds) refine_seconds += s;
+  }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteGraspsFile(a.out, file);
   std::cout << "predicted " << file.grasps.size() << " grasps for " << hand.name() << " on " << a.object << ": network "
-            << std::lround(1000 * p.seconds) << " ms, IK " << std::lround(1000 * ik_seconds) << " ms, total "
+            << std::lround(1000 * p.seconds) << " ms, IK " << std::lround(1000 * ik_seconds) << " ms, "
+            << (a.refine ? "refinement " + std::to_string(std::lround(1000 * refine_seconds)) + " ms, " : std::string())
+            << "total "
             << std::lround(1000 * total) << " ms -> " << a.out << "\n";
   if (!a.maps.empty()) {
     WriteLikelihoodMaps(a.maps, MakeMaps(HandRefFor(hand, a.maps), a.object, net_object, p, picked, file.grasps));
@@ -256,6 +268,9 @@ void AddPredictCommand(CLI::App& app) {
   predict->add_option("--seed", p.seed, "seed of the cloud sampling and of --candidates' sampled chains")
       ->capture_default_str();
   predict->add_flag("--eval", p.eval, "run the shake test on every grasp");
+  predict->add_flag("--refine", p.refine,
+                    "end the pose step with the synthesis energy's local solve from each chosen pose (contacts onto "
+                    "the surface, force closure; the file's IK and touch figures are of the pose before it)");
   predict->add_option("-j,--jobs", p.jobs, "threads for the pose step, one grasp each (the poses do not depend on it)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));

@@ -372,6 +372,50 @@ SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const
   return e;
 }
 
+Eigen::VectorXd RefineGrasp(const SynthHand& hand, const SynthObject& object, const Eigen::VectorXd& q0,
+                            double reach, const SynthOptions& o) {
+  const HandModel& model = hand.hand();
+  if (q0.size() != PoseSize(model) || !q0.allFinite()) {
+    throw Error("a pose to refine needs " + std::to_string(PoseSize(model)) + " finite values for " + model.name());
+  }
+  Annealer annealer(hand, object, o);
+  State state;
+  annealer.maps().ToParameters(model, q0, &state.v, state.quat, &state.u);
+  const auto T0 = LinkTransforms(model, q0);
+  std::vector<std::pair<double, int>> groups;  // (distance of the nearest candidate, group)
+  for (const auto& finger : hand.fingers()) {
+    double nearest = std::numeric_limits<double>::infinity();
+    int which = 0;
+    for (int c = 0; c < static_cast<int>(finger.size()); ++c) {
+      const double d = std::abs(object.sdf->Signed(T0[finger[c].link] * finger[c].p_link));
+      if (d < nearest) nearest = d, which = c;
+    }
+    state.contact.push_back(which);
+    groups.push_back({nearest, static_cast<int>(groups.size())});
+  }
+  std::sort(groups.begin(), groups.end());
+  for (size_t k = 0; k < groups.size(); ++k) {
+    if (k >= 2 && groups[k].first > reach) state.contact[groups[k].second] = -1;
+  }
+  annealer.Solve(&state);
+  return annealer.maps().FromParameters(model, state.v, state.quat, state.u);
+}
+
+std::vector<Eigen::VectorXd> RefineGrasps(const HandModel& hand, const KeypointSet& keypoints,
+                                          const std::string& object_name, const TriMesh& mesh,
+                                          const std::vector<Eigen::VectorXd>& poses, std::vector<double>* seconds) {
+  const SynthHand synth_hand(hand, keypoints);
+  const SynthObject synth_object = MakeSynthObject(object_name, mesh);
+  std::vector<Eigen::VectorXd> out;
+  if (seconds) seconds->clear();
+  for (const Eigen::VectorXd& q : poses) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out.push_back(RefineGrasp(synth_hand, synth_object, q));
+    if (seconds) seconds->push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return out;
+}
+
 SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object, uint64_t seed,
                                const SynthOptions& o, const SimOptions& sim) {
   const auto wall_start = std::chrono::steady_clock::now();

@@ -129,6 +129,21 @@ SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const
 SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object, uint64_t seed,
                                const SynthOptions& options = {}, const SimOptions& sim = {});
 
+// The synthesis energy's local solve from a given pose (no annealing, no gates, no shake test):
+// each contact group whose candidate nearest the object lies within `reach` (m) of its surface
+// at q0 gets that candidate as its contact (the nearest two groups when fewer are that close), and
+// the pose moves to the energy's nearest minimum: contacts onto the surface, their normals into
+// force closure, the hand out of the object and out of itself. A pose step can end with it.
+Eigen::VectorXd RefineGrasp(const SynthHand& hand, const SynthObject& object, const Eigen::VectorXd& q0,
+                            double reach = 0.02, const SynthOptions& options = {});
+
+// RefineGrasp of each pose (the commands' --refine), the hand and object prepared once;
+// `seconds`, if given, receives each pose's solve time.
+std::vector<Eigen::VectorXd> RefineGrasps(const HandModel& hand, const KeypointSet& keypoints,
+                                          const std::string& object_name, const TriMesh& mesh,
+                                          const std::vector<Eigen::VectorXd>& poses,
+                                          std::vector<double>* seconds = nullptr);
+
 // The seed of attempt `attempt` of `hand` on `object` under base seed `seed`.
 uint64_t AttemptSeed(uint64_t seed, const std::string& hand, const std::string& object, int attempt);
 

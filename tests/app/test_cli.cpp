@@ -674,12 +674,20 @@ TEST(Cli, SynthResumesAfterAKillWithTheSameRecordsAndEvalConfirmsThem) {
   const std::string tc = "baseline --method true-contacts --hand gripper2 --object box -o " + (dir / "tc.json").string();
   const CliRun truth = Geomatch(tc + " --count 2 --eval --dataset " + killed.string());
   ASSERT_EQ(truth.code, 0) << truth.output;
+  const CliRun refined = Geomatch("baseline --method true-contacts --hand gripper2 --object box --count 2 --refine --dataset " +
+                                  killed.string() + " -o " + (dir / "tc-refined.json").string());
+  ASSERT_EQ(refined.code, 0) << refined.output;
   EXPECT_NE(truth.output.find("2 true-contacts grasps for gripper2 on box"), std::string::npos) << truth.output;
   EXPECT_NE(truth.output.find("shake test: "), std::string::npos) << truth.output;
   std::ifstream tc_in(dir / "tc.json");
   const auto tc_file = nlohmann::json::parse(tc_in);
   EXPECT_EQ(tc_file["method"], "true-contacts");
   EXPECT_EQ(tc_file["grasps"].size(), 2u);
+  std::ifstream refined_in(dir / "tc-refined.json");
+  const auto refined_file = nlohmann::json::parse(refined_in);
+  ASSERT_EQ(refined_file["grasps"].size(), 2u);
+  EXPECT_EQ(refined_file["grasps"][0]["contacts"], tc_file["grasps"][0]["contacts"]);
+  EXPECT_NE(refined_file["grasps"][0]["q"], tc_file["grasps"][0]["q"]);
   const std::string none = (dir / "none.json").string();
   ExpectOneLineError(Geomatch("baseline --method true-contacts --hand gripper2 --object box -o " + none), "needs --dataset");
   ExpectOneLineError(Geomatch("baseline --method true-contacts --hand gripper2 --object sphere --dataset " +
@@ -891,6 +899,16 @@ TEST(Cli, TrainPredictAndEvalOnTheBundledHands) {
   ASSERT_EQ(s["grasps"].size(), 2u);
   EXPECT_EQ(s["grasps"][0]["tries"], 1);
   EXPECT_EQ(s["grasps"][0]["vertices"][0], j["grasps"][0]["vertices"][0]);
+  // --refine ends the pose step with the synthesis energy's local solve: the same contacts, another pose.
+  const auto refined = dir / "refined.json";
+  const CliRun refine = Geomatch("predict --model " + (run / "best.pt").string() + " --hand gripper2 --object box --topk 0 " +
+                                 "--first-chain sampled --spread 1.5 --tries 1,2 --refine -o " + refined.string());
+  ASSERT_EQ(refine.code, 0) << refine.output;
+  EXPECT_NE(refine.output.find("refinement "), std::string::npos) << refine.output;
+  const nlohmann::json rf = ReadJsonFile(refined);
+  ASSERT_EQ(rf["grasps"].size(), 2u);
+  EXPECT_EQ(rf["grasps"][0]["contacts"], s["grasps"][0]["contacts"]);
+  EXPECT_NE(rf["grasps"][0]["q"], s["grasps"][0]["q"]);
 }
 
 TEST(Cli, MultiDexPicklesImportAndExportThroughGeomatchLearn) {

@@ -2,6 +2,8 @@
 // why, and a seed always gives the same grasp.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/common/error.h"
 #include "core/data/catalog.h"
 #include "core/geometry/mesh_io.h"
@@ -121,6 +123,45 @@ TEST(Synthesis, TheSameSeedGivesTheSameGrasp) {
   EXPECT_EQ(x.kept, y.kept);
   EXPECT_NE(AttemptSeed(3, "gripper3", "sphere", 1), AttemptSeed(3, "gripper3", "sphere", 2));
   EXPECT_NE(AttemptSeed(3, "gripper3", "sphere", 1), AttemptSeed(3, "gripper3", "box", 1));
+}
+
+// The nearest any hand point is to the object's surface (negative: inside).
+double Clearance(const Bundled& b, const Eigen::VectorXd& q) {
+  const PointCloud hand = HandCloudInWorld(b.synth.cloud(), LinkTransforms(b.hand, q));
+  double least = 1e9;
+  for (int i = 0; i < hand.Size(); ++i) least = std::min(least, b.object.sim.distance->Signed(hand.points.row(i).transpose()));
+  return least;
+}
+
+// RefineGrasp is the energy's local solve: a hand facing the object from 3 cm out (as a synthesis
+// attempt starts) ends on its surface without entering it; a kept grasp stays on it.
+TEST(Synthesis, RefiningAPoseBringsTheHandOntoTheObjectWithoutEnteringIt) {
+  const Bundled b("gripper2", "box");
+  const double max_penetration = SynthOptions().max_penetration;
+  for (const Eigen::Vector3d& side : {Eigen::Vector3d(1, 0.2, 0.1), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, -1, 0)}) {
+    const Eigen::Vector3d viewpoint = b.object.centre + side.normalized();
+    Eigen::VectorXd start = b.synth.solver().FacingPose(*b.object.sim.distance, b.object.centre, viewpoint, 0.3);
+    Eigen::Vector3d entry;
+    b.object.sim.distance->Closest(viewpoint, &entry, nullptr);
+    start.segment<3>(kPoseTranslation) += 0.03 * (entry - b.object.centre).normalized();
+    // Measured: the starts are 8 mm off, 5 mm inside (the open jaws reach around the box) and
+    // 6 mm off; they end 0 to 1.1 mm inside.
+    EXPECT_GT(std::abs(Clearance(b, start)), 0.003) << "the start already touches";
+    const Eigen::VectorXd refined = RefineGrasp(b.synth, b.object, start);
+    EXPECT_LT(Clearance(b, refined), 0.002) << side.transpose();
+    EXPECT_GT(Clearance(b, refined), -max_penetration) << side.transpose();
+  }
+  SynthCandidate c;
+  for (int attempt = 0; attempt < 8 && !c.kept; ++attempt) {
+    c = SynthesizeGrasp(b.synth, b.object, AttemptSeed(0, "gripper2", "box", attempt));
+  }
+  ASSERT_TRUE(c.kept);
+  const Eigen::VectorXd again = RefineGrasp(b.synth, b.object, c.q);
+  EXPECT_LT(Clearance(b, again), 0.002);
+  EXPECT_GT(Clearance(b, again), -max_penetration);
+  Eigen::VectorXd bad = c.q;
+  bad[0] = std::nan("");
+  EXPECT_THROW(RefineGrasp(b.synth, b.object, bad), Error);
 }
 
 TEST(Synthesis, AHandWithoutPalmCentreIsRefused) {
