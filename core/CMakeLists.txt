@@ -82,6 +82,7 @@ target_link_libraries(geomatch_eval PUBLIC geomatch_formats)
 
 add_library(geomatch_synth
   synth/grasp_synth.cpp
+  synth/synth_hand.cpp
   synth/finger_groups.cpp)
 target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres)
 

@@ -1,5 +1,4 @@
 #include "core/synth/grasp_synth.h"
-#include "core/synth/finger_groups.h"
 
 #include <ceres/ceres.h>
 
@@ -19,8 +18,6 @@ namespace {
 
 using pose_variables::PoseAtParameters;
 using pose_variables::PoseMaps;
-using synth_detail::FindFingers;
-using synth_detail::IsDescendant;
 
 constexpr double kTranslationBound = 1.0;  // m: the hand stays within a metre of the object frame
 constexpr double kNearPair = 0.02;         // m: sphere pairs farther apart than this sit out a solve
@@ -156,101 +153,6 @@ uint64_t AttemptSeed(uint64_t seed, const std::string& hand, const std::string& 
   uint64_t h = Fnv(hand, 1469598103934665603ull ^ seed);
   h = Fnv("/" + object + "/" + std::to_string(attempt), h);
   return h;
-}
-
-namespace {
-constexpr int kKeypointCloudSize = 20000;
-}  // namespace
-
-SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options)
-    : hand_(hand), keypoints_(keypoints), solver_(std::make_unique<IkSolver>(hand, keypoints)) {
-  sim_ = PrepareSimHand(hand);
-  self_spheres_ = MakeHandCollision(hand, 0.012, 12);
-  num_links_ = static_cast<int>(hand.links().size());
-  const int palm = hand.LinkIndex(keypoints.palm_center->link);
-  std::vector<int> finger, depth;
-  int fingers = FindFingers(hand, palm, &finger, &depth);
-  if (fingers < 2) fingers = FindFingers(hand, 0, &finger, &depth);  // fingers hang off a link above the palm
-  if (fingers < 1) throw Error("hand '" + hand.name() + "' has no movable finger to grasp with");
-  // Inward-facing finger surface: the normal points towards the keypoints' centroid at rest.
-  const auto T = LinkTransforms(hand, RestPose(hand));
-  const auto at_rest = KeypointPositions(hand, keypoints, T);
-  const Eigen::Vector3d centre = at_rest.colwise().mean().transpose();
-  // The palm (its link and what is fixed to it) is one more contact group: power grasps press
-  // the object into it.
-  fingers_.assign(fingers + 1, {});
-  const auto group_of = [&](int l) {
-    if (finger[l] >= 0) return finger[l];
-    return l == palm || IsDescendant(hand, l, palm) ? fingers : -1;
-  };
-  std::vector<int> keypoint_group;
-  for (const LinkPoint& k : keypoints.keypoints) keypoint_group.push_back(group_of(hand.LinkIndex(k.link)));
-  const double radius = options.keypoint_radius;
-  // Near keypoints, a denser cloud: the 1000-point one has few points on a fingertip.
-  const HandCloud dense =
-      radius > 0 ? SampleHandCloud(hand, RestPose(hand), kKeypointCloudSize, kHandCloudSeed) : HandCloud{};
-  const HandCloud& source = radius > 0 ? dense : sim_.cloud;
-  for (int i = 0; i < source.Size(); ++i) {
-    const int l = source.link[i];
-    const int g = group_of(l);
-    if (g < 0) continue;
-    const Eigen::Vector3d p = T[l] * source.p_link.row(i).transpose();
-    const Eigen::Vector3d n = T[l].linear() * source.n_link.row(i).transpose();
-    const Eigen::Vector3d to_centre = centre - p;
-    if (n.dot(to_centre) <= 0.3 * to_centre.norm()) continue;
-    if (radius > 0) {
-      bool near = false;
-      for (int k = 0; k < at_rest.rows(); ++k) {
-        near = near || (keypoint_group[k] == g && (at_rest.row(k).transpose() - p).norm() <= radius);
-      }
-      if (!near) continue;
-    }
-    fingers_[g].push_back({l, source.p_link.row(i).transpose(), source.n_link.row(i).transpose()});
-  }
-  fingers_.erase(std::remove_if(fingers_.begin(), fingers_.end(), [](const auto& f) { return f.size() < 3; }),
-                 fingers_.end());
-  if (fingers_.empty()) throw Error("hand '" + hand.name() + "' has no inward-facing finger surface to grasp with");
-  // Self-collision: links of different fingers, and the palm against links two joints into a finger.
-  may_collide_.assign(static_cast<size_t>(num_links_) * num_links_, 0);
-  for (int a = 0; a < num_links_; ++a) {
-    for (int b = 0; b < num_links_; ++b) {
-      const bool different_fingers = finger[a] >= 0 && finger[b] >= 0 && finger[a] != finger[b];
-      const bool palm_and_tip = (finger[a] < 0 && finger[b] >= 0 && depth[b] >= 2) ||
-                                (finger[b] < 0 && finger[a] >= 0 && depth[a] >= 2);
-      may_collide_[a * num_links_ + b] = different_fingers || palm_and_tip;
-    }
-  }
-  const auto& spheres = self_spheres_.spheres;
-  // A linkage's bars touch by design (a four-bar's inner knuckle meets the pad it carries): links
-  // below a coupled joint whose spheres already overlap at rest never count as colliding.
-  std::vector<bool> below_coupling(num_links_, false);
-  for (int l = 1; l < num_links_; ++l) {
-    const Joint& j = hand.joints()[hand.links()[l].parent_joint];
-    below_coupling[l] = j.Coupled() || below_coupling[j.parent_link];
-  }
-  for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {
-    for (int b = a + 1; b < static_cast<int>(spheres.size()); ++b) {
-      const int la = spheres[a].link, lb = spheres[b].link;
-      if (!MayCollide(la, lb) || !(below_coupling[la] || below_coupling[lb])) continue;
-      const double gap = (T[la] * spheres[a].centre - T[lb] * spheres[b].centre).norm() - spheres[a].radius - spheres[b].radius;
-      if (gap < 0) may_collide_[la * num_links_ + lb] = may_collide_[lb * num_links_ + la] = 0;
-    }
-  }
-  for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {
-    for (int b = a + 1; b < static_cast<int>(spheres.size()); ++b) {
-      if (MayCollide(spheres[a].link, spheres[b].link)) sphere_pairs_.emplace_back(a, b);
-    }
-  }
-}
-
-SynthHand::~SynthHand() = default;
-
-SynthObject MakeSynthObject(const std::string& name, TriMesh mesh) {
-  SynthObject o;
-  o.sim = MakeSimObject(name, std::move(mesh));
-  o.sdf = std::make_shared<const SdfGrid>(o.sim.mesh, *o.sim.distance);
-  o.centre = 0.5 * (o.sim.mesh.vertices.colwise().minCoeff() + o.sim.mesh.vertices.colwise().maxCoeff()).transpose();
-  return o;
 }
 
 namespace {
