@@ -126,7 +126,8 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
 
 void AddBaselineCommand(CLI::App& app) {
   static BaselineArgs a;
-  auto* cmd = app.add_subcommand("baseline", "Table 1 baselines: random contacts + IK, or approach and close");
+  auto* cmd = app.add_subcommand(
+      "baseline", "Table 1 baselines: random contacts + IK, or approach and close; or true contacts + IK (the ceiling)");
   cmd->add_option("--method", a.method,
                   "random | approach | true-contacts (a data set's kept grasps' contacts through GeoMatch's pose step: "
                   "what a perfect contact predictor would get)")
