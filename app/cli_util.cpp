@@ -78,6 +78,12 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
+std::string JoinList(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ",") + item;
+  return out;
+}
+
 std::vector<size_t> ParseTries(const std::string& text, const std::string& option) {
   std::vector<size_t> tries;
   for (const std::string& item : SplitList(text)) {

@@ -24,6 +24,8 @@ std::pair<int, int> ParseShard(const std::string& text);
 std::vector<std::string> ReadObjectList(const std::string& text);
 // "a,b,c" -> {"a", "b", "c"} (empty items dropped).
 std::vector<std::string> SplitList(const std::string& text);
+// {"a", "b", "c"} -> "a,b,c": a list option's value.
+std::string JoinList(const std::vector<std::string>& items);
 // --tries "1,2,4,8,16": try counts, each within 1..64, sorted and without repeats (throws naming
 // `option` for anything else). Their largest is how many chains or draws a grasp gets.
 std::vector<size_t> ParseTries(const std::string& text, const std::string& option = "--tries");

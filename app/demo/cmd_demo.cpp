@@ -116,18 +116,14 @@ class DemoJob {
   TriesCurve curve_;
   std::map<std::string, std::vector<std::pair<fs::path, uint64_t>>> curve_files_;  // method -> (grasps file, seed)
   std::map<std::string, std::vector<fs::path>> ceiling_files_;                    // protocol -> grasps files
+  std::map<std::string, GraspDataset> truth_;            // protocol -> the ceiling's ground truth, read once
+  std::map<std::string, std::string> truth_hand_names_;  // plan hand -> its name in those data sets
   CurveResults curve_results_;
 };
 
-std::string CommaList(const std::vector<std::string>& items) {
-  std::string list;
-  for (const std::string& item : items) list += (list.empty() ? "" : ",") + item;
-  return list;
-}
-
 // A data set for every hand on the training objects.
 void DemoJob::Synthesise() {
-  const std::string list = CommaList(plan_.train);
+  const std::string list = JoinList(plan_.train);
   for (const std::string& h : plan_.hands) {
     run_->Run("synthesise " + std::to_string(plan_.per_object) + " grasps per object for " + h + " on " +
                   std::to_string(plan_.train.size()) + " objects",
@@ -142,20 +138,22 @@ void DemoJob::Synthesise() {
 void DemoJob::SynthesiseTruth() {
   if (curve_.ceiling == 0) return;
   const std::string n = std::to_string(curve_.ceiling);
+  for (const std::string& h : plan_.hands) truth_hand_names_[h] = LoadHand(h, root_).name();
   for (const std::string& p : curve_.protocols) {
     for (const std::string& h : plan_.hands) {
       run_->Run("synthesise " + n + " grasps per held-out object for " + h + " that hold under the " + p +
                     " test (the ceiling's ground truth)",
                 "truth-" + p + "-" + h,
-                WithData({"synth", "--hand", h, "--objects", CommaList(plan_.test), "--per-object", n, "--protocol", p,
+                WithData({"synth", "--hand", h, "--objects", JoinList(plan_.test), "--per-object", n, "--protocol", p,
                           "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o",
                           curve_.TruthDir(out_, p).string()}));
     }
+    truth_.emplace(p, GraspDataset::Open(curve_.TruthDir(out_, p)));
   }
 }
 
 void DemoJob::TrainModels() {
-  const std::string hands = CommaList(plan_.hands);
+  const std::string hands = JoinList(plan_.hands);
   Train("train the cpu preset for " + std::to_string(plan_.epochs) + " epochs", "train", hands, out_ / "model");
   // The comparison's other training seeds (the main model is its first).
   for (size_t i = 1; i < curve_.seeds.size(); ++i) {
@@ -172,10 +170,11 @@ void DemoJob::TrainModels() {
   // The new-hand story: a model of the other hands, then fine-tuned on a few grasps per object of
   // the new one (its keypoints annotated, its data small): model-without-<H>/, model-<H>-n<N>/.
   if (a_.new_hand.empty()) return;
-  std::string others;
+  std::vector<std::string> without;
   for (const std::string& h : plan_.hands) {
-    if (h != a_.new_hand) others += (others.empty() ? "" : ",") + h;
+    if (h != a_.new_hand) without.push_back(h);
   }
+  const std::string others = JoinList(without);
   Train("train the cpu preset without " + a_.new_hand + " (" + others + ")", "train-without-" + a_.new_hand, others,
         ex_.new_hand_base);
   for (int n : ex_.new_hand_sizes) {
@@ -251,10 +250,10 @@ void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const
 // The ceiling's grasps on one held-out object: each protocol's truth grasps of the hand there,
 // their own contacts through the pose step. An object the synthesis found no grasp on is left out.
 void DemoJob::CeilingPredictions(const std::string& h, const std::string& o, const std::string& stem) {
-  const std::string hand = LoadHand(h, root_).name();  // as synth names it in the data set
+  const std::string& hand = truth_hand_names_.at(h);
   for (const std::string& p : curve_.protocols) {
     const fs::path truth = curve_.TruthDir(out_, p);
-    if (GraspDataset::Open(truth).Kept(hand, ObjectKey(o)).empty()) {
+    if (truth_.at(p).Kept(hand, ObjectKey(o)).empty()) {
       std::cerr << "  no " << h << " grasp on " << ObjectKey(o) << " holds under the " << p
                 << " test: the ceiling leaves that pair out\n";
       continue;

@@ -35,12 +35,6 @@ struct OnboardArgs {
   int per_object = 10, epochs = 10, jobs = 0;
 };
 
-std::string JoinList(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& s : items) out += (out.empty() ? "" : ",") + s;
-  return out;
-}
-
 // The stages, in order: Check, Keypoints, Synthesise, Predict (zero-shot), Train, Predict
 // (tuned), Report.
 class OnboardJob {

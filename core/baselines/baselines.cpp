@@ -214,10 +214,7 @@ std::vector<BaselineGrasp> TrueContactGrasps(const HandModel& hand, const Keypoi
   const KdTree tree(object.cloud->points);
   std::vector<BaselineGrasp> out;
   for (const Eigen::VectorXd& q : grasp_poses) {
-    if (q.size() != PoseSize(hand) || !q.allFinite()) {
-      throw Error("a true-contact grasp pose needs " + std::to_string(PoseSize(hand)) + " finite values for " +
-                  hand.name());
-    }
+    CheckPose(hand, q);
     const auto t0 = std::chrono::steady_clock::now();
     const ContactLabels labels = ComputeContactLabels(tree, KeypointPositions(hand, keypoints, LinkTransforms(hand, q)));
     ContactChain chain;

@@ -277,9 +277,7 @@ SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const
 Eigen::VectorXd RefineGrasp(const SynthHand& hand, const SynthObject& object, const Eigen::VectorXd& q0,
                             double reach, const SynthOptions& o) {
   const HandModel& model = hand.hand();
-  if (q0.size() != PoseSize(model) || !q0.allFinite()) {
-    throw Error("a pose to refine needs " + std::to_string(PoseSize(model)) + " finite values for " + model.name());
-  }
+  CheckPose(model, q0);
   Annealer annealer(hand, object, o);
   State state;
   annealer.maps().ToParameters(model, q0, &state.v, state.quat, &state.u);
