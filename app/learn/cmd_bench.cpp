@@ -2,6 +2,7 @@
 // share of the matrix-multiply peak measured in the same run.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -123,22 +124,36 @@ void RunBench(const BenchArgs& a) {
   batch.labels.narrow(1, 0, 20).fill_(1);
   batch = batch.To(device);
   const std::vector<torch::Tensor> params = net->parameters();
-  std::vector<double> times;
+  // Seconds of each timed step: whole, forward (with the loss), backward, optimiser (clip + Adam).
+  std::vector<double> times, forward, backward, update;
   auto train_step = [&] {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
     const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
+    const auto t1 = Clock::now();
     optimizer.zero_grad();
     loss.total.backward();
+    const auto t2 = Clock::now();
     torch::nn::utils::clip_grad_value_(params, c.clip);
     optimizer.step();
+    const auto t3 = Clock::now();
+    auto s = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    return std::array<double, 4>{s(t0, t3), s(t0, t1), s(t1, t2), s(t2, t3)};
   };
   for (int s = 0; s < a.steps + 1; ++s) {
-    const auto t0 = std::chrono::steady_clock::now();
-    train_step();
-    if (s > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const std::array<double, 4> t = train_step();
+    if (s == 0) continue;  // the first step allocates and warms up
+    times.push_back(t[0]);
+    forward.push_back(t[1]);
+    backward.push_back(t[2]);
+    update.push_back(t[3]);
   }
   if (a.profile) PrintProfile("training step", train_step);
-  std::sort(times.begin(), times.end());
-  const double step = times[times.size() / 2];
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double step = median(times);
   // Dense multiply-adds of one sample's forward pass; backward is about twice that.
   const double h = c.hidden, e = c.embedding, p = c.projection, r = c.ar_hidden;
   double macs = (n + m) * (3 * h + 3 * h * h + h * e) + n * e * p + kNumKeypoints * e * p + n * kNumKeypoints * e;
@@ -160,6 +175,8 @@ void RunBench(const BenchArgs& a) {
               "%.1f GFLOP/s = %.0f%% of the measured matmul peak (%.1f GFLOP/s)\n",
               device.str().c_str(), c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
               100 * flops / step / peak, peak / 1e9);
+  std::printf("  of which forward and loss %.0f ms, backward %.0f ms, optimiser %.0f ms (medians)\n", 1000 * median(forward),
+              1000 * median(backward), 1000 * median(update));
   // Inference: encode once, 4 grasps (network only; IK is timed by predict).
   NetObject single = object;
   std::vector<double> infer;
@@ -179,8 +196,10 @@ void AddBenchCommand(CLI::App& app) {
   static BenchArgs b;
   auto* bench = app.add_subcommand("bench", std::string(LearnHelp("learn-bench")));
   bench->add_option("--preset", b.preset, "paper | cpu")->capture_default_str();
-  bench->add_option("--batch", b.batch, "batch size")->capture_default_str();
-  bench->add_option("--steps", b.steps, "timed steps (median reported)")->capture_default_str();
+  bench->add_option("--batch", b.batch, "batch size")->capture_default_str()->check(CLI::Range(1, 1024));
+  bench->add_option("--steps", b.steps, "timed steps after a warm-up one (medians reported)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   bench->add_flag("--profile", b.profile, "also print the operators that take the time (LibTorch profiler)");
   bench->callback([] { RunBench(b); });
 }

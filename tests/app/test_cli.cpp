@@ -942,6 +942,17 @@ TEST(Cli, MultiDexPicklesImportAndExportThroughGeomatchLearn) {
   EXPECT_FALSE(std::filesystem::exists(dir / "ds3"));
 }
 
+TEST(Cli, LearnBenchReportsTheStepItsPartsItsShareOfThePeakAndInference) {
+  // Only the report's shape is asserted: timings on a shared machine are the benchmark's to give.
+  const CliRun run = Geomatch("learn-bench --preset cpu --batch 2 --steps 2");
+  ASSERT_EQ(run.code, 0) << run.output;
+  for (const char* part : {"training step on cpu, preset cpu, batch 2", "% of the measured matmul peak",
+                           "of which forward and loss ", " ms, backward ", " ms, optimiser ",
+                           "inference, preset cpu: median "}) {
+    EXPECT_NE(run.output.find(part), std::string::npos) << part << "\n" << run.output;
+  }
+}
+
 TEST(Cli, EvalRejectsBadGraspsWithoutWritingAReport) {
   TempDir dir;
   const auto out = dir / "r.json";
