@@ -79,6 +79,32 @@ void PrintProfile(const char* title, F body) {
   }
 }
 
+// Dense floating-point operations of one training step at `c` (batch included): the forward
+// pass's multiply-adds, twice, three times over (backward is about twice the forward).
+double StepFlops(const ModelConfig& c) {
+  const double n = c.object_points, m = c.hand_points;
+  const double h = c.hidden, e = c.embedding, p = c.projection, r = c.ar_hidden;
+  double macs = (n + m) * (3 * h + 3 * h * h + h * e) + n * e * p + kNumKeypoints * e * p + n * kNumKeypoints * e;
+  // Each AR module's first layer runs as a per-vertex [P + 3] -> R product (GeoMatchNetImpl::ArLogits).
+  for (int k = 1; k < kNumKeypoints; ++k) macs += n * ((p + 3) * r + 2 * r * r + r);
+  return 3 * 2 * macs * c.batch;
+}
+
+// The machine's matrix-multiply peak (FLOP/s), measured now on the encoder's widest shape.
+double MatmulPeak(int hidden) {
+  const int64_t h = hidden;
+  const torch::Tensor x = torch::randn({8192, h}), w = torch::randn({h, h});
+  std::vector<double> mm;
+  torch::Tensor y = torch::empty({8192, h});  // preallocated: times the product, not page faults
+  for (int s = 0; s < 6; ++s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    torch::mm_out(y, x, w.t());
+    if (s > 0) mm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(mm.begin(), mm.end());
+  return 2.0 * 8192 * h * h / mm[mm.size() / 2];
+}
+
 // Timings at a preset on synthetic clouds (sphere and box samples): a training step
 // (forward + backward + Adam) per sample, and inference for 4 grasps (network only).
 void RunBench(const BenchArgs& a) {
@@ -154,23 +180,8 @@ void RunBench(const BenchArgs& a) {
     return v[v.size() / 2];
   };
   const double step = median(times);
-  // Dense multiply-adds of one sample's forward pass; backward is about twice that.
-  const double h = c.hidden, e = c.embedding, p = c.projection, r = c.ar_hidden;
-  double macs = (n + m) * (3 * h + 3 * h * h + h * e) + n * e * p + kNumKeypoints * e * p + n * kNumKeypoints * e;
-  // Each AR module's first layer runs as a per-vertex [P + 3] -> R product (GeoMatchNetImpl::ArLogits).
-  for (int k = 1; k < kNumKeypoints; ++k) macs += n * ((p + 3) * r + 2 * r * r + r);
-  const double flops = 3 * 2 * macs * b;
-  // The machine's matrix-multiply peak, measured here on the encoder's widest shape.
-  const torch::Tensor x = torch::randn({8192, static_cast<int64_t>(h)}), w = torch::randn({static_cast<int64_t>(h), static_cast<int64_t>(h)});
-  std::vector<double> mm;
-  torch::Tensor y = torch::empty({8192, static_cast<int64_t>(h)});  // preallocated: times the product, not page faults
-  for (int s = 0; s < 6; ++s) {
-    const auto t0 = std::chrono::steady_clock::now();
-    torch::mm_out(y, x, w.t());
-    if (s > 0) mm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(mm.begin(), mm.end());
-  const double peak = 2.0 * 8192 * h * h / mm[mm.size() / 2];
+  const double flops = StepFlops(c);
+  const double peak = MatmulPeak(c.hidden);
   std::printf("training step on %s, preset %s, batch %d, %d threads: median %.3f s per step, %.3f s per sample; "
               "%.1f GFLOP/s = %.0f%% of the measured matmul peak (%.1f GFLOP/s)\n",
               device.str().c_str(), c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
