@@ -1,11 +1,18 @@
-// geomatch dataset info | sheet (import | export are in learn_dataset.cpp): what a grasp data set (geomatch synth) holds, in numbers and
-// in pictures.
+// geomatch dataset info | sheet | from-grasps (import | export are in learn_dataset.cpp): what a grasp data set
+// (geomatch synth) holds, in numbers and in pictures, and a data set made of grasps that held.
+#include <algorithm>
 #include <iostream>
 #include <map>
 
 #include "app/cli_util.h"
 #include "app/command_table.h"
 #include "app/commands.h"
+#include "app/grasp_assets.h"
+#include "core/common/atomic_file.h"
+#include "core/common/json_io.h"
+#include "core/data/dataset_from_grasps.h"
+#include "core/eval/grasp_eval.h"
+#include "core/hand/hand_ref.h"
 #include "app/scene_builder.h"
 #include "core/common/error.h"
 #include "core/data/grasp_dataset.h"
@@ -107,6 +114,74 @@ void Sheet(const std::string& dir, const std::string& hand_name, int count, cons
             << " object(s) -> " << out << "\n";
 }
 
+struct FromGraspsArgs {
+  std::string like, grasps, out;
+  std::vector<std::string> held;
+};
+
+// One report's verdicts on every grasp of `grasps` (read from `grasps_file`), refusing a report of
+// other grasps or a shard.
+GraspVerdicts ReportVerdicts(const std::string& report_file, const std::vector<GraspEntry>& grasps,
+                             const std::string& grasps_file) {
+  const nlohmann::json report = ReadJsonFile(report_file);
+  const nlohmann::json batch = BatchIdentity(grasps, grasps_file);
+  if (!report.contains("batch") || !report["batch"].is_object() || report["batch"].value("id", "") != batch["id"]) {
+    ThrowFileError(report_file, "is not an eval report of " + grasps_file + " (another batch of grasps)");
+  }
+  GraspVerdicts v;
+  v.protocol = report.value("shake_test_protocol", "gendexgrasp");
+  v.held.assign(grasps.size(), false);
+  std::vector<bool> seen(grasps.size(), false);
+  for (const GraspOutcome& o : ReportOutcomes(report, report_file)) {
+    if (o.index < 0 || o.index >= static_cast<int>(grasps.size()) || seen[o.index]) {
+      ThrowFileError(report_file, "grasp index " + std::to_string(o.index) + " is out of range or repeated");
+    }
+    seen[o.index] = true;
+    v.held[o.index] = o.success;
+  }
+  const auto n = std::count(seen.begin(), seen.end(), true);
+  if (n != static_cast<long>(grasps.size())) {
+    ThrowFileError(report_file, "has " + std::to_string(n) + " of the " + std::to_string(grasps.size()) +
+                                    " grasps: merge its shards first (eval --merge)");
+  }
+  return v;
+}
+
+void FromGrasps(const FromGraspsArgs& a, const DataRoot& root) {
+  PrepareOutput(a.out, true);
+  if (std::filesystem::exists(a.out)) ThrowFileError(a.out, "already exists; write the data set into a new folder");
+  const GraspDataset like = GraspDataset::Open(a.like);
+  const GraspsFile file = ReadGraspsFile(a.grasps);
+  std::vector<GraspVerdicts> verdicts;
+  for (const std::string& report : a.held) {
+    verdicts.push_back(ReportVerdicts(report, file.grasps, a.grasps));
+    for (size_t k = 0; k + 1 < verdicts.size(); ++k) {
+      if (verdicts[k].protocol == verdicts.back().protocol) {
+        ThrowFileError(report, "is a second report of the " + verdicts.back().protocol + " test");
+      }
+    }
+  }
+  // The data set's names for each grasp's hand and object; a URDF hand is loaded for its name.
+  std::map<std::string, std::string> hand_names;
+  std::vector<GraspKeys> keys;
+  for (const GraspEntry& g : file.grasps) {
+    if (!hand_names.count(g.hand)) {
+      hand_names[g.hand] = like.manifest().hands.count(g.hand) ? g.hand : LoadHand(ResolveHandRef(g.hand, a.grasps), root).name();
+    }
+    keys.push_back({hand_names[g.hand], ObjectKey(g.object)});
+  }
+  nlohmann::json provenance = {{"file", std::filesystem::path(a.grasps).filename().string()},
+                               {"batch", BatchIdentity(file.grasps, a.grasps)["id"]}};
+  if (file.method) provenance["method"] = *file.method;
+  if (file.model) provenance["model"] = *file.model;
+  const auto counts = WriteDatasetFromGrasps(like, file.grasps, keys, verdicts, a.grasps, provenance, a.out);
+  std::string protocols;
+  for (const GraspVerdicts& v : verdicts) protocols += (protocols.empty() ? "" : " and ") + v.protocol;
+  std::cout << "data set " << a.out << ": the grasps of " << a.grasps << " that held under the " << protocols
+            << " test, with the hands and clouds of " << a.like << "\n";
+  for (const auto& [hand, c] : counts) std::cout << "  " << hand << ": " << c.kept << " of " << c.grasps << " kept\n";
+}
+
 }  // namespace
 
 void AddDatasetCommand(CLI::App& app) {
@@ -125,6 +200,18 @@ void AddDatasetCommand(CLI::App& app) {
   sheet->add_option("-o,--out", out, "output PNG")->required();
   std::string* data = AddDataOption(sheet);
   sheet->callback([data] { Sheet(dir, hand, count, view, out, ResolveDataRoot(*data)); });
+  static FromGraspsArgs fg;
+  auto* from = cmd->add_subcommand("from-grasps",
+                                   "a data set of the grasps that held: a grasps file, its eval reports, and the data set "
+                                   "whose hands and clouds it uses (true contacts through the pose step -> training data)");
+  from->add_option("--like", fg.like, "data set whose hands (keypoints) and object clouds the grasps use")->required();
+  from->add_option("--grasps", fg.grasps, "grasps file (e.g. baseline --method true-contacts, then grasps join)")->required();
+  from->add_option("--held", fg.held, "eval report of that grasps file; with several (one per protocol) a grasp is kept "
+                                      "when it held in every one")
+      ->required();
+  from->add_option("-o,--out", fg.out, "new data-set folder")->required();
+  std::string* from_data = AddDataOption(from);
+  from->callback([from_data] { FromGrasps(fg, ResolveDataRoot(*from_data)); });
   // Listed for --help; run by geomatch-learn (LibTorch reads the pickles), see main.cpp.
   for (const char* sub : {"import", "export"}) {  // listed here, run by geomatch-learn (main.cpp)
     cmd->add_subcommand(sub, std::string(LearnHelp(std::string("dataset ") + sub)) + " (runs geomatch-learn)");

@@ -137,14 +137,6 @@ std::vector<GraspEntry> DatasetGrasps(const std::string& dir, const std::string&
   return grasps;
 }
 
-// What batch a report's grasps come from: a hash of every grasp (hand, object, q) in the order
-// evaluated, and how many there are. Shards of one batch share it; eval --merge checks that.
-nlohmann::json BatchIdentity(const std::vector<GraspEntry>& grasps, const std::string& source) {
-  nlohmann::json all = nlohmann::json::array();
-  for (const GraspEntry& g : grasps) all.push_back({g.hand, g.object, std::vector<double>(g.q.data(), g.q.data() + g.q.size())});
-  return {{"id", HashText(all.dump())}, {"size", grasps.size()}, {"source", source}};
-}
-
 // The merged outcomes must be the whole batch: one identity, every index from 0 to size - 1.
 void CheckCoverage(const nlohmann::json& batch, const std::map<int, std::string>& seen) {
   const int size = JsonInteger<int>(batch.at("size"));

@@ -1,11 +1,18 @@
 #include "app/grasp_assets.h"
 
 #include "core/common/error.h"
+#include "core/data/grasp_dataset.h"
 #include "core/geometry/mesh_io.h"
 #include "core/hand/hand_ref.h"
 #include "core/hand/kinematics.h"
 
 namespace geomatch::app {
+
+nlohmann::json BatchIdentity(const std::vector<GraspEntry>& grasps, const std::string& source) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const GraspEntry& g : grasps) all.push_back({g.hand, g.object, std::vector<double>(g.q.data(), g.q.data() + g.q.size())});
+  return {{"id", HashText(all.dump())}, {"size", grasps.size()}, {"source", source}};
+}
 
 std::string PoseKey(const GraspEntry& g) {
   return g.hand + '\n' + g.object + '\n' + std::string(reinterpret_cast<const char*>(g.q.data()), sizeof(double) * g.q.size());

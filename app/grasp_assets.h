@@ -1,9 +1,11 @@
 #pragma once
 // The hands and objects a batch of grasps needs for the physics test, each loaded once (eval and
-// shake-bench).
+// shake-bench), and which batch a report is of.
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/data/catalog.h"
 #include "core/formats/grasps_file.h"
@@ -16,6 +18,11 @@ struct GraspAssets {
   std::map<std::string, SimHand> sim;
   std::map<std::string, SimObject> objects;
 };
+
+// What batch a report's grasps come from: a hash of every grasp (hand, object, q) in the order
+// evaluated, and how many there are. Shards of one batch share it; eval --merge checks that, and
+// dataset from-grasps checks that a report is of the grasps it is given.
+nlohmann::json BatchIdentity(const std::vector<GraspEntry>& grasps, const std::string& source);
 
 // What makes two grasps the same test: hand, object and the exact pose bytes.
 std::string PoseKey(const GraspEntry& grasp);

@@ -58,7 +58,8 @@ add_library(geomatch_data
   data/catalog.cpp
   data/grasp_dataset.cpp
   data/contact_labels.cpp
-  data/multidex.cpp)
+  data/multidex.cpp
+  data/dataset_from_grasps.cpp)
 target_link_libraries(geomatch_data PUBLIC geomatch_hand geomatch_formats)
 
 find_package(Ceres REQUIRED)

@@ -209,6 +209,24 @@ fs::path DatasetGraspsPath(const fs::path& dir, const std::string& hand, int sha
 
 fs::path CloudFile(const fs::path& dir, const std::string& object) { return dir / "clouds" / (object + ".ply"); }
 
+void CreateDatasetFolder(const fs::path& out, const std::function<void(const fs::path&)>& fill) {
+  if (fs::exists(out)) ThrowFileError(out, "already exists; write the data set into a new folder");
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const fs::path staging = parent / ("." + out.filename().string() + ".writing-" + std::to_string(::getpid()));
+  fs::remove_all(staging);
+  try {
+    fs::create_directories(staging);
+    fill(staging);
+    fs::remove(staging / "manifest.lock");
+    GraspDataset::Open(staging);  // what was written reads back
+    fs::rename(staging, out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw;
+  }
+}
+
 RecordWriter::RecordWriter(const fs::path& path) : path_(path) {
   fs::create_directories(path.parent_path());
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);

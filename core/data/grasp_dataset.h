@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -96,6 +97,11 @@ class RecordWriter {
 std::filesystem::path DatasetGraspsPath(const std::filesystem::path& dir, const std::string& hand, int shard = 0,
                                  int shards = 1);
 std::filesystem::path CloudFile(const std::filesystem::path& dir, const std::string& object);
+
+// Makes the data set folder `out`, which must not exist: `fill` writes into a staging folder
+// beside it, renamed to `out` only when `fill` returns and the result opens as a data set. On any
+// error nothing is left behind.
+void CreateDatasetFolder(const std::filesystem::path& out, const std::function<void(const std::filesystem::path&)>& fill);
 
 // A whole data set, validated: every record's hand and object are in the manifest, q has the
 // hand's size and finite values, no attempt appears twice.

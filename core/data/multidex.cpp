@@ -138,22 +138,8 @@ void FillFolder(const MultiDexSet& set, const std::string& source, const std::st
 ImportReport ImportMultiDex(const MultiDexSet& set, const std::string& source, const std::string& source_hash,
                             const DataRoot& root, const fs::path& out) {
   if (fs::exists(out)) ThrowFileError(out, "already exists; import into a new folder");
-  // Built beside the destination and renamed into place, so a failed import leaves nothing.
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  const fs::path staging = parent / ("." + out.filename().string() + ".importing-" + std::to_string(::getpid()));
-  fs::remove_all(staging);
   ImportReport report;
-  try {
-    fs::create_directories(staging);
-    FillFolder(set, source, source_hash, root, staging, &report);
-    fs::remove(staging / "manifest.lock");
-    fs::rename(staging, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    throw;
-  }
-  GraspDataset::Open(out);  // what was written reads back
+  CreateDatasetFolder(out, [&](const fs::path& staging) { FillFolder(set, source, source_hash, root, staging, &report); });
   return report;
 }
 

@@ -697,6 +697,58 @@ TEST(Cli, SynthResumesAfterAKillWithTheSameRecordsAndEvalConfirmsThem) {
   EXPECT_FALSE(std::filesystem::exists(none));
 }
 
+TEST(Cli, DatasetFromGraspsKeepsTheTrueContactGraspsThatHeld) {
+  TempDir dir;
+  const std::string ds = (dir / "ds").string(), tc = (dir / "tc.json").string();
+  ASSERT_EQ(Geomatch("synth --hand gripper2 --objects box --per-object 3 -j 2 -o " + ds).code, 0);
+  ASSERT_EQ(Geomatch("baseline --method true-contacts --hand gripper2 --object box --count 3 --dataset " + ds + " -o " + tc).code,
+            0);
+  const std::string paper = (dir / "paper.json").string(), gravity = (dir / "gravity.json").string();
+  ASSERT_EQ(Geomatch("eval --grasps " + tc + " -j 2 -o " + paper).code, 0);
+  ASSERT_EQ(Geomatch("eval --grasps " + tc + " --protocol gravity -j 2 -o " + gravity).code, 0);
+  const auto held = [](const std::string& report) {
+    std::vector<bool> v;
+    const nlohmann::json j = ReadJsonFile(report);
+    for (const auto& g : j["grasps"]) v.push_back(g["success"].get<bool>());
+    return v;
+  };
+  const std::vector<bool> by_paper = held(paper), by_gravity = held(gravity);
+  ASSERT_EQ(by_paper.size(), 3u);
+  const int paper_kept = static_cast<int>(std::count(by_paper.begin(), by_paper.end(), true));
+  int both_kept = 0;
+  for (size_t i = 0; i < 3; ++i) both_kept += by_paper[i] && by_gravity[i];
+
+  const std::string from = "dataset from-grasps --like " + ds + " --grasps " + tc + " --held " + paper;
+  const CliRun one = Geomatch(from + " -o " + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  EXPECT_NE(one.output.find("gripper2: " + std::to_string(paper_kept) + " of 3 kept"), std::string::npos) << one.output;
+  const CliRun both = Geomatch(from + " --held " + gravity + " -o " + (dir / "both").string());
+  ASSERT_EQ(both.code, 0) << both.output;
+  EXPECT_NE(both.output.find("held under the gendexgrasp and gravity test"), std::string::npos) << both.output;
+  EXPECT_NE(both.output.find("gripper2: " + std::to_string(both_kept) + " of 3 kept"), std::string::npos) << both.output;
+  // The kept records are the true-contact poses, in the grasps file's order.
+  const nlohmann::json poses = ReadJsonFile(tc)["grasps"];
+  std::ifstream records(dir / "one" / "grasps" / "gripper2.jsonl");
+  std::string line;
+  for (size_t i = 0; std::getline(records, line); ++i) {
+    const auto r = nlohmann::json::parse(line);
+    EXPECT_EQ(r["q"], poses[i]["q"]);
+    EXPECT_EQ(r["kept"].get<bool>(), by_paper[i]);
+  }
+
+  const std::string out = " -o " + (dir / "bad").string();
+  const std::string other = (dir / "other.json").string(), shard = (dir / "shard.json").string();
+  ASSERT_EQ(Geomatch("eval --dataset " + ds + " -j 2 -o " + other).code, 0);
+  ASSERT_EQ(Geomatch("eval --grasps " + tc + " --shard 0/2 -j 1 -o " + shard).code, 0);
+  ExpectOneLineError(Geomatch("dataset from-grasps --like " + ds + " --grasps " + tc + " --held " + other + out),
+                     "is not an eval report of " + tc);
+  ExpectOneLineError(Geomatch("dataset from-grasps --like " + ds + " --grasps " + tc + " --held " + shard + out),
+                     "has 2 of the 3 grasps: merge its shards first");
+  ExpectOneLineError(Geomatch(from + " --held " + paper + out), "is a second report of the gendexgrasp test");
+  ExpectOneLineError(Geomatch(from + " -o " + (dir / "one").string()), "already exists");
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+}
+
 TEST(Cli, ContactsSnapsTheKeypointsAndSaysHowFarEachWas) {
   TempDir dir;
   const auto out = dir / "c.json";
