@@ -119,12 +119,11 @@ struct FromGraspsArgs {
   std::vector<std::string> held;
 };
 
-// One report's verdicts on every grasp of `grasps` (read from `grasps_file`), refusing a report of
-// other grasps or a shard.
+// One report's verdicts on every grasp of `grasps` (read from `grasps_file`, whose BatchIdentity is
+// `batch`), refusing a report of other grasps or a shard.
 GraspVerdicts ReportVerdicts(const std::string& report_file, const std::vector<GraspEntry>& grasps,
-                             const std::string& grasps_file) {
+                             const std::string& grasps_file, const nlohmann::json& batch) {
   const nlohmann::json report = ReadJsonFile(report_file);
-  const nlohmann::json batch = BatchIdentity(grasps, grasps_file);
   if (!report.contains("batch") || !report["batch"].is_object() || report["batch"].value("id", "") != batch["id"]) {
     ThrowFileError(report_file, "is not an eval report of " + grasps_file + " (another batch of grasps)");
   }
@@ -152,9 +151,10 @@ void FromGrasps(const FromGraspsArgs& a, const DataRoot& root) {
   if (std::filesystem::exists(a.out)) ThrowFileError(a.out, "already exists; write the data set into a new folder");
   const GraspDataset like = GraspDataset::Open(a.like);
   const GraspsFile file = ReadGraspsFile(a.grasps);
+  const nlohmann::json batch = BatchIdentity(file.grasps, a.grasps);  // hashes every pose: once
   std::vector<GraspVerdicts> verdicts;
   for (const std::string& report : a.held) {
-    verdicts.push_back(ReportVerdicts(report, file.grasps, a.grasps));
+    verdicts.push_back(ReportVerdicts(report, file.grasps, a.grasps, batch));
     for (size_t k = 0; k + 1 < verdicts.size(); ++k) {
       if (verdicts[k].protocol == verdicts.back().protocol) {
         ThrowFileError(report, "is a second report of the " + verdicts.back().protocol + " test");
@@ -171,7 +171,7 @@ void FromGrasps(const FromGraspsArgs& a, const DataRoot& root) {
     keys.push_back({hand_names[g.hand], ObjectKey(g.object)});
   }
   nlohmann::json provenance = {{"file", std::filesystem::path(a.grasps).filename().string()},
-                               {"batch", BatchIdentity(file.grasps, a.grasps)["id"]}};
+                               {"batch", batch["id"]}};
   if (file.method) provenance["method"] = *file.method;
   if (file.model) provenance["model"] = *file.model;
   const auto counts = WriteDatasetFromGrasps(like, file.grasps, keys, verdicts, a.grasps, provenance, a.out);
