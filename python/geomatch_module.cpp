@@ -133,13 +133,14 @@ py::list ShakeTestBatch(PyHand& hand, PyObject& object, const py::handle& qs, co
 }
 
 py::dict Ik(PyHand& hand, PyObject* object, const py::handle& contacts, const py::handle& normals,
-            const py::handle& weights, bool penetration, int restarts) {
+            const py::handle& weights, bool penetration, int restarts, const py::handle& start) {
   IkProblem problem;
   problem.targets = KeypointMatrix(contacts, "contacts");
   if (!normals.is_none()) {
     problem = ContactProblem(problem.targets, KeypointMatrix(normals, "normals"));
   }
   if (!weights.is_none()) problem.weights = WeightVector(weights);
+  if (!start.is_none()) problem.start = PoseVector(start, PoseSize(*hand.model), hand.model->name(), "start");
   if (penetration && !object) throw Error("penetration=True needs an object");
   IkOptions options;
   options.penetration = penetration;
@@ -306,7 +307,9 @@ PYBIND11_MODULE(geomatch, m) {
         "the shake test of every row of qs (B, pose_size) over `jobs` worker processes, in order");
   m.def("ik", &Ik, py::arg("hand"), py::arg("object") = nullptr, py::arg("contacts"), py::arg("normals") = py::none(),
         py::arg("weights") = py::none(), py::arg("penetration") = true, py::arg("restarts") = 0,
-        "a hand pose whose keypoints reach the 6 contacts (world, m); with normals the targets sit 5 mm out");
+        py::arg("start") = py::none(),
+        "a hand pose whose keypoints reach the 6 contacts (world, m); with normals the targets sit 5 mm out; "
+        "with start (a pose) one solve from it instead of the heuristic starts");
   m.def("render", &Render, py::arg("hand") = nullptr, py::arg("object") = nullptr, py::arg("q") = py::none(),
         py::arg("view") = "iso", py::arg("size") = std::make_pair(640, 480),
         "an RGB image (height, width, 3) of the hand at q and the object, rendered offscreen (OSMesa)");

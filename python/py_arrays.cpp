@@ -38,13 +38,13 @@ void CheckFinite(const double* p, py::ssize_t n, const std::string& what) {
 
 }  // namespace
 
-Eigen::VectorXd PoseVector(const py::handle& q, int size, const std::string& hand) {
-  const auto a = Numeric(q, "q");
+Eigen::VectorXd PoseVector(const py::handle& q, int size, const std::string& hand, const std::string& what) {
+  const auto a = Numeric(q, what);
   if (a.ndim() != 1 || a.shape(0) != size) {
-    throw Error("q has shape " + Shape(a) + ", hand '" + hand + "' needs (" + std::to_string(size) + ",) (3 + 6 + " +
+    throw Error(what + " has shape " + Shape(a) + ", hand '" + hand + "' needs (" + std::to_string(size) + ",) (3 + 6 + " +
                 std::to_string(size - 9) + " joints)");
   }
-  CheckFinite(a.data(), a.size(), "q");
+  CheckFinite(a.data(), a.size(), what);
   return Eigen::Map<const Eigen::VectorXd>(a.data(), size);
 }
 

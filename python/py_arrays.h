@@ -17,7 +17,7 @@ namespace geomatch::python {
 namespace py = pybind11;
 
 // A pose of `size` values (a 1-D array or sequence); `hand` names the hand in errors.
-Eigen::VectorXd PoseVector(const py::handle& q, int size, const std::string& hand);
+Eigen::VectorXd PoseVector(const py::handle& q, int size, const std::string& hand, const std::string& what = "q");
 // Rows of a (B, size) array (a single pose is B = 1).
 std::vector<Eigen::VectorXd> PoseRows(const py::handle& qs, int size, const std::string& hand);
 // A (6, 3) array of points or normals; `what` names it in errors.

@@ -171,17 +171,18 @@ void SnapToSurface(const SurfaceDistance& surface, const Eigen::Matrix<double, E
 }
 
 int IkSolver::ApproachCount(const IkProblem& problem) const {
+  if (problem.start) return 1;
   return options_.palm_starts && problem.normals && palm_keypoint_ >= 0 ? 2 : 1;
 }
 
 IkResult IkSolver::Solve(const IkProblem& problem) const {
-  return SolveStarts(problem, 0, options_.restarts * ApproachCount(problem));
+  return SolveStarts(problem, 0, problem.start ? 1 : options_.restarts * ApproachCount(problem));
 }
 
 std::vector<IkResult> IkSolver::SolveEachApproach(const IkProblem& problem) const {
   std::vector<IkResult> results;
   for (int a = 0; a < ApproachCount(problem); ++a) {
-    results.push_back(SolveStarts(problem, a * options_.restarts, options_.restarts));
+    results.push_back(SolveStarts(problem, a * options_.restarts, problem.start ? 1 : options_.restarts));
   }
   return results;
 }
@@ -194,6 +195,10 @@ IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) c
   }
   for (double w : problem.weights) {
     if (!std::isfinite(w) || w < 0) throw Error("IK weights must be finite and non-negative");
+  }
+  if (problem.start && (problem.start->size() != PoseSize(hand_) || !problem.start->allFinite())) {
+    throw Error("IK start pose for '" + hand_.name() + "' must have " + std::to_string(PoseSize(hand_)) +
+                " finite values, got " + std::to_string(problem.start->size()));
   }
   auto points_of = [](const HandCloud& cloud) {
     std::vector<PenaltyPoint> out;
@@ -249,8 +254,9 @@ IkResult IkSolver::SolveStarts(const IkProblem& problem, int first, int count) c
   // restarts) by 360 s / restarts degrees.
   for (int s = first; s < first + count; ++s) {
     const int k = s % options_.restarts;
-    const auto [q, final_cost, termination] =
-        solve(cost, InitialPose(problem, 2 * M_PI * k / options_.restarts, s >= options_.restarts), &best);
+    const Eigen::VectorXd q0 =
+        problem.start ? *problem.start : InitialPose(problem, 2 * M_PI * k / options_.restarts, s >= options_.restarts);
+    const auto [q, final_cost, termination] = solve(cost, q0, &best);
     best.starts = s - first + 1;
     if (final_cost < best_cost) {
       best_cost = final_cost;

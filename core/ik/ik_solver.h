@@ -61,6 +61,9 @@ struct IkProblem {
   // Outward object normals at the contacts. With them, when a keypoint sits on the palm, the
   // starts also come in against the normal at that keypoint's contact (the palm faces it there).
   std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> normals;
+  // A pose (MultiDex layout) to solve from instead of the heuristic starts: then one start, one
+  // approach. For a caller that knows roughly how the hand holds (a grasp's own pose).
+  std::optional<Eigen::VectorXd> start;
 };
 
 // The margin (m) of the distance grid the penetration term reads (IkProblem::object_grid). The

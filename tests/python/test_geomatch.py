@@ -96,6 +96,18 @@ def test_ik_matches_geomatch_ik(tmp_path):
     assert r["max_error"] == pytest.approx(want["ik"]["max_error_m"], abs=1e-9)
 
 
+def test_ik_from_a_given_start_is_one_solve_that_keeps_a_pose_already_there():
+    hand = geomatch.Hand("gripper3")
+    q = hand.rest_pose()
+    q[:3] = [0.01, -0.02, 0.03]
+    targets = hand.keypoint_positions(q)
+    r = geomatch.ik(hand, None, targets, penetration=False, start=q)
+    assert r["starts"] == 1 and r["max_error"] < 1e-6
+    np.testing.assert_allclose(r["q"], q, atol=1e-6)
+    with pytest.raises(geomatch.Error, match="start has shape"):
+        geomatch.ik(hand, None, targets, penetration=False, start=np.zeros(3))
+
+
 def test_render_has_the_size_asked_for_and_is_not_blank():
     hand = geomatch.Hand("gripper2")
     image = geomatch.render(hand, geomatch.Object("box"), hand.rest_pose(), view="front", size=(200, 120))

@@ -233,6 +233,46 @@ TEST(Ik, DiagnosticsAreReported) {
   EXPECT_EQ(r.q.size(), PoseSize(hand));
 }
 
+// IkProblem::start: one solve from the given pose instead of the heuristic starts. From a pose
+// that already reaches its targets it stays there; from one a little off it comes back.
+TEST(Ik, AGivenStartIsTheOnlyStartAndASolvedOneIsKept) {
+  const HandModel hand = LoadHand("gripper3", std::nullopt);
+  const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
+  IkSolver solver(hand, keypoints);
+  Rng rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q_true = RandomPose(hand, rng);
+    IkProblem problem;
+    problem.targets = KeypointPositions(hand, keypoints, LinkTransforms(hand, q_true));
+    problem.start = q_true;
+    const IkResult at = solver.Solve(problem);
+    EXPECT_EQ(at.starts, 1);
+    EXPECT_LT(at.max_error, 1e-6);
+    EXPECT_LT((at.q - q_true).cwiseAbs().maxCoeff(), 1e-6);
+    Eigen::VectorXd off = q_true;
+    off.segment<3>(kPoseTranslation) += Eigen::Vector3d(0.01, -0.01, 0.005);
+    off.tail(hand.NumDof()) = (off.tail(hand.NumDof()).array() + 0.05).min(hand.UpperLimits().array());
+    problem.start = off;
+    const std::vector<IkResult> each = solver.SolveEachApproach(problem);
+    ASSERT_EQ(each.size(), 1u);
+    EXPECT_EQ(each[0].starts, 1);
+    EXPECT_LT(each[0].max_error, 2e-3);
+  }
+  IkProblem problem;
+  problem.targets.setZero();
+  problem.start = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(
+      {
+        try {
+          solver.Solve(problem);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("start pose"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+}
+
 TEST(Ik, BadInputIsRejectedWithAClearError) {
   const HandModel hand = LoadHand("gripper3", std::nullopt);
   KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
