@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "core/common/error.h"
 
@@ -112,9 +113,13 @@ std::string ObjectKey(const std::string& name) {
 }
 
 bool SetLearnEnvironment() {
-  if (std::getenv("OMP_WAIT_POLICY")) return false;
-  ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-  return true;
+  bool changed = false;
+  for (const auto& [name, value] : {std::pair{"OMP_WAIT_POLICY", "PASSIVE"}, std::pair{"OPENBLAS_THREAD_TIMEOUT", "4"}}) {
+    if (std::getenv(name)) continue;
+    ::setenv(name, value, 1);
+    changed = true;
+  }
+  return changed;
 }
 
 // Object names from a list file (one per line, '#' comments), a comma-separated list, or one mesh file.

@@ -43,10 +43,14 @@ void AddProtocolOption(CLI::App* command, std::string* protocol, const std::stri
 // --penetration-field grid|tree: what IK's penetration term reads, the object's distance on a
 // grid (the default, fast) or SurfaceDistance's tree search (exact at every point, as before).
 void AddPenetrationFieldOption(CLI::App* command, std::string* field);
-// geomatch-learn's OpenMP settings, which libgomp reads once, when it loads: unless the user set
-// it, OMP_WAIT_POLICY=PASSIVE, so LibTorch's OpenMP threads sleep after each parallel region
-// instead of spinning on the cores that OpenBLAS's own threads need for the matrix products
-// (measured: paper-preset training step 0.38 -> 0.15 s per sample, inference 430 -> 134 ms).
+// geomatch-learn's thread settings, which libgomp and OpenBLAS read once, when they load; each
+// unless the user set it:
+//   OMP_WAIT_POLICY=PASSIVE: LibTorch's OpenMP threads sleep after each parallel region instead
+//     of spinning on the cores that OpenBLAS's own threads need for the matrix products
+//     (measured: paper-preset training step 0.38 -> 0.15 s per sample, inference 430 -> 134 ms);
+//   OPENBLAS_THREAD_TIMEOUT=4: OpenBLAS's idle threads sleep after 2^4 cycles instead of 2^28
+//     (about 0.1 s) of sched_yield, which took the cores from LibTorch's elementwise operators
+//     between the products (measured: the step's median 1.085 -> 1.009 s, six runs each).
 // Returns true if it changed the environment.
 bool SetLearnEnvironment();
 
