@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <tuple>
 #include <torch/csrc/autograd/profiler_legacy.h>
@@ -188,6 +189,10 @@ void RunBench(const BenchArgs& a) {
               100 * flops / step / peak, peak / 1e9);
   std::printf("  of which forward and loss %.0f ms, backward %.0f ms, optimiser %.0f ms (medians)\n", 1000 * median(forward),
               1000 * median(backward), 1000 * median(update));
+  // What the threads ran with (app/cli_util.h, SetLearnEnvironment): timings depend on it.
+  auto setting = [](const char* name) { const char* v = std::getenv(name); return v ? v : "(unset)"; };
+  std::printf("  threads: OMP_WAIT_POLICY=%s, OPENBLAS_THREAD_TIMEOUT=%s\n", setting("OMP_WAIT_POLICY"),
+              setting("OPENBLAS_THREAD_TIMEOUT"));
   // Inference: encode once, 4 grasps (network only; IK is timed by predict).
   NetObject single = object;
   std::vector<double> infer;
