@@ -81,8 +81,11 @@ torch::Tensor GeoMatchNetImpl::ArLogits(const Encoded& e, const torch::Tensor& o
   const torch::Tensor& w = linear(0)->weight;  // [R, 2P + 3k]
   const double s = config_.input_scale;
   const torch::Tensor w_rel = w.narrow(1, 2 * p, 3 * k).reshape({-1, k, 3});  // [R, k, 3]
-  const torch::Tensor per_vertex = torch::matmul(e.object_proj, w.narrow(1, 0, p).t()) +
-                                   torch::matmul(object_x * s, w_rel.sum(1).t());  // [B|1, N, R]
+  // The per-vertex part as one product over [proj(v) | s x_v] (K = P + 3), not a K = P and a K = 3
+  // product and their sum: two fewer passes over a [B N, R] tensor each way.
+  const torch::Tensor vertex_in = torch::cat({e.object_proj, object_x * s}, 2);                // [B|1, N, P + 3]
+  const torch::Tensor w_vertex = torch::cat({w.narrow(1, 0, p), w_rel.sum(1)}, 1);             // [R, P + 3]
+  const torch::Tensor per_vertex = torch::matmul(vertex_in, w_vertex.t());                      // [B|1, N, R]
   const torch::Tensor shift = torch::einsum("bjc,rjc->br", {previous * s, w_rel});  // [B, R]
   const torch::Tensor per_sample =
       torch::matmul(e.hand_proj.select(1, k), w.narrow(1, p, p).t()) + linear(0)->bias - shift;  // [B, R]
