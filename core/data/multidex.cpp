@@ -1,6 +1,5 @@
 #include "core/data/multidex.h"
 
-
 #include <algorithm>
 #include <set>
 #include <sstream>

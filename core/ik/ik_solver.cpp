@@ -175,14 +175,16 @@ int IkSolver::ApproachCount(const IkProblem& problem) const {
   return options_.palm_starts && problem.normals && palm_keypoint_ >= 0 ? 2 : 1;
 }
 
+int IkSolver::StartsPerApproach(const IkProblem& problem) const { return problem.start ? 1 : options_.restarts; }
+
 IkResult IkSolver::Solve(const IkProblem& problem) const {
-  return SolveStarts(problem, 0, problem.start ? 1 : options_.restarts * ApproachCount(problem));
+  return SolveStarts(problem, 0, StartsPerApproach(problem) * ApproachCount(problem));
 }
 
 std::vector<IkResult> IkSolver::SolveEachApproach(const IkProblem& problem) const {
   std::vector<IkResult> results;
   for (int a = 0; a < ApproachCount(problem); ++a) {
-    results.push_back(SolveStarts(problem, a * options_.restarts, problem.start ? 1 : options_.restarts));
+    results.push_back(SolveStarts(problem, a * options_.restarts, StartsPerApproach(problem)));
   }
   return results;
 }

@@ -115,8 +115,10 @@ class IkSolver {
   const HandModel& hand() const { return hand_; }
 
  private:
-  // 1, or 2 when the palm contact's approach runs too.
+  // 1, or 2 when the palm contact's approach runs too (1 with a given start).
   int ApproachCount(const IkProblem& problem) const;
+  // options_.restarts, or 1 with a given start (IkProblem::start).
+  int StartsPerApproach(const IkProblem& problem) const;
   // Starts first .. first + count - 1 (with the early stop), then the depenetration solve.
   IkResult SolveStarts(const IkProblem& problem, int first, int count) const;
 

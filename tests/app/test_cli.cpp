@@ -32,7 +32,8 @@ struct CliRun {
 
 // `environment`: assignments (NAME=value ...) the command runs with.
 CliRun Geomatch(const std::string& args, const std::string& environment = "") {
-  const std::string command = (environment.empty() ? "" : "env " + environment + " ") + std::string(GEOMATCH_CLI) + " " + args + " 2>&1";
+  const std::string prefix = environment.empty() ? "" : "env " + environment + " ";
+  const std::string command = prefix + std::string(GEOMATCH_CLI) + " " + args + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return {-1, "popen failed"};
   std::string out;
@@ -997,7 +998,8 @@ TEST(Cli, MultiDexPicklesImportAndExportThroughGeomatchLearn) {
 
 TEST(Cli, LearnBenchReportsTheStepItsPartsItsShareOfThePeakAndInference) {
   // Only the report's shape is asserted: timings on a shared machine are the benchmark's to give.
-  const CliRun run = Geomatch("learn-bench --preset cpu --batch 2 --steps 2", "-u OMP_WAIT_POLICY -u OPENBLAS_THREAD_TIMEOUT");
+  const CliRun run =
+      Geomatch("learn-bench --preset cpu --batch 2 --steps 2", "-u OMP_WAIT_POLICY -u OPENBLAS_THREAD_TIMEOUT");
   ASSERT_EQ(run.code, 0) << run.output;
   for (const char* part : {"training step on cpu, preset cpu, batch 2", "% of the measured matmul peak",
                            "of which forward and loss ", " ms, backward ", " ms, optimiser ",
@@ -1007,7 +1009,8 @@ TEST(Cli, LearnBenchReportsTheStepItsPartsItsShareOfThePeakAndInference) {
   // The thread settings geomatch-learn gives itself, and a user's own value left as it is.
   EXPECT_NE(run.output.find("threads: OMP_WAIT_POLICY=PASSIVE, OPENBLAS_THREAD_TIMEOUT=4\n"), std::string::npos)
       << run.output;
-  const CliRun own = Geomatch("learn-bench --preset cpu --batch 1 --steps 1", "-u OMP_WAIT_POLICY OPENBLAS_THREAD_TIMEOUT=8");
+  const CliRun own =
+      Geomatch("learn-bench --preset cpu --batch 1 --steps 1", "-u OMP_WAIT_POLICY OPENBLAS_THREAD_TIMEOUT=8");
   ASSERT_EQ(own.code, 0) << own.output;
   EXPECT_NE(own.output.find("threads: OMP_WAIT_POLICY=PASSIVE, OPENBLAS_THREAD_TIMEOUT=8\n"), std::string::npos)
       << own.output;

@@ -233,6 +233,20 @@ TEST(Ik, DiagnosticsAreReported) {
   EXPECT_EQ(r.q.size(), PoseSize(hand));
 }
 
+// Solve throws geomatch::Error, and its message names `needle`.
+void ExpectSolveErrorNaming(const IkSolver& solver, const IkProblem& problem, const std::string& needle) {
+  EXPECT_THROW(
+      {
+        try {
+          solver.Solve(problem);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+}
+
 // IkProblem::start: one solve from the given pose instead of the heuristic starts. From a pose
 // that already reaches its targets it stays there; from one a little off it comes back.
 TEST(Ik, AGivenStartIsTheOnlyStartAndASolvedOneIsKept) {
@@ -261,16 +275,7 @@ TEST(Ik, AGivenStartIsTheOnlyStartAndASolvedOneIsKept) {
   IkProblem problem;
   problem.targets.setZero();
   problem.start = Eigen::VectorXd::Zero(3);
-  EXPECT_THROW(
-      {
-        try {
-          solver.Solve(problem);
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("start pose"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      Error);
+  ExpectSolveErrorNaming(solver, problem, "start pose");
 }
 
 TEST(Ik, BadInputIsRejectedWithAClearError) {
@@ -280,16 +285,7 @@ TEST(Ik, BadInputIsRejectedWithAClearError) {
   IkProblem problem;
   problem.targets.setZero();
   problem.targets(2, 1) = std::nan("");
-  EXPECT_THROW(
-      {
-        try {
-          solver.Solve(problem);
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      Error);
+  ExpectSolveErrorNaming(solver, problem, "non-finite");
   problem.targets.setZero();
   problem.weights = {1, 1, 1};
   EXPECT_THROW(solver.Solve(problem), Error);
