@@ -98,6 +98,7 @@ add_library(geomatch_model_config model/model_config.cpp)
 target_link_libraries(geomatch_model_config PUBLIC geomatch_common)
 add_library(geomatch_model
   model/geomatch_net.cpp
+  model/fused_ops.cpp
   model/net_inputs.cpp
   model/training_set.cpp
   model/contact_metrics.cpp

@@ -52,6 +52,7 @@ geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp 
 geomatch_add_test(test_baselines LABEL unit SOURCES core/baselines/test_baselines.cpp LIBS geomatch_baselines geomatch_sim)
 # LibTorch tests: label "model" (the sanitizer run skips them: LibTorch is not built with ASan).
 geomatch_add_test(test_model LABEL model SOURCES core/model/test_model.cpp core/model/test_multidex_pickle.cpp
+  core/model/test_fused_ops.cpp
   LIBS geomatch_model geomatch_ik)
 target_compile_definitions(test_model PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(test_model PRIVATE <torch/torch.h>)

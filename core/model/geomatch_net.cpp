@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/model/fused_ops.h"
 #include "core/hand/keypoints.h"
 
 namespace geomatch {
@@ -19,14 +20,14 @@ GcnEncoderImpl::GcnEncoderImpl(int hidden, int embedding) {
 
 torch::Tensor GcnEncoderImpl::forward(const torch::Tensor& x, const torch::Tensor& adj) {
   const int64_t b = x.size(0), n = x.size(1);
+  const GraphAdjacency a(adj);  // A and A^T as CSR, once for the four layers
   torch::Tensor h = x.reshape({b * n, x.size(2)});
   for (size_t l = 0; l < convs_.size(); ++l) {
     // A (H W) + b = (A H) W + b; the narrow side goes through the sparse product first.
-    h = l == 0 ? convs_[l]->forward(torch::mm(adj, h)) : torch::mm(adj, convs_[l]->forward(h));
-    h = torch::relu(h);
+    h = l == 0 ? LinearRelu(GraphProduct(a, h), convs_[l]->weight, convs_[l]->bias)
+               : GraphProduct(a, convs_[l]->forward(h), /*relu=*/true);
   }
-  h = out_->forward(h);
-  return F::normalize(h, F::NormalizeFuncOptions().dim(1)).reshape({b, n, -1});
+  return RowNormalize(out_->forward(h)).reshape({b, n, -1});
 }
 
 GeoMatchNetImpl::GeoMatchNetImpl(const ModelConfig& config) : config_(config) {
@@ -89,13 +90,13 @@ torch::Tensor GeoMatchNetImpl::ArLogits(const Encoded& e, const torch::Tensor& o
   const torch::Tensor shift = torch::einsum("bjc,rjc->br", {previous * s, w_rel});  // [B, R]
   const torch::Tensor per_sample =
       torch::matmul(e.hand_proj.select(1, k), w.narrow(1, p, p).t()) + linear(0)->bias - shift;  // [B, R]
-  torch::Tensor h = torch::relu(per_vertex + per_sample.unsqueeze(1)).reshape({b * n, -1});
-  h = torch::relu(linear(2)->forward(h));
-  h = torch::relu(linear(4)->forward(h));
-  // The last layer R -> 1 as a matrix-vector product: autograd then forms the input gradient as
-  // an elementwise outer product; as a [B N, 1] x [1, R] matrix product it took 35 ms a call.
+  torch::Tensor h = AddRelu(per_vertex, per_sample).reshape({b * n, -1});
+  h = LinearRelu(h, linear(2)->weight, linear(2)->bias);
+  // The last layer R -> 1 as a matrix-vector product, fused with the layer before: autograd would
+  // form the input gradient as a [B N, R] outer product and then mask it; as a [B N, 1] x [1, R]
+  // matrix product it took 35 ms a call.
   const torch::nn::LinearImpl* last = linear(6);
-  return (torch::mv(h, last->weight.squeeze(0)) + last->bias).reshape({b, n});
+  return LinearReluDot(h, linear(4)->weight, linear(4)->bias, last->weight.squeeze(0), last->bias).reshape({b, n});
 }
 
 GeoMatchNetImpl::Output GeoMatchNetImpl::Forward(const GraphBatch& batch) {

@@ -1,0 +1,377 @@
+#include "core/model/fused_ops.h"
+
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/error.h"
+
+namespace geomatch {
+namespace {
+
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+constexpr double kNormEps = 1e-12;  // torch::nn::functional::normalize's default
+constexpr int64_t kRowGrain = 128;  // rows per task of at::parallel_for
+
+bool OnCpuAsFloat(const torch::Tensor& t) { return t.device().is_cpu() && t.scalar_type() == torch::kFloat; }
+
+// The row kernels, compiled twice: for AVX2 with FMA where the CPU has them (picked at load time), and
+// for the baseline x86-64 otherwise. Written over eight-float vectors, because at -O2 the compiler
+// left the plain loops scalar (the graph product then ran at half LibTorch's speed).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GEOMATCH_ROW_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define GEOMATCH_ROW_KERNEL
+#endif
+
+// Eight floats as one value: AVX registers in the x86-64-v3 clone, two SSE ones otherwise.
+typedef float Float8 __attribute__((vector_size(32)));
+// Unaligned loads and stores (through a pointer, so that no function passes a vector by value).
+#define GEOMATCH_LOAD8(p) (*reinterpret_cast<const Float8Unaligned*>(p))
+typedef float Float8Unaligned __attribute__((vector_size(32), aligned(4)));
+__attribute__((always_inline)) inline void Store8(float* p, const Float8* v) { __builtin_memcpy(p, v, sizeof *v); }
+
+typedef int Int8 __attribute__((vector_size(32)));
+
+// Eight of x's values, or 0 where `mask`'s are not positive (`mask` null: no mask). Inlined into
+// each clone: a vector passed by value across targets would change the calling convention.
+__attribute__((always_inline)) inline void MaskedLoad8(const float* x, const float* mask, Float8* out) {
+  *out = GEOMATCH_LOAD8(x);
+  if (!mask) return;
+  const Int8 keep = GEOMATCH_LOAD8(mask) > Float8{};
+  *out = reinterpret_cast<Float8>(reinterpret_cast<Int8>(*out) & keep);
+}
+inline float Masked(float x, const float* mask) { return !mask || *mask > 0 ? x : 0.0f; }
+
+// Rows [begin, end) of out = M x for M as CSR: each row the weighted sum of x's rows, 32 columns at
+// a time in registers (one store per output value), the last c % 32 one by one. With `mask`, x's
+// entries count only where mask's are positive (the backward pass of a ReLU); with `relu`, the
+// output is clamped at 0.
+GEOMATCH_ROW_KERNEL void CsrRows(const int64_t* rp, const int64_t* col, const float* v, const float* x,
+                                 const float* mask, bool relu, int64_t c, int64_t begin, int64_t end, float* out) {
+  for (int64_t r = begin; r < end; ++r) {
+    float* out_row = out + r * c;
+    const int64_t kb = rp[r], ke = rp[r + 1];
+    int64_t j = 0;
+    for (; j + 32 <= c; j += 32) {
+      Float8 a0 = {}, a1 = {}, a2 = {}, a3 = {};
+      for (int64_t k = kb; k < ke; ++k) {
+        const int64_t at = col[k] * c + j;
+        const float* m = mask ? mask + at : nullptr;
+        const float w = v[k];
+        Float8 x0, x1, x2, x3;
+        MaskedLoad8(x + at, m, &x0);
+        MaskedLoad8(x + at + 8, m ? m + 8 : m, &x1);
+        MaskedLoad8(x + at + 16, m ? m + 16 : m, &x2);
+        MaskedLoad8(x + at + 24, m ? m + 24 : m, &x3);
+        a0 += w * x0;
+        a1 += w * x1;
+        a2 += w * x2;
+        a3 += w * x3;
+      }
+      if (relu) {
+        const Float8 zero = {};
+        a0 = a0 < zero ? zero : a0;  // NaN stays NaN, as in torch::relu
+        a1 = a1 < zero ? zero : a1;
+        a2 = a2 < zero ? zero : a2;
+        a3 = a3 < zero ? zero : a3;
+      }
+      Store8(out_row + j, &a0);
+      Store8(out_row + j + 8, &a1);
+      Store8(out_row + j + 16, &a2);
+      Store8(out_row + j + 24, &a3);
+    }
+    for (; j < c; ++j) {
+      float sum = 0;
+      for (int64_t k = kb; k < ke; ++k) sum += v[k] * Masked(x[col[k] * c + j], mask ? mask + col[k] * c + j : nullptr);
+      out_row[j] = relu ? std::max(sum, 0.0f) : sum;
+    }
+  }
+}
+
+// Rows [begin, end) of a gradient masked where y > 0 (a ReLU's backward pass) into out, and their
+// column sums added to sums[c] in row order. The gradient is g's rows, or with `scale` the outer
+// product scale[r] g[0..c) (the backward pass of a product with the vector g).
+GEOMATCH_ROW_KERNEL void MaskRowsAndSum(const float* g, const float* scale, const float* y, int64_t c, int64_t begin,
+                                        int64_t end, float* out, float* sums) {
+  for (int64_t r = begin; r < end; ++r) {
+    const int64_t at = r * c;
+    const float* gr = scale ? g : g + at;
+    const float s_r = scale ? scale[r] : 1.0f;
+    int64_t j = 0;
+    for (; j + 8 <= c; j += 8) {
+      Float8 m;
+      MaskedLoad8(gr + j, y + at + j, &m);
+      m *= s_r;
+      Store8(out + at + j, &m);
+      Float8 s = GEOMATCH_LOAD8(sums + j);
+      s += m;
+      Store8(sums + j, &s);
+    }
+    for (; j < c; ++j) {
+      out[at + j] = Masked(gr[j], y + at + j) * s_r;
+      sums[j] += out[at + j];
+    }
+  }
+}
+
+// The dot product of two rows, in eight partial sums.
+GEOMATCH_ROW_KERNEL float Dot(const float* a, const float* b, int64_t c) {
+  Float8 part = {};
+  int64_t j = 0;
+  for (; j + 8 <= c; j += 8) part += GEOMATCH_LOAD8(a + j) * GEOMATCH_LOAD8(b + j);
+  float sum = 0;
+  for (; j < c; ++j) sum += a[j] * b[j];
+  for (int q = 0; q < 8; ++q) sum += part[q];
+  return sum;
+}
+
+// out = (g - y dot) scale, elementwise over a row.
+GEOMATCH_ROW_KERNEL void ScaledResidual(const float* g, const float* y, float dot, float scale, int64_t c, float* out) {
+  int64_t j = 0;
+  for (; j + 8 <= c; j += 8) {
+    const Float8 o = (GEOMATCH_LOAD8(g + j) - GEOMATCH_LOAD8(y + j) * dot) * scale;
+    Store8(out + j, &o);
+  }
+  for (; j < c; ++j) out[j] = (g[j] - y[j] * dot) * scale;
+}
+
+// out = M h for M given as CSR (row pointers, columns, values), h [cols, C] contiguous float; with
+// `mask` defined, h's entries count only where mask's are positive; with `relu`, out is clamped at 0.
+torch::Tensor CsrTimesDense(const torch::Tensor& row_ptr, const torch::Tensor& cols, const torch::Tensor& values,
+                            const torch::Tensor& h, const torch::Tensor& mask = {}, bool relu = false) {
+  const int64_t rows = row_ptr.size(0) - 1, c = h.size(1);
+  torch::Tensor out = torch::empty({rows, c}, h.options());
+  const int64_t* rp = row_ptr.data_ptr<int64_t>();
+  const int64_t* col = cols.data_ptr<int64_t>();
+  const float* v = values.data_ptr<float>();
+  const float* x = h.data_ptr<float>();
+  float* o = out.data_ptr<float>();
+  const float* m = mask.defined() ? mask.data_ptr<float>() : nullptr;
+  at::parallel_for(0, rows, kRowGrain,
+                   [&](int64_t begin, int64_t end) { CsrRows(rp, col, v, x, m, relu, c, begin, end, o); });
+  return out;
+}
+
+// The gradient masked where y > 0, and its column sums over each block of `block` consecutive rows
+// [rows / block, C]. The gradient is `grad` (y's shape), or with `scale` [rows] defined the outer
+// product of scale and the vector grad [C].
+std::pair<torch::Tensor, torch::Tensor> MaskAndBlockSums(const torch::Tensor& grad, const torch::Tensor& y,
+                                                         int64_t block, const torch::Tensor& scale = {}) {
+  const torch::Tensor g = grad.contiguous(), sc = scale.defined() ? scale.contiguous() : scale;
+  const int64_t c = y.size(-1), rows = y.numel() / c, blocks = (rows + block - 1) / block;
+  torch::Tensor out = torch::empty_like(y), sums = torch::zeros({blocks, c}, y.options());
+  const float* gp = g.data_ptr<float>();
+  const float* scp = sc.defined() ? sc.data_ptr<float>() : nullptr;
+  const float* yp = y.data_ptr<float>();
+  float* op = out.data_ptr<float>();
+  float* sp = sums.data_ptr<float>();
+  at::parallel_for(0, blocks, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) {
+      MaskRowsAndSum(gp, scp, yp, c, b * block, std::min(rows, (b + 1) * block), op, sp + b * c);
+    }
+  });
+  return {out, sums};
+}
+
+class GraphProductFunction : public torch::autograd::Function<GraphProductFunction> {
+ public:
+  // Inputs after h: A's and A^T's CSR parts (not differentiated). With relu, y = max(A h, 0) and
+  // the backward pass is A^T (g where y > 0).
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& h, const torch::Tensor& row_ptr,
+                               const torch::Tensor& cols, const torch::Tensor& values, const torch::Tensor& t_row_ptr,
+                               const torch::Tensor& t_cols, const torch::Tensor& t_values, bool relu) {
+    torch::Tensor y = CsrTimesDense(row_ptr, cols, values, h.contiguous(), {}, relu);
+    ctx->save_for_backward({t_row_ptr, t_cols, t_values, relu ? y : torch::Tensor()});
+    return y;
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list t = ctx->get_saved_variables();
+    return {CsrTimesDense(t[0], t[1], t[2], grad[0].contiguous(), t[3]), {}, {}, {}, {}, {}, {}, {}};
+  }
+};
+
+// y = max(x W^T + b, 0) with one pass in the backward pass for the ReLU's mask and b's gradient.
+class LinearReluFunction : public torch::autograd::Function<LinearReluFunction> {
+ public:
+  static constexpr int64_t kBlock = 512;  // rows per partial bias sum: the same sums for any thread count
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w,
+                               const torch::Tensor& b) {
+    torch::Tensor y = torch::addmm(b, x, w.t());
+    y.clamp_min_(0);
+    ctx->save_for_backward({x, w, y});
+    return y;
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list s = ctx->get_saved_variables();
+    const auto [g, sums] = MaskAndBlockSums(grad[0], s[2], kBlock);
+    torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, s[1]) : torch::Tensor();
+    return {dx, torch::mm(g.t(), s[0]), sums.sum(0)};
+  }
+};
+
+// y = max(x W^T + b, 0) . u + d for u [O] and d [1]: a linear layer with a ReLU and then the R -> 1
+// output layer. Backward, the outer product g u^T, the ReLU's mask and b's gradient are one pass.
+class LinearReluDotFunction : public torch::autograd::Function<LinearReluDotFunction> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w,
+                               const torch::Tensor& b, const torch::Tensor& u, const torch::Tensor& d) {
+    torch::Tensor y = torch::addmm(b, x, w.t());
+    y.clamp_min_(0);
+    ctx->save_for_backward({x, w, y, u});
+    return torch::mv(y, u) + d;
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list s = ctx->get_saved_variables();
+    const torch::Tensor g_out = grad[0].contiguous();
+    const auto [g, sums] = MaskAndBlockSums(s[3], s[2], LinearReluFunction::kBlock, g_out);
+    torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, s[1]) : torch::Tensor();
+    return {dx, torch::mm(g.t(), s[0]), sums.sum(0), torch::mv(s[2].t(), g_out), g_out.sum().reshape({1})};
+  }
+};
+
+// y = max(a + c, 0) for a [B|1, N, R] and c [B, R] broadcast over N, with one pass back.
+class AddReluFunction : public torch::autograd::Function<AddReluFunction> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& a, const torch::Tensor& c) {
+    torch::Tensor y = (a + c.unsqueeze(1)).clamp_min_(0);
+    ctx->save_for_backward({y});
+    ctx->saved_data["a_batch"] = a.size(0);
+    return y;
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const torch::Tensor y = ctx->get_saved_variables()[0];
+    const auto [g, sums] = MaskAndBlockSums(grad[0], y, y.size(1));  // one block per sample
+    const bool broadcast = ctx->saved_data["a_batch"].toInt() == 1 && y.size(0) > 1;
+    return {broadcast ? g.sum(0, true) : g, sums};
+  }
+};
+
+class RowNormalizeFunction : public torch::autograd::Function<RowNormalizeFunction> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& input) {
+    const torch::Tensor h = input.contiguous();
+    const int64_t rows = h.size(0), c = h.size(1);
+    torch::Tensor y = torch::empty_like(h), denom = torch::empty({rows}, h.options());
+    const float* x = h.data_ptr<float>();
+    float* out = y.data_ptr<float>();
+    float* d = denom.data_ptr<float>();
+    at::parallel_for(0, rows, kRowGrain, [&](int64_t begin, int64_t end) {
+      for (int64_t r = begin; r < end; ++r) {
+        const float* row = x + r * c;
+        // Below eps the divisor is eps itself and no gradient passes through the norm: -d marks it.
+        const double norm = std::sqrt(static_cast<double>(Dot(row, row, c)));
+        const float inv = static_cast<float>(1.0 / std::max(norm, kNormEps));
+        d[r] = norm >= kNormEps ? static_cast<float>(norm) : -static_cast<float>(kNormEps);
+        ScaledResidual(row, row, 0.0f, inv, c, out + r * c);
+      }
+    });
+    ctx->save_for_backward({y, denom});
+    return y;
+  }
+  // With n = |x| >= eps: d(x / n) = (g - y (y . g)) / n; below eps, d(x / eps) = g / eps.
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list saved = ctx->get_saved_variables();
+    const torch::Tensor g_in = grad[0].contiguous();
+    const int64_t rows = g_in.size(0), c = g_in.size(1);
+    torch::Tensor dx = torch::empty_like(g_in);
+    const float* y = saved[0].data_ptr<float>();
+    const float* d = saved[1].data_ptr<float>();
+    const float* g = g_in.data_ptr<float>();
+    float* out = dx.data_ptr<float>();
+    at::parallel_for(0, rows, kRowGrain, [&](int64_t begin, int64_t end) {
+      for (int64_t r = begin; r < end; ++r) {
+        const float* yr = y + r * c;
+        const float* gr = g + r * c;
+        const float dot = d[r] > 0 ? Dot(yr, gr, c) : 0.0f;
+        ScaledResidual(gr, yr, dot, 1.0f / std::abs(d[r]), c, out + r * c);
+      }
+    });
+    return {dx};
+  }
+};
+
+}  // namespace
+
+GraphAdjacency::GraphAdjacency(const torch::Tensor& sparse) {
+  if (!sparse.is_sparse() || sparse.dim() != 2 || sparse.size(0) != sparse.size(1)) {
+    throw Error("graph adjacency: expected a square sparse COO tensor");
+  }
+  coo = sparse.is_coalesced() ? sparse : sparse.coalesce();
+  n = coo.size(0);
+  if (!OnCpuAsFloat(coo)) return;  // GraphProduct uses LibTorch's product
+  const torch::Tensor index = coo._indices();  // [2, nnz], sorted by row, then column
+  const torch::Tensor v = coo._values().contiguous();
+  const int64_t nnz = v.size(0);
+  const auto ri = index[0].contiguous(), ci = index[1].contiguous();
+  const int64_t* r = ri.data_ptr<int64_t>();
+  const int64_t* c = ci.data_ptr<int64_t>();
+  const float* val = v.data_ptr<float>();
+  row_ptr = torch::zeros({n + 1}, torch::kLong);
+  t_row_ptr = torch::zeros({n + 1}, torch::kLong);
+  int64_t* rp = row_ptr.data_ptr<int64_t>();
+  int64_t* trp = t_row_ptr.data_ptr<int64_t>();
+  for (int64_t k = 0; k < nnz; ++k) {
+    ++rp[r[k] + 1];
+    ++trp[c[k] + 1];
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    rp[i + 1] += rp[i];
+    trp[i + 1] += trp[i];
+  }
+  cols = ci;
+  values = v;
+  // A^T by a counting sort on the column: entries stay in row order within each column.
+  t_cols = torch::empty({nnz}, torch::kLong);
+  t_values = torch::empty({nnz}, torch::kFloat);
+  int64_t* tc = t_cols.data_ptr<int64_t>();
+  float* tv = t_values.data_ptr<float>();
+  std::vector<int64_t> next(trp, trp + n);
+  for (int64_t k = 0; k < nnz; ++k) {
+    const int64_t at = next[c[k]]++;
+    tc[at] = r[k];
+    tv[at] = val[k];
+  }
+}
+
+torch::Tensor GraphProduct(const GraphAdjacency& a, const torch::Tensor& h, bool relu) {
+  if (h.dim() != 2 || h.size(0) != a.n) throw Error("graph product: features do not match the adjacency");
+  if (!a.row_ptr.defined() || !OnCpuAsFloat(h)) {
+    const torch::Tensor y = torch::mm(a.coo, h);
+    return relu ? torch::relu(y) : y;
+  }
+  return GraphProductFunction::apply(h, a.row_ptr, a.cols, a.values, a.t_row_ptr, a.t_cols, a.t_values, relu);
+}
+
+torch::Tensor LinearRelu(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  if (!OnCpuAsFloat(x)) return torch::relu(torch::addmm(b, x, w.t()));
+  return LinearReluFunction::apply(x, w, b);
+}
+
+torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b, const torch::Tensor& u,
+                            const torch::Tensor& d) {
+  if (!OnCpuAsFloat(x)) return torch::mv(torch::relu(torch::addmm(b, x, w.t())), u) + d;
+  return LinearReluDotFunction::apply(x, w, b, u, d);
+}
+
+torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c) {
+  if (a.dim() != 3 || c.dim() != 2 || a.size(2) != c.size(1) || (a.size(0) != c.size(0) && a.size(0) != 1)) {
+    throw Error("add + ReLU: expected [B|1, N, R] and [B, R]");
+  }
+  if (!OnCpuAsFloat(a)) return torch::relu(a + c.unsqueeze(1));
+  return AddReluFunction::apply(a, c);
+}
+
+torch::Tensor RowNormalize(const torch::Tensor& h) {
+  if (h.dim() != 2) throw Error("row normalise: expected a matrix");
+  if (!OnCpuAsFloat(h)) {
+    namespace F = torch::nn::functional;
+    return F::normalize(h, F::NormalizeFuncOptions().dim(1));
+  }
+  return RowNormalizeFunction::apply(h);
+}
+
+}  // namespace geomatch

@@ -1,0 +1,43 @@
+#pragma once
+// Hand-written kernels for the network's memory-bound steps, with their own backward passes
+// (docs/PROTOCOL.md, "Network"; measured in README, "Training speed"). Include only from
+// core/model: this header pulls in torch.
+//   GraphAdjacency  the sparse adjacency of a batch as CSR rows and, for the backward pass, CSR
+//                   columns, built once per encoder call from LibTorch's coalesced COO tensor
+//   GraphProduct    A h: LibTorch's COO product transposes and coalesces A again in every backward
+//                   pass (about 8 ms for 16384 rows); this one keeps A^T from the start
+//   RowNormalize    h / max(|h|, 1e-12) row by row, as torch::nn::functional::normalize, in one
+//                   pass each way instead of five
+//   LinearRelu, LinearReluDot, AddRelu  a ReLU after a linear layer or a broadcast sum: the backward
+//                   pass masks the gradient and sums it for the bias in one pass instead of three
+// All fall back to LibTorch's own operators for tensors that are not float32 on the CPU.
+#include <torch/torch.h>
+
+namespace geomatch {
+
+struct GraphAdjacency {
+  // From a coalesced sparse COO [n, n] float tensor.
+  explicit GraphAdjacency(const torch::Tensor& coo);
+  torch::Tensor coo;                        // the tensor it came from (the fallback uses it)
+  torch::Tensor row_ptr, cols, values;      // A as CSR: int64 [n + 1], int64 [nnz], float [nnz]
+  torch::Tensor t_row_ptr, t_cols, t_values;  // A^T as CSR
+  int64_t n = 0;
+};
+
+// A h for h [n, C] (any C), or max(A h, 0) with relu; differentiable in h.
+torch::Tensor GraphProduct(const GraphAdjacency& a, const torch::Tensor& h, bool relu = false);
+
+// max(x W^T + b, 0) for x [R, K], W [O, K], b [O]: torch::relu(linear) in fewer passes.
+torch::Tensor LinearRelu(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b);
+
+// max(x W^T + b, 0) . u + d for u [O], d [1]: LinearRelu followed by a layer with one output, [R].
+torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b, const torch::Tensor& u,
+                            const torch::Tensor& d);
+
+// max(a + c, 0) for a [B, N, R] (or [1, N, R], broadcast) and c [B, R] broadcast over N.
+torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c);
+
+// Each row of h [R, C] divided by its Euclidean norm (at least 1e-12); differentiable.
+torch::Tensor RowNormalize(const torch::Tensor& h);
+
+}  // namespace geomatch

@@ -1,0 +1,125 @@
+// The network's hand-written kernels (core/model/fused_ops.h) against the LibTorch operators they
+// replace: values and every input gradient, at widths that use the vector loops and their tails.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "core/common/error.h"
+#include "core/model/fused_ops.h"
+
+namespace geomatch {
+namespace {
+
+using Op = std::function<torch::Tensor(const std::vector<torch::Tensor>&)>;
+
+double MaxDiff(const torch::Tensor& a, const torch::Tensor& b) { return (a - b).abs().max().item<double>(); }
+
+// Runs `fused` and `reference` on copies of `inputs` (each requiring a gradient) with the same
+// random output gradient; expects the outputs and each input's gradient to agree within `tol`,
+// relative to the largest reference value.
+void ExpectSameValuesAndGradients(const std::vector<torch::Tensor>& inputs, const Op& fused, const Op& reference,
+                                  double tol, const std::string& what) {
+  auto run = [&](const Op& op, torch::Tensor* out) {
+    std::vector<torch::Tensor> xs;
+    for (const auto& x : inputs) xs.push_back(x.clone().requires_grad_(true));
+    *out = op(xs);
+    torch::manual_seed(99);
+    out->backward(torch::randn_like(*out));
+    std::vector<torch::Tensor> grads;
+    for (const auto& x : xs) grads.push_back(x.grad());
+    return grads;
+  };
+  torch::Tensor y_fused, y_ref;
+  const auto g_fused = run(fused, &y_fused), g_ref = run(reference, &y_ref);
+  ASSERT_EQ(y_fused.sizes(), y_ref.sizes()) << what;
+  EXPECT_LT(MaxDiff(y_fused, y_ref), tol * (1 + y_ref.abs().max().item<double>())) << what << ": values";
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    ASSERT_TRUE(g_fused[i].defined()) << what << ": no gradient for input " << i;
+    EXPECT_LT(MaxDiff(g_fused[i], g_ref[i]), tol * (1 + g_ref[i].abs().max().item<double>()))
+        << what << ": gradient of input " << i;
+  }
+}
+
+// A random sparse [n, n] matrix with 1 to 9 entries per row (an empty row as well), not symmetric.
+torch::Tensor RandomAdjacency(int64_t n) {
+  std::vector<int64_t> rows, cols;
+  for (int64_t r = 0; r < n; ++r) {
+    const int64_t k = r == 3 ? 0 : 1 + (r * 7) % 9;
+    for (int64_t j = 0; j < k; ++j) {
+      rows.push_back(r);
+      cols.push_back((r * 13 + j * 31 + j * j) % n);
+    }
+  }
+  const auto nnz = static_cast<int64_t>(rows.size());
+  const torch::Tensor index = torch::stack({torch::tensor(rows), torch::tensor(cols)});
+  return torch::sparse_coo_tensor(index, torch::rand({nnz}) + 0.1, {n, n}).coalesce();
+}
+
+TEST(FusedOps, GraphProductMatchesTheSparseProductWithAndWithoutReluAndItsGradient) {
+  torch::manual_seed(1);
+  const int64_t n = 300;
+  const torch::Tensor adj = RandomAdjacency(n);
+  const GraphAdjacency a(adj);
+  for (int64_t width : {3, 37, 256}) {  // the first layer's width, a vector tail, the encoder's width
+    for (bool relu : {false, true}) {
+      ExpectSameValuesAndGradients(
+          {torch::randn({n, width})}, [&](const auto& x) { return GraphProduct(a, x[0], relu); },
+          [&](const auto& x) {
+            const torch::Tensor y = torch::mm(adj, x[0]);
+            return relu ? torch::relu(y) : y;
+          },
+          1e-5, "width " + std::to_string(width) + (relu ? " with ReLU" : ""));
+    }
+  }
+  EXPECT_THROW(GraphAdjacency(torch::eye(4)), Error);                           // dense
+  EXPECT_THROW(GraphProduct(a, torch::randn({n + 1, 8})), Error);                // rows do not match
+}
+
+TEST(FusedOps, RowNormalizeMatchesNormalizeIncludingAZeroRow) {
+  torch::manual_seed(2);
+  torch::Tensor h = torch::randn({70, 512}) * 0.3;
+  h[5].zero_();  // below eps: divided by eps, no gradient through the norm
+  namespace F = torch::nn::functional;
+  ExpectSameValuesAndGradients(
+      {h}, [](const auto& x) { return RowNormalize(x[0]); },
+      [](const auto& x) { return F::normalize(x[0], F::NormalizeFuncOptions().dim(1)); }, 1e-5, "normalise");
+  ExpectSameValuesAndGradients(
+      {torch::randn({9, 13})}, [](const auto& x) { return RowNormalize(x[0]); },
+      [](const auto& x) { return F::normalize(x[0], F::NormalizeFuncOptions().dim(1)); }, 1e-5, "width 13");
+}
+
+TEST(FusedOps, LinearReluLinearReluDotAndAddReluMatchLibTorch) {
+  torch::manual_seed(3);
+  // 1100 rows: two bias blocks of 512 and a partial one.
+  const std::vector<torch::Tensor> linear = {torch::randn({1100, 67}), torch::randn({36, 67}) * 0.2, torch::randn({36})};
+  ExpectSameValuesAndGradients(
+      linear, [](const auto& x) { return LinearRelu(x[0], x[1], x[2]); },
+      [](const auto& x) { return torch::relu(torch::addmm(x[2], x[0], x[1].t())); }, 1e-5, "linear + ReLU");
+  std::vector<torch::Tensor> dot = linear;
+  dot.push_back(torch::randn({36}));
+  dot.push_back(torch::randn({1}));
+  ExpectSameValuesAndGradients(
+      dot, [](const auto& x) { return LinearReluDot(x[0], x[1], x[2], x[3], x[4]); },
+      [](const auto& x) { return torch::mv(torch::relu(torch::addmm(x[2], x[0], x[1].t())), x[3]) + x[4]; }, 1e-5,
+      "linear + ReLU + output layer");
+  for (int64_t a_batch : {4, 1}) {  // per sample, and one object shared by the batch (inference)
+    ExpectSameValuesAndGradients(
+        {torch::randn({a_batch, 50, 20}), torch::randn({4, 20})}, [](const auto& x) { return AddRelu(x[0], x[1]); },
+        [](const auto& x) { return torch::relu(x[0] + x[1].unsqueeze(1)); }, 1e-5,
+        "add + ReLU, batch " + std::to_string(a_batch));
+  }
+  EXPECT_THROW(AddRelu(torch::randn({3, 5, 4}), torch::randn({2, 4})), Error);
+}
+
+TEST(FusedOps, NanStaysNanAsInLibTorch) {
+  const GraphAdjacency identity(torch::eye(2).to_sparse());
+  const torch::Tensor nan = torch::full({2, 40}, NAN);
+  EXPECT_TRUE(std::isnan(GraphProduct(identity, nan, true)[0][0].item<float>()));
+  EXPECT_TRUE(std::isnan(LinearRelu(nan, torch::ones({3, 40}), torch::zeros({3}))[0][0].item<float>()));
+  EXPECT_TRUE(std::isnan(AddRelu(torch::full({1, 2, 3}, NAN), torch::zeros({2, 3}))[1][1][1].item<float>()));
+  EXPECT_TRUE(std::isnan(RowNormalize(nan)[1][7].item<float>()));
+}
+
+}  // namespace
+}  // namespace geomatch
