@@ -139,6 +139,51 @@ GEOMATCH_ROW_KERNEL void ScaledResidual(const float* g, const float* y, float do
   for (; j < c; ++j) out[j] = (g[j] - y[j] * dot) * scale;
 }
 
+// out[i] = a . b_i for the k rows b_i of b [k, c]. Six rows (the keypoints) at once in registers,
+// any other k one dot product after another.
+GEOMATCH_ROW_KERNEL void RowDots(const float* a, const float* b, int64_t k, int64_t c, float* out) {
+  if (k != 6 || c % 8 != 0) {
+    for (int64_t i = 0; i < k; ++i) out[i] = Dot(a, b + i * c, c);
+    return;
+  }
+  Float8 acc[6] = {};
+  for (int64_t j = 0; j < c; j += 8) {
+    const Float8 av = GEOMATCH_LOAD8(a + j);
+    for (int i = 0; i < 6; ++i) acc[i] += av * GEOMATCH_LOAD8(b + i * c + j);
+  }
+  for (int i = 0; i < 6; ++i) {
+    float sum = 0;
+    for (int q = 0; q < 8; ++q) sum += acc[i][q];
+    out[i] = sum;
+  }
+}
+
+// Backward of RowDots for one row: da = sum_i g_i b_i (written), db_i += g_i a (accumulated).
+GEOMATCH_ROW_KERNEL void RowDotsBackward(const float* a, const float* b, const float* g, int64_t k, int64_t c,
+                                         float* da, float* db) {
+  int64_t j = 0;
+  if (k == 6) {
+    for (; j + 8 <= c; j += 8) {
+      const Float8 av = GEOMATCH_LOAD8(a + j);
+      Float8 acc = {};
+      for (int i = 0; i < 6; ++i) {
+        acc += g[i] * GEOMATCH_LOAD8(b + i * c + j);
+        const Float8 d = GEOMATCH_LOAD8(db + i * c + j) + g[i] * av;
+        Store8(db + i * c + j, &d);
+      }
+      Store8(da + j, &acc);
+    }
+  }
+  for (; j < c; ++j) {
+    float acc = 0;
+    for (int64_t i = 0; i < k; ++i) {
+      acc += g[i] * b[i * c + j];
+      db[i * c + j] += g[i] * a[j];
+    }
+    da[j] = acc;
+  }
+}
+
 // out = M h for M given as CSR (row pointers, columns, values), h [cols, C] contiguous float; with
 // `mask` defined, h's entries count only where mask's are positive; with `relu`, out is clamped at 0.
 torch::Tensor CsrTimesDense(const torch::Tensor& row_ptr, const torch::Tensor& cols, const torch::Tensor& values,
@@ -230,6 +275,46 @@ class LinearReluDotFunction : public torch::autograd::Function<LinearReluDotFunc
     const auto [g, sums] = MaskAndBlockSums(s[3], s[2], LinearReluFunction::kBlock, g_out);
     torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, s[1]) : torch::Tensor();
     return {dx, torch::mm(g.t(), s[0]), sums.sum(0), torch::mv(s[2].t(), g_out), g_out.sum().reshape({1})};
+  }
+};
+
+// y[b, n, i] = a[b, n] . k[b, i] for a [B, N, E] and k [B, K, E]; backward in one pass over a.
+class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFunction> {
+ public:
+  static constexpr int64_t kBlock = 512;  // rows per partial sum of k's gradient
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& a_in, const torch::Tensor& k_in) {
+    const torch::Tensor a = a_in.contiguous(), k = k_in.contiguous();
+    const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
+    torch::Tensor y = torch::empty({batch, n, nk}, a.options());
+    const float* ap = a.data_ptr<float>();
+    const float* kp = k.data_ptr<float>();
+    float* yp = y.data_ptr<float>();
+    at::parallel_for(0, batch * n, kRowGrain, [&](int64_t r0, int64_t r1) {
+      for (int64_t r = r0; r < r1; ++r) RowDots(ap + r * e, kp + (r / n) * nk * e, nk, e, yp + r * nk);
+    });
+    ctx->save_for_backward({a, k});
+    return y;
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list s = ctx->get_saved_variables();
+    const torch::Tensor &a = s[0], &k = s[1], g = grad[0].contiguous();
+    const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
+    const int64_t blocks_per_sample = (n + kBlock - 1) / kBlock;
+    torch::Tensor da = torch::empty_like(a), partial = torch::zeros({batch, blocks_per_sample, nk, e}, a.options());
+    const float* ap = a.data_ptr<float>();
+    const float* kp = k.data_ptr<float>();
+    const float* gp = g.data_ptr<float>();
+    float* dap = da.data_ptr<float>();
+    float* pp = partial.data_ptr<float>();
+    at::parallel_for(0, batch * blocks_per_sample, 1, [&](int64_t b0, int64_t b1) {
+      for (int64_t blk = b0; blk < b1; ++blk) {
+        const int64_t sample = blk / blocks_per_sample, first = (blk % blocks_per_sample) * kBlock;
+        for (int64_t r = sample * n + first; r < sample * n + std::min(n, first + kBlock); ++r) {
+          RowDotsBackward(ap + r * e, kp + sample * nk * e, gp + r * nk, nk, e, dap + r * e, pp + blk * nk * e);
+        }
+      }
+    });
+    return {da, partial.sum(1)};
   }
 };
 
@@ -355,6 +440,14 @@ torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, cons
                             const torch::Tensor& d) {
   if (!OnCpuAsFloat(x)) return torch::mv(torch::relu(torch::addmm(b, x, w.t())), u) + d;
   return LinearReluDotFunction::apply(x, w, b, u, d);
+}
+
+torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k) {
+  if (a.dim() != 3 || k.dim() != 3 || a.size(0) != k.size(0) || a.size(2) != k.size(2)) {
+    throw Error("batched row dots: expected [B, N, E] and [B, K, E]");
+  }
+  if (!OnCpuAsFloat(a) || !OnCpuAsFloat(k)) return torch::bmm(a, k.transpose(1, 2));
+  return BatchedRowDotsFunction::apply(a, k);
 }
 
 torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c) {

@@ -8,6 +8,7 @@
 //                   pass (about 8 ms for 16384 rows); this one keeps A^T from the start
 //   RowNormalize    h / max(|h|, 1e-12) row by row, as torch::nn::functional::normalize, in one
 //                   pass each way instead of five
+//   BatchedRowDots  the P_F logits: each object vertex's embedding against the K keypoints' ones
 //   LinearRelu, LinearReluDot, AddRelu  a ReLU after a linear layer or a broadcast sum: the backward
 //                   pass masks the gradient and sums it for the bias in one pass instead of three
 // All fall back to LibTorch's own operators for tensors that are not float32 on the CPU.
@@ -33,6 +34,10 @@ torch::Tensor LinearRelu(const torch::Tensor& x, const torch::Tensor& w, const t
 // max(x W^T + b, 0) . u + d for u [O], d [1]: LinearRelu followed by a layer with one output, [R].
 torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b, const torch::Tensor& u,
                             const torch::Tensor& d);
+
+// a k^T per sample: [B, N, E] x [B, K, E] -> [B, N, K] for a small K (the keypoints), as torch::bmm
+// with a transposed k, whose backward pass BLAS runs at a few GFLOP/s at K = 6.
+torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k);
 
 // max(a + c, 0) for a [B, N, R] (or [1, N, R], broadcast) and c [B, R] broadcast over N.
 torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c);

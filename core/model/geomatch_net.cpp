@@ -59,7 +59,7 @@ GeoMatchNetImpl::Encoded GeoMatchNetImpl::Encode(const GraphBatch& batch) {
   // The paper's keypoint k: the hand embedding at keypoint k's graph vertex.
   const torch::Tensor index = batch.keypoints.unsqueeze(2).expand({-1, -1, e.hand.size(2)});
   const torch::Tensor at_keypoints = torch::gather(e.hand, 1, index);  // [B, 6, E]
-  e.likelihood = torch::bmm(e.object, at_keypoints.transpose(1, 2)) * log_logit_scale_.exp();  // [B, N, 6]
+  e.likelihood = BatchedRowDots(e.object, at_keypoints) * log_logit_scale_.exp();  // [B, N, 6]
   e.object_proj = object_proj_->forward(e.object);
   e.hand_proj = hand_proj_->forward(at_keypoints);
   return e;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <functional>
 
 #include "core/common/error.h"
@@ -110,6 +111,19 @@ TEST(FusedOps, LinearReluLinearReluDotAndAddReluMatchLibTorch) {
         "add + ReLU, batch " + std::to_string(a_batch));
   }
   EXPECT_THROW(AddRelu(torch::randn({3, 5, 4}), torch::randn({2, 4})), Error);
+}
+
+TEST(FusedOps, BatchedRowDotsMatchTheBatchedProductForSixKeypointsAndOtherCounts) {
+  torch::manual_seed(4);
+  // Six keypoints (the register path) over 1100 vertices (two blocks and a part), and other shapes
+  // (the generic path, a width with a tail).
+  for (const auto& [n, k, e] : std::vector<std::array<int64_t, 3>>{{1100, 6, 64}, {30, 6, 13}, {40, 3, 24}}) {
+    ExpectSameValuesAndGradients(
+        {torch::randn({2, n, e}), torch::randn({2, k, e})}, [](const auto& x) { return BatchedRowDots(x[0], x[1]); },
+        [](const auto& x) { return torch::bmm(x[0], x[1].transpose(1, 2)); }, 1e-5,
+        "N " + std::to_string(n) + ", K " + std::to_string(k) + ", E " + std::to_string(e));
+  }
+  EXPECT_THROW(BatchedRowDots(torch::randn({2, 5, 4}), torch::randn({3, 6, 4})), Error);
 }
 
 TEST(FusedOps, NanStaysNanAsInLibTorch) {
