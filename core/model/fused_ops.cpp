@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/hand/keypoints.h"
 
 namespace geomatch {
 namespace {
@@ -15,6 +16,8 @@ using torch::autograd::variable_list;
 
 constexpr double kNormEps = 1e-12;  // torch::nn::functional::normalize's default
 constexpr int64_t kRowGrain = 128;  // rows per task of at::parallel_for
+// Rows per partial column sum (bias and keypoint gradients): the same sums for any thread count.
+constexpr int64_t kSumBlock = 512;
 
 bool OnCpuAsFloat(const torch::Tensor& t) { return t.device().is_cpu() && t.scalar_type() == torch::kFloat; }
 
@@ -139,19 +142,19 @@ GEOMATCH_ROW_KERNEL void ScaledResidual(const float* g, const float* y, float do
   for (; j < c; ++j) out[j] = (g[j] - y[j] * dot) * scale;
 }
 
-// out[i] = a . b_i for the k rows b_i of b [k, c]. Six rows (the keypoints) at once in registers,
-// any other k one dot product after another.
+// out[i] = a . b_i for the k rows b_i of b [k, c]. The keypoints' rows at once in registers, any
+// other k one dot product after another.
 GEOMATCH_ROW_KERNEL void RowDots(const float* a, const float* b, int64_t k, int64_t c, float* out) {
-  if (k != 6 || c % 8 != 0) {
+  if (k != kNumKeypoints || c % 8 != 0) {
     for (int64_t i = 0; i < k; ++i) out[i] = Dot(a, b + i * c, c);
     return;
   }
-  Float8 acc[6] = {};
+  Float8 acc[kNumKeypoints] = {};
   for (int64_t j = 0; j < c; j += 8) {
     const Float8 av = GEOMATCH_LOAD8(a + j);
-    for (int i = 0; i < 6; ++i) acc[i] += av * GEOMATCH_LOAD8(b + i * c + j);
+    for (int i = 0; i < kNumKeypoints; ++i) acc[i] += av * GEOMATCH_LOAD8(b + i * c + j);
   }
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < kNumKeypoints; ++i) {
     float sum = 0;
     for (int q = 0; q < 8; ++q) sum += acc[i][q];
     out[i] = sum;
@@ -162,11 +165,11 @@ GEOMATCH_ROW_KERNEL void RowDots(const float* a, const float* b, int64_t k, int6
 GEOMATCH_ROW_KERNEL void RowDotsBackward(const float* a, const float* b, const float* g, int64_t k, int64_t c,
                                          float* da, float* db) {
   int64_t j = 0;
-  if (k == 6) {
+  if (k == kNumKeypoints) {
     for (; j + 8 <= c; j += 8) {
       const Float8 av = GEOMATCH_LOAD8(a + j);
       Float8 acc = {};
-      for (int i = 0; i < 6; ++i) {
+      for (int i = 0; i < kNumKeypoints; ++i) {
         acc += g[i] * GEOMATCH_LOAD8(b + i * c + j);
         const Float8 d = GEOMATCH_LOAD8(db + i * c + j) + g[i] * av;
         Store8(db + i * c + j, &d);
@@ -239,22 +242,34 @@ class GraphProductFunction : public torch::autograd::Function<GraphProductFuncti
   }
 };
 
+// max(x W^T + b, 0), the ReLU in place on the product's output.
+torch::Tensor AddmmRelu(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  torch::Tensor y = torch::addmm(b, x, w.t());
+  y.clamp_min_(0);
+  return y;
+}
+
+// A linear layer's gradients {x (if asked), W, b} from g, the gradient before its ReLU, and g's
+// block column sums.
+variable_list LinearGrads(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& g,
+                          const torch::Tensor& sums) {
+  torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, w) : torch::Tensor();
+  return {dx, torch::mm(g.t(), x), sums.sum(0)};
+}
+
 // y = max(x W^T + b, 0) with one pass in the backward pass for the ReLU's mask and b's gradient.
 class LinearReluFunction : public torch::autograd::Function<LinearReluFunction> {
  public:
-  static constexpr int64_t kBlock = 512;  // rows per partial bias sum: the same sums for any thread count
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w,
                                const torch::Tensor& b) {
-    torch::Tensor y = torch::addmm(b, x, w.t());
-    y.clamp_min_(0);
+    torch::Tensor y = AddmmRelu(x, w, b);
     ctx->save_for_backward({x, w, y});
     return y;
   }
   static variable_list backward(AutogradContext* ctx, variable_list grad) {
     const variable_list s = ctx->get_saved_variables();
-    const auto [g, sums] = MaskAndBlockSums(grad[0], s[2], kBlock);
-    torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, s[1]) : torch::Tensor();
-    return {dx, torch::mm(g.t(), s[0]), sums.sum(0)};
+    const auto [g, sums] = MaskAndBlockSums(grad[0], s[2], kSumBlock);
+    return LinearGrads(ctx, s[0], s[1], g, sums);
   }
 };
 
@@ -264,24 +279,24 @@ class LinearReluDotFunction : public torch::autograd::Function<LinearReluDotFunc
  public:
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w,
                                const torch::Tensor& b, const torch::Tensor& u, const torch::Tensor& d) {
-    torch::Tensor y = torch::addmm(b, x, w.t());
-    y.clamp_min_(0);
+    torch::Tensor y = AddmmRelu(x, w, b);
     ctx->save_for_backward({x, w, y, u});
     return torch::mv(y, u) + d;
   }
   static variable_list backward(AutogradContext* ctx, variable_list grad) {
     const variable_list s = ctx->get_saved_variables();
     const torch::Tensor g_out = grad[0].contiguous();
-    const auto [g, sums] = MaskAndBlockSums(s[3], s[2], LinearReluFunction::kBlock, g_out);
-    torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, s[1]) : torch::Tensor();
-    return {dx, torch::mm(g.t(), s[0]), sums.sum(0), torch::mv(s[2].t(), g_out), g_out.sum().reshape({1})};
+    const auto [g, sums] = MaskAndBlockSums(s[3], s[2], kSumBlock, g_out);
+    variable_list grads = LinearGrads(ctx, s[0], s[1], g, sums);
+    grads.push_back(torch::mv(s[2].t(), g_out));
+    grads.push_back(g_out.sum().reshape({1}));
+    return grads;
   }
 };
 
 // y[b, n, i] = a[b, n] . k[b, i] for a [B, N, E] and k [B, K, E]; backward in one pass over a.
 class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFunction> {
  public:
-  static constexpr int64_t kBlock = 512;  // rows per partial sum of k's gradient
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& a_in, const torch::Tensor& k_in) {
     const torch::Tensor a = a_in.contiguous(), k = k_in.contiguous();
     const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
@@ -299,7 +314,7 @@ class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFu
     const variable_list s = ctx->get_saved_variables();
     const torch::Tensor &a = s[0], &k = s[1], g = grad[0].contiguous();
     const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
-    const int64_t blocks_per_sample = (n + kBlock - 1) / kBlock;
+    const int64_t blocks_per_sample = (n + kSumBlock - 1) / kSumBlock;
     torch::Tensor da = torch::empty_like(a), partial = torch::zeros({batch, blocks_per_sample, nk, e}, a.options());
     const float* ap = a.data_ptr<float>();
     const float* kp = k.data_ptr<float>();
@@ -308,8 +323,8 @@ class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFu
     float* pp = partial.data_ptr<float>();
     at::parallel_for(0, batch * blocks_per_sample, 1, [&](int64_t b0, int64_t b1) {
       for (int64_t blk = b0; blk < b1; ++blk) {
-        const int64_t sample = blk / blocks_per_sample, first = (blk % blocks_per_sample) * kBlock;
-        for (int64_t r = sample * n + first; r < sample * n + std::min(n, first + kBlock); ++r) {
+        const int64_t sample = blk / blocks_per_sample, first = (blk % blocks_per_sample) * kSumBlock;
+        for (int64_t r = sample * n + first; r < sample * n + std::min(n, first + kSumBlock); ++r) {
           RowDotsBackward(ap + r * e, kp + sample * nk * e, gp + r * nk, nk, e, dap + r * e, pp + blk * nk * e);
         }
       }

@@ -146,7 +146,14 @@ torch::Tensor SparseFromCsr(const std::vector<int64_t>& row_ptr, const std::vect
   std::copy(rows.begin(), rows.end(), index[0].data_ptr<int64_t>());
   std::copy(cols.begin(), cols.end(), index[1].data_ptr<int64_t>());
   torch::Tensor v = torch::from_blob(const_cast<float*>(values.data()), {nnz}, torch::kFloat32).clone();
-  return torch::sparse_coo_tensor(index, v, {n, n}).coalesce();
+  // CSR whose columns rise within each row is already in COO's coalesced order (the k-NN graphs
+  // and their block diagonals are): no sort, which took about 8 ms for a batch of 16384 rows.
+  bool sorted = true;
+  for (int64_t r = 0; r < n && sorted; ++r) {
+    for (int64_t k = row_ptr[r] + 1; k < row_ptr[r + 1]; ++k) sorted = sorted && cols[k - 1] < cols[k];
+  }
+  if (!sorted) return torch::sparse_coo_tensor(index, v, {n, n}).coalesce();
+  return torch::sparse_coo_tensor(index, v, {n, n})._coalesced_(true);
 }
 
 }  // namespace geomatch

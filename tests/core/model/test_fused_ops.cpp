@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/model/fused_ops.h"
+#include "core/model/geomatch_net.h"
 
 namespace geomatch {
 namespace {
@@ -75,6 +76,19 @@ TEST(FusedOps, GraphProductMatchesTheSparseProductWithAndWithoutReluAndItsGradie
   }
   EXPECT_THROW(GraphAdjacency(torch::eye(4)), Error);                           // dense
   EXPECT_THROW(GraphProduct(a, torch::randn({n + 1, 8})), Error);                // rows do not match
+}
+
+TEST(FusedOps, SparseFromCsrIsCoalescedWhetherOrNotItsColumnsAreSorted) {
+  // [[3, 2], [0, 4]] with row 0's entries in column order, and against it.
+  const torch::Tensor dense = torch::tensor({3.0f, 2.0f, 0.0f, 4.0f}).reshape({2, 2});
+  for (const auto& [cols, values] : std::vector<std::pair<std::vector<int64_t>, std::vector<float>>>{
+           {{0, 1, 1}, {3, 2, 4}}, {{1, 0, 1}, {2, 3, 4}}}) {
+    const torch::Tensor a = SparseFromCsr({0, 2, 3}, cols, values, 2);
+    EXPECT_TRUE(a.is_coalesced());
+    EXPECT_TRUE(torch::equal(a.to_dense(), dense));
+    const torch::Tensor h = torch::randn({2, 5});
+    EXPECT_LT(MaxDiff(GraphProduct(GraphAdjacency(a), h), torch::mm(dense, h)), 1e-6);
+  }
 }
 
 TEST(FusedOps, RowNormalizeMatchesNormalizeIncludingAZeroRow) {
