@@ -97,9 +97,10 @@ GEOMATCH_ROW_KERNEL void CsrRows(const int64_t* rp, const int64_t* col, const fl
 
 // Rows [begin, end) of a gradient masked where y > 0 (a ReLU's backward pass) into out, and their
 // column sums added to sums[c] in row order. The gradient is g's rows, or with `scale` the outer
-// product scale[r] g[0..c) (the backward pass of a product with the vector g).
+// product scale[r] g[0..c) (the backward pass of a product with the vector g); then, with
+// `scaled_y_sums`, the sums of scale[r] y[r] are added to it as well (that vector's gradient).
 GEOMATCH_ROW_KERNEL void MaskRowsAndSum(const float* g, const float* scale, const float* y, int64_t c, int64_t begin,
-                                        int64_t end, float* out, float* sums) {
+                                        int64_t end, float* out, float* sums, float* scaled_y_sums) {
   for (int64_t r = begin; r < end; ++r) {
     const int64_t at = r * c;
     const float* gr = scale ? g : g + at;
@@ -113,11 +114,51 @@ GEOMATCH_ROW_KERNEL void MaskRowsAndSum(const float* g, const float* scale, cons
       Float8 s = GEOMATCH_LOAD8(sums + j);
       s += m;
       Store8(sums + j, &s);
+      if (scaled_y_sums) {
+        const Float8 ys = GEOMATCH_LOAD8(scaled_y_sums + j) + s_r * GEOMATCH_LOAD8(y + at + j);
+        Store8(scaled_y_sums + j, &ys);
+      }
     }
     for (; j < c; ++j) {
       out[at + j] = Masked(gr[j], y + at + j) * s_r;
       sums[j] += out[at + j];
+      if (scaled_y_sums) scaled_y_sums[j] += s_r * y[at + j];
     }
+  }
+}
+
+// A row clamped at 0 in place, and its dot product with u (NaN stays NaN, as in torch::relu).
+GEOMATCH_ROW_KERNEL float ReluDotRow(float* y, const float* u, int64_t c) {
+  const Float8 zero = {};
+  Float8 part = {};
+  int64_t j = 0;
+  for (; j + 8 <= c; j += 8) {
+    Float8 v = GEOMATCH_LOAD8(y + j);
+    v = v < zero ? zero : v;
+    Store8(y + j, &v);
+    part += v * GEOMATCH_LOAD8(u + j);
+  }
+  float sum = 0;
+  for (; j < c; ++j) {
+    y[j] = y[j] < 0.0f ? 0.0f : y[j];
+    sum += y[j] * u[j];
+  }
+  for (int q = 0; q < 8; ++q) sum += part[q];
+  return sum;
+}
+
+// y = max(a + b, 0) over one row of width c.
+GEOMATCH_ROW_KERNEL void AddReluRow(const float* a, const float* b, int64_t c, float* y) {
+  const Float8 zero = {};
+  int64_t j = 0;
+  for (; j + 8 <= c; j += 8) {
+    Float8 v = GEOMATCH_LOAD8(a + j) + GEOMATCH_LOAD8(b + j);
+    v = v < zero ? zero : v;
+    Store8(y + j, &v);
+  }
+  for (; j < c; ++j) {
+    const float v = a[j] + b[j];
+    y[j] = v < 0.0f ? 0.0f : v;
   }
 }
 
@@ -207,19 +248,24 @@ torch::Tensor CsrTimesDense(const torch::Tensor& row_ptr, const torch::Tensor& c
 // The gradient masked where y > 0, and its column sums over each block of `block` consecutive rows
 // [rows / block, C]. The gradient is `grad` (y's shape), or with `scale` [rows] defined the outer
 // product of scale and the vector grad [C].
+// With `scaled_y_sums`, also the block sums of scale[r] y[r] (scale must be defined).
 std::pair<torch::Tensor, torch::Tensor> MaskAndBlockSums(const torch::Tensor& grad, const torch::Tensor& y,
-                                                         int64_t block, const torch::Tensor& scale = {}) {
+                                                         int64_t block, const torch::Tensor& scale = {},
+                                                         torch::Tensor* scaled_y_sums = nullptr) {
   const torch::Tensor g = grad.contiguous(), sc = scale.defined() ? scale.contiguous() : scale;
   const int64_t c = y.size(-1), rows = y.numel() / c, blocks = (rows + block - 1) / block;
   torch::Tensor out = torch::empty_like(y), sums = torch::zeros({blocks, c}, y.options());
+  if (scaled_y_sums) *scaled_y_sums = torch::zeros({blocks, c}, y.options());
   const float* gp = g.data_ptr<float>();
   const float* scp = sc.defined() ? sc.data_ptr<float>() : nullptr;
   const float* yp = y.data_ptr<float>();
   float* op = out.data_ptr<float>();
   float* sp = sums.data_ptr<float>();
+  float* ysp = scaled_y_sums ? scaled_y_sums->data_ptr<float>() : nullptr;
   at::parallel_for(0, blocks, 1, [&](int64_t b0, int64_t b1) {
     for (int64_t b = b0; b < b1; ++b) {
-      MaskRowsAndSum(gp, scp, yp, c, b * block, std::min(rows, (b + 1) * block), op, sp + b * c);
+      MaskRowsAndSum(gp, scp, yp, c, b * block, std::min(rows, (b + 1) * block), op, sp + b * c,
+                     ysp ? ysp + b * c : nullptr);
     }
   });
   return {out, sums};
@@ -279,16 +325,28 @@ class LinearReluDotFunction : public torch::autograd::Function<LinearReluDotFunc
  public:
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w,
                                const torch::Tensor& b, const torch::Tensor& u, const torch::Tensor& d) {
-    torch::Tensor y = AddmmRelu(x, w, b);
-    ctx->save_for_backward({x, w, y, u});
-    return torch::mv(y, u) + d;
+    // The ReLU and the dot product with u in one pass over the product's output.
+    torch::Tensor y = torch::addmm(b, x, w.t());
+    const torch::Tensor uc = u.contiguous();
+    const int64_t rows = y.size(0), c = y.size(1);
+    torch::Tensor out = torch::empty({rows}, y.options());
+    float* yp = y.data_ptr<float>();
+    const float* up = uc.data_ptr<float>();
+    const float dv = d.item<float>();
+    float* op = out.data_ptr<float>();
+    at::parallel_for(0, rows, kRowGrain, [&](int64_t begin, int64_t end) {
+      for (int64_t r = begin; r < end; ++r) op[r] = ReluDotRow(yp + r * c, up, c) + dv;
+    });
+    ctx->save_for_backward({x, w, y, uc});
+    return out;
   }
   static variable_list backward(AutogradContext* ctx, variable_list grad) {
     const variable_list s = ctx->get_saved_variables();
     const torch::Tensor g_out = grad[0].contiguous();
-    const auto [g, sums] = MaskAndBlockSums(s[3], s[2], kSumBlock, g_out);
+    torch::Tensor u_sums;  // u's gradient y^T g_out, in the same pass as the mask
+    const auto [g, sums] = MaskAndBlockSums(s[3], s[2], kSumBlock, g_out, &u_sums);
     variable_list grads = LinearGrads(ctx, s[0], s[1], g, sums);
-    grads.push_back(torch::mv(s[2].t(), g_out));
+    grads.push_back(u_sums.sum(0));
     grads.push_back(g_out.sum().reshape({1}));
     return grads;
   }
@@ -337,7 +395,18 @@ class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFu
 class AddReluFunction : public torch::autograd::Function<AddReluFunction> {
  public:
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& a, const torch::Tensor& c) {
-    torch::Tensor y = (a + c.unsqueeze(1)).clamp_min_(0);
+    const torch::Tensor ac = a.contiguous(), cc = c.contiguous();
+    const int64_t batch = cc.size(0), n = ac.size(1), width = ac.size(2);
+    const bool shared = ac.size(0) == 1;  // one object for every sample (inference)
+    torch::Tensor y = torch::empty({batch, n, width}, a.options());
+    const float* ap = ac.data_ptr<float>();
+    const float* cp = cc.data_ptr<float>();
+    float* yp = y.data_ptr<float>();
+    at::parallel_for(0, batch * n, kRowGrain, [&](int64_t begin, int64_t end) {
+      for (int64_t r = begin; r < end; ++r) {
+        AddReluRow(ap + (shared ? r % n : r) * width, cp + (r / n) * width, width, yp + r * width);
+      }
+    });
     ctx->save_for_backward({y});
     ctx->saved_data["a_batch"] = a.size(0);
     return y;

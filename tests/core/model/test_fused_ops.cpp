@@ -146,6 +146,8 @@ TEST(FusedOps, NanStaysNanAsInLibTorch) {
   EXPECT_TRUE(std::isnan(GraphProduct(identity, nan, true)[0][0].item<float>()));
   EXPECT_TRUE(std::isnan(LinearRelu(nan, torch::ones({3, 40}), torch::zeros({3}))[0][0].item<float>()));
   EXPECT_TRUE(std::isnan(AddRelu(torch::full({1, 2, 3}, NAN), torch::zeros({2, 3}))[1][1][1].item<float>()));
+  EXPECT_TRUE(std::isnan(
+      LinearReluDot(nan, torch::ones({3, 40}), torch::zeros({3}), torch::ones({3}), torch::zeros({1}))[1].item<float>()));
   EXPECT_TRUE(std::isnan(RowNormalize(nan)[1][7].item<float>()));
 }
 
