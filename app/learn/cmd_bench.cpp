@@ -91,19 +91,18 @@ double StepFlops(const ModelConfig& c) {
   return 3 * 2 * macs * c.batch;
 }
 
-// The machine's matrix-multiply peak (FLOP/s), measured now on the encoder's widest shape.
-double MatmulPeak(int hidden) {
-  const int64_t h = hidden;
-  const torch::Tensor x = torch::randn({8192, h}), w = torch::randn({h, h});
+// The machine's matrix-multiply rate (FLOP/s) now, on the encoder's widest shape: the median of
+// five products (about 35 ms at the paper preset). `y` is preallocated, so it times the
+// product, not page faults.
+double MatmulPeak(const torch::Tensor& x, const torch::Tensor& w, torch::Tensor& y) {
   std::vector<double> mm;
-  torch::Tensor y = torch::empty({8192, h});  // preallocated: times the product, not page faults
   for (int s = 0; s < 6; ++s) {
     const auto t0 = std::chrono::steady_clock::now();
     torch::mm_out(y, x, w.t());
     if (s > 0) mm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(mm.begin(), mm.end());
-  return 2.0 * 8192 * h * h / mm[mm.size() / 2];
+  return 2.0 * x.size(0) * x.size(1) * w.size(0) / mm[mm.size() / 2];
 }
 
 // Timings at a preset on synthetic clouds (sphere and box samples): a training step
@@ -167,9 +166,22 @@ void RunBench(const BenchArgs& a) {
     auto s = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
     return std::array<double, 4>{s(t0, t3), s(t0, t1), s(t1, t2), s(t2, t3)};
   };
+  // The peak is measured just before and just after every timed step, and each step's share is
+  // taken against the mean of the two: the machine's speed drifts by 20% and more within a
+  // minute, and a peak measured once at the end compared steps with another moment's machine.
+  const torch::Tensor peak_x = torch::randn({8192, c.hidden}), peak_w = torch::randn({c.hidden, c.hidden});
+  torch::Tensor peak_y = torch::empty({8192, c.hidden});
+  std::vector<double> peaks, shares;
+  const double flops = StepFlops(c);
   for (int s = 0; s < a.steps + 1; ++s) {
+    const double before = s > 0 ? peaks.back() : 0;
     const std::array<double, 4> t = train_step();
-    if (s == 0) continue;  // the first step allocates and warms up
+    if (s == 0) {  // the first step allocates and warms up
+      peaks.push_back(MatmulPeak(peak_x, peak_w, peak_y));
+      continue;
+    }
+    peaks.push_back(MatmulPeak(peak_x, peak_w, peak_y));
+    shares.push_back(flops / t[0] / ((before + peaks.back()) / 2));
     times.push_back(t[0]);
     forward.push_back(t[1]);
     backward.push_back(t[2]);
@@ -181,12 +193,16 @@ void RunBench(const BenchArgs& a) {
     return v[v.size() / 2];
   };
   const double step = median(times);
-  const double flops = StepFlops(c);
-  const double peak = MatmulPeak(c.hidden);
+  const double peak = median(peaks);
   std::printf("training step on %s, preset %s, batch %d, %d threads: median %.3f s per step, %.3f s per sample; "
-              "%.1f GFLOP/s = %.0f%% of the measured matmul peak (%.1f GFLOP/s)\n",
+              "%.1f GFLOP/s = %.0f%% of the measured matmul peak (median of each step against the peak measured "
+              "either side of it; peak median %.1f GFLOP/s)\n",
               device.str().c_str(), c.preset.c_str(), a.batch, torch::get_num_threads(), step, step / a.batch, flops / step / 1e9,
-              100 * flops / step / peak, peak / 1e9);
+              100 * median(shares), peak / 1e9);
+  std::sort(shares.begin(), shares.end());
+  std::sort(peaks.begin(), peaks.end());
+  std::printf("  share of the peak per step %.0f%%..%.0f%%, peak %.1f..%.1f GFLOP/s\n", 100 * shares.front(),
+              100 * shares.back(), peaks.front() / 1e9, peaks.back() / 1e9);
   std::printf("  of which forward and loss %.0f ms, backward %.0f ms, optimiser %.0f ms (medians)\n", 1000 * median(forward),
               1000 * median(backward), 1000 * median(update));
   // What the threads ran with (app/cli_util.h, SetLearnEnvironment): timings depend on it.
