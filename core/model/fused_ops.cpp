@@ -352,42 +352,81 @@ class LinearReluDotFunction : public torch::autograd::Function<LinearReluDotFunc
   }
 };
 
-// y[b, n, i] = a[b, n] . k[b, i] for a [B, N, E] and k [B, K, E]; backward in one pass over a.
+// y[b, n, i] = a[b, n] . k[b, i] for a [B, N, E] and k [B, K, E], both contiguous.
+torch::Tensor RowDotsForward(const torch::Tensor& a, const torch::Tensor& k) {
+  const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
+  torch::Tensor y = torch::empty({batch, n, nk}, a.options());
+  const float* ap = a.data_ptr<float>();
+  const float* kp = k.data_ptr<float>();
+  float* yp = y.data_ptr<float>();
+  at::parallel_for(0, batch * n, kRowGrain, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) RowDots(ap + r * e, kp + (r / n) * nk * e, nk, e, yp + r * nk);
+  });
+  return y;
+}
+
+// Its gradients {da, dk} from g [B, N, K], in one pass over a.
+std::pair<torch::Tensor, torch::Tensor> RowDotsGrads(const torch::Tensor& a, const torch::Tensor& k,
+                                                     const torch::Tensor& g_in) {
+  const torch::Tensor g = g_in.contiguous();
+  const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
+  const int64_t blocks_per_sample = (n + kSumBlock - 1) / kSumBlock;
+  torch::Tensor da = torch::empty_like(a), partial = torch::zeros({batch, blocks_per_sample, nk, e}, a.options());
+  const float* ap = a.data_ptr<float>();
+  const float* kp = k.data_ptr<float>();
+  const float* gp = g.data_ptr<float>();
+  float* dap = da.data_ptr<float>();
+  float* pp = partial.data_ptr<float>();
+  at::parallel_for(0, batch * blocks_per_sample, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t blk = b0; blk < b1; ++blk) {
+      const int64_t sample = blk / blocks_per_sample, first = (blk % blocks_per_sample) * kSumBlock;
+      for (int64_t r = sample * n + first; r < sample * n + std::min(n, first + kSumBlock); ++r) {
+        RowDotsBackward(ap + r * e, kp + sample * nk * e, gp + r * nk, nk, e, dap + r * e, pp + blk * nk * e);
+      }
+    }
+  });
+  return {da, partial.sum(1)};
+}
+
 class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFunction> {
  public:
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& a_in, const torch::Tensor& k_in) {
     const torch::Tensor a = a_in.contiguous(), k = k_in.contiguous();
-    const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
-    torch::Tensor y = torch::empty({batch, n, nk}, a.options());
-    const float* ap = a.data_ptr<float>();
-    const float* kp = k.data_ptr<float>();
-    float* yp = y.data_ptr<float>();
-    at::parallel_for(0, batch * n, kRowGrain, [&](int64_t r0, int64_t r1) {
-      for (int64_t r = r0; r < r1; ++r) RowDots(ap + r * e, kp + (r / n) * nk * e, nk, e, yp + r * nk);
-    });
     ctx->save_for_backward({a, k});
-    return y;
+    return RowDotsForward(a, k);
   }
   static variable_list backward(AutogradContext* ctx, variable_list grad) {
     const variable_list s = ctx->get_saved_variables();
-    const torch::Tensor &a = s[0], &k = s[1], g = grad[0].contiguous();
-    const int64_t batch = a.size(0), n = a.size(1), e = a.size(2), nk = k.size(1);
-    const int64_t blocks_per_sample = (n + kSumBlock - 1) / kSumBlock;
-    torch::Tensor da = torch::empty_like(a), partial = torch::zeros({batch, blocks_per_sample, nk, e}, a.options());
-    const float* ap = a.data_ptr<float>();
-    const float* kp = k.data_ptr<float>();
-    const float* gp = g.data_ptr<float>();
-    float* dap = da.data_ptr<float>();
-    float* pp = partial.data_ptr<float>();
-    at::parallel_for(0, batch * blocks_per_sample, 1, [&](int64_t b0, int64_t b1) {
-      for (int64_t blk = b0; blk < b1; ++blk) {
-        const int64_t sample = blk / blocks_per_sample, first = (blk % blocks_per_sample) * kSumBlock;
-        for (int64_t r = sample * n + first; r < sample * n + std::min(n, first + kSumBlock); ++r) {
-          RowDotsBackward(ap + r * e, kp + sample * nk * e, gp + r * nk, nk, e, dap + r * e, pp + blk * nk * e);
-        }
-      }
-    });
-    return {da, partial.sum(1)};
+    const auto [da, dk] = RowDotsGrads(s[0], s[1], grad[0]);
+    return {da, dk};
+  }
+};
+
+// {a k^T, a W^T}: the row dots and a bias-free projection of the same rows. Backward, the
+// projection's share of a's gradient goes into the dots' share by the product itself (beta 1):
+// no zeroing pass over a [B N, E] gradient and no separate sum of the two.
+class RowDotsAndProjectionFunction : public torch::autograd::Function<RowDotsAndProjectionFunction> {
+ public:
+  static variable_list forward(AutogradContext* ctx, const torch::Tensor& a_in, const torch::Tensor& k_in,
+                               const torch::Tensor& w) {
+    const torch::Tensor a = a_in.contiguous(), k = k_in.contiguous();
+    ctx->save_for_backward({a, k, w});
+    return {RowDotsForward(a, k), torch::matmul(a, w.t())};
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list s = ctx->get_saved_variables();
+    const torch::Tensor &a = s[0], &k = s[1], &w = s[2];
+    torch::Tensor da, dk;
+    if (grad[0].defined()) {
+      std::tie(da, dk) = RowDotsGrads(a, k, grad[0]);
+    } else {
+      da = torch::zeros_like(a);
+      dk = torch::zeros_like(k);
+    }
+    if (!grad[1].defined()) return {da, dk, torch::zeros_like(w)};
+    const torch::Tensor g = grad[1].reshape({-1, w.size(0)}), rows = a.view({-1, a.size(2)});
+    da.view({-1, a.size(2)}).addmm_(g, w);
+    return {da, dk, torch::mm(g.t(), rows)};
   }
 };
 
@@ -526,12 +565,27 @@ torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, cons
   return LinearReluDotFunction::apply(x, w, b, u, d);
 }
 
-torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k) {
+namespace {
+void CheckRowDotShapes(const torch::Tensor& a, const torch::Tensor& k) {
   if (a.dim() != 3 || k.dim() != 3 || a.size(0) != k.size(0) || a.size(2) != k.size(2)) {
     throw Error("batched row dots: expected [B, N, E] and [B, K, E]");
   }
+}
+}  // namespace
+
+torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k) {
+  CheckRowDotShapes(a, k);
   if (!OnCpuAsFloat(a) || !OnCpuAsFloat(k)) return torch::bmm(a, k.transpose(1, 2));
   return BatchedRowDotsFunction::apply(a, k);
+}
+
+std::pair<torch::Tensor, torch::Tensor> BatchedRowDotsAndProjection(const torch::Tensor& a, const torch::Tensor& k,
+                                                                    const torch::Tensor& w) {
+  CheckRowDotShapes(a, k);
+  if (w.dim() != 2 || w.size(1) != a.size(-1)) throw Error("row dots and projection: expected W [P, E]");
+  if (!OnCpuAsFloat(a) || !OnCpuAsFloat(k) || !OnCpuAsFloat(w)) return {BatchedRowDots(a, k), torch::matmul(a, w.t())};
+  const variable_list out = RowDotsAndProjectionFunction::apply(a, k, w);
+  return {out[0], out[1]};
 }
 
 torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c) {

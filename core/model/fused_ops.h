@@ -9,6 +9,7 @@
 //   RowNormalize    h / max(|h|, 1e-12) row by row, as torch::nn::functional::normalize, in one
 //                   pass each way instead of five
 //   BatchedRowDots  the P_F logits: each object vertex's embedding against the K keypoints' ones
+//                   (BatchedRowDotsAndProjection: with the object's projection for the AR modules)
 //   LinearRelu, LinearReluDot, AddRelu  a ReLU after a linear layer or a broadcast sum: the backward
 //                   pass masks the gradient and sums it for the bias in one pass instead of three
 // All fall back to LibTorch's own operators for tensors that are not float32 on the CPU.
@@ -38,6 +39,11 @@ torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, cons
 // a k^T per sample: [B, N, E] x [B, K, E] -> [B, N, K] for a small K (the keypoints), as torch::bmm
 // with a transposed k, whose backward pass BLAS runs at a few GFLOP/s at K = 6.
 torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k);
+
+// {a k^T, a W^T} for W [P, E]: BatchedRowDots and a bias-free projection of the same rows, whose
+// backward pass adds the projection's share of a's gradient in the product itself.
+std::pair<torch::Tensor, torch::Tensor> BatchedRowDotsAndProjection(const torch::Tensor& a, const torch::Tensor& k,
+                                                                    const torch::Tensor& w);
 
 // max(a + c, 0) for a [B, N, R] (or [1, N, R], broadcast) and c [B, R] broadcast over N.
 torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c);

@@ -59,8 +59,9 @@ GeoMatchNetImpl::Encoded GeoMatchNetImpl::Encode(const GraphBatch& batch) {
   // The paper's keypoint k: the hand embedding at keypoint k's graph vertex.
   const torch::Tensor index = batch.keypoints.unsqueeze(2).expand({-1, -1, e.hand.size(2)});
   const torch::Tensor at_keypoints = torch::gather(e.hand, 1, index);  // [B, 6, E]
-  e.likelihood = BatchedRowDots(e.object, at_keypoints) * log_logit_scale_.exp();  // [B, N, 6]
-  e.object_proj = object_proj_->forward(e.object);
+  auto [dots, object_proj] = BatchedRowDotsAndProjection(e.object, at_keypoints, object_proj_->weight);
+  e.likelihood = dots * log_logit_scale_.exp();  // [B, N, 6]
+  e.object_proj = std::move(object_proj);        // [B, N, P], object_proj_ has no bias
   e.hand_proj = hand_proj_->forward(at_keypoints);
   return e;
 }

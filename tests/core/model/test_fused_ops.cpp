@@ -140,6 +140,23 @@ TEST(FusedOps, BatchedRowDotsMatchTheBatchedProductForSixKeypointsAndOtherCounts
   EXPECT_THROW(BatchedRowDots(torch::randn({2, 5, 4}), torch::randn({3, 6, 4})), Error);
 }
 
+TEST(FusedOps, RowDotsAndProjectionMatchTheProductsTheyReplace) {
+  torch::manual_seed(5);
+  // The P_F logits and the object's projection together; both outputs carry a gradient back.
+  auto both = [](const std::pair<torch::Tensor, torch::Tensor>& y) {
+    return torch::cat({y.first.flatten(), y.second.flatten()});
+  };
+  ExpectSameValuesAndGradients(
+      {torch::randn({2, 1100, 64}), torch::randn({2, 6, 64}), torch::randn({12, 64})},
+      [&](const auto& x) { return both(BatchedRowDotsAndProjection(x[0], x[1], x[2])); },
+      [&](const auto& x) { return both({torch::bmm(x[0], x[1].transpose(1, 2)), torch::matmul(x[0], x[2].t())}); },
+      1e-5, "row dots and projection");
+  EXPECT_THROW(BatchedRowDotsAndProjection(torch::randn({2, 5, 4}), torch::randn({2, 6, 4}), torch::randn({3, 5})),
+               Error);
+  EXPECT_THROW(BatchedRowDotsAndProjection(torch::randn({2, 5, 4}), torch::randn({3, 6, 4}), torch::randn({3, 4})),
+               Error);
+}
+
 TEST(FusedOps, NanStaysNanAsInLibTorch) {
   const GraphAdjacency identity(torch::eye(2).to_sparse());
   const torch::Tensor nan = torch::full({2, 40}, NAN);
