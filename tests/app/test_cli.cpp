@@ -1002,6 +1002,7 @@ TEST(Cli, LearnBenchReportsTheStepItsPartsItsShareOfThePeakAndInference) {
       Geomatch("learn-bench --preset cpu --batch 2 --steps 2", "-u OMP_WAIT_POLICY -u OPENBLAS_THREAD_TIMEOUT");
   ASSERT_EQ(run.code, 0) << run.output;
   for (const char* part : {"training step on cpu, preset cpu, batch 2", "% of the measured matmul peak",
+                           "share of the peak per step ", "%, peak ",
                            "of which forward and loss ", " ms, backward ", " ms, optimiser ",
                            "inference, preset cpu: median "}) {
     EXPECT_NE(run.output.find(part), std::string::npos) << part << "\n" << run.output;
