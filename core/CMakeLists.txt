@@ -99,6 +99,7 @@ target_link_libraries(geomatch_model_config PUBLIC geomatch_common)
 add_library(geomatch_model
   model/geomatch_net.cpp
   model/fused_ops.cpp
+  model/row_kernels.cpp
   model/net_inputs.cpp
   model/training_set.cpp
   model/contact_metrics.cpp

@@ -105,16 +105,15 @@ double MatmulPeak(const torch::Tensor& x, const torch::Tensor& w, torch::Tensor&
   return 2.0 * x.size(0) * x.size(1) * w.size(0) / mm[mm.size() / 2];
 }
 
-// Timings at a preset on synthetic clouds (sphere and box samples): a training step
-// (forward + backward + Adam) per sample, and inference for 4 grasps (network only).
-void RunBench(const BenchArgs& a) {
-  ModelConfig c = PresetConfig(a.preset);
-  c.batch = a.batch;
-  torch::manual_seed(0);
-  GeoMatchNet net(c);
-  const torch::Device device = TrainingDevice();
-  net->to(device);
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(c.lr).betas({c.beta1, c.beta2}));
+// Synthetic clouds (points on a 5 cm sphere) for the object and the hand, and a batch of
+// c.batch identical samples with a plausible label pattern.
+struct BenchInputs {
+  NetObject object;
+  NetHand hand;
+  GraphBatch batch;
+};
+BenchInputs MakeBenchInputs(const ModelConfig& c, const torch::Device& device) {
+  BenchInputs in;
   Rng rng(1);
   auto cloud = [&](int n) {
     PointCloud pc;
@@ -126,29 +125,44 @@ void RunBench(const BenchArgs& a) {
     }
     return pc;
   };
-  const NetObject object = MakeNetObject("sphere", cloud(c.object_points), c);
+  in.object = MakeNetObject("sphere", cloud(c.object_points), c);
   ModelConfig hand_config = c;
   hand_config.object_points = c.hand_points;
   const NetObject hand_graph = MakeNetObject("hand", cloud(c.hand_points), hand_config);
-  NetHand hand;
-  hand.x = hand_graph.x;
-  hand.row_ptr = hand_graph.row_ptr;
-  hand.cols = hand_graph.cols;
-  hand.values = hand_graph.values;
-  for (int i = 0; i < kNumKeypoints; ++i) hand.keypoint_vertex[i] = i * 10;
-  // A batch of identical samples with a plausible label pattern.
-  GraphBatch batch;
-  const int64_t b = a.batch, n = c.object_points, m = c.hand_points;
-  batch.object_x = object.x.unsqueeze(0).expand({b, n, 3}).contiguous();
-  batch.hand_x = hand.x.unsqueeze(0).expand({b, m, 3}).contiguous();
-  batch.object_adj = BlockDiagonal(std::vector<const NetObject*>(b, &object), n);
-  batch.hand_adj = BlockDiagonal(std::vector<const NetHand*>(b, &hand), m);
-  batch.keypoints = torch::tensor(std::vector<int64_t>(hand.keypoint_vertex.begin(), hand.keypoint_vertex.end()))
-                        .unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
-  batch.contacts = torch::arange(kNumKeypoints, torch::kLong).mul(7).unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
-  batch.labels = torch::zeros({b, n, kNumKeypoints});
-  batch.labels.narrow(1, 0, 20).fill_(1);
-  batch = batch.To(device);
+  in.hand.x = hand_graph.x;
+  in.hand.row_ptr = hand_graph.row_ptr;
+  in.hand.cols = hand_graph.cols;
+  in.hand.values = hand_graph.values;
+  for (int i = 0; i < kNumKeypoints; ++i) in.hand.keypoint_vertex[i] = i * 10;
+  const int64_t b = c.batch, n = c.object_points, m = c.hand_points;
+  in.batch.object_x = in.object.x.unsqueeze(0).expand({b, n, 3}).contiguous();
+  in.batch.hand_x = in.hand.x.unsqueeze(0).expand({b, m, 3}).contiguous();
+  in.batch.object_adj = BlockDiagonal(std::vector<const NetObject*>(b, &in.object), n);
+  in.batch.hand_adj = BlockDiagonal(std::vector<const NetHand*>(b, &in.hand), m);
+  const std::vector<int64_t> keypoints(in.hand.keypoint_vertex.begin(), in.hand.keypoint_vertex.end());
+  in.batch.keypoints = torch::tensor(keypoints).unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
+  in.batch.contacts =
+      torch::arange(kNumKeypoints, torch::kLong).mul(7).unsqueeze(0).expand({b, kNumKeypoints}).contiguous();
+  in.batch.labels = torch::zeros({b, n, kNumKeypoints});
+  in.batch.labels.narrow(1, 0, 20).fill_(1);
+  in.batch = in.batch.To(device);
+  return in;
+}
+
+// Timings at a preset on synthetic clouds (MakeBenchInputs): a training step
+// (forward + backward + Adam) per sample, and inference for 4 grasps (network only).
+void RunBench(const BenchArgs& a) {
+  ModelConfig c = PresetConfig(a.preset);
+  c.batch = a.batch;
+  torch::manual_seed(0);
+  GeoMatchNet net(c);
+  const torch::Device device = TrainingDevice();
+  net->to(device);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(c.lr).betas({c.beta1, c.beta2}));
+  const BenchInputs in = MakeBenchInputs(c, device);
+  const NetObject& object = in.object;
+  const NetHand& hand = in.hand;
+  const GraphBatch& batch = in.batch;
   const std::vector<torch::Tensor> params = net->parameters();
   // Seconds of each timed step: whole, forward (with the loss), backward, optimiser (clip + Adam).
   std::vector<double> times, forward, backward, update;
