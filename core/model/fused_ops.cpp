@@ -26,8 +26,11 @@ bool OnCpuAsFloat(const torch::Tensor& t) { return t.device().is_cpu() && t.scal
 
 // out = M h for M given as CSR (row pointers, columns, values), h [cols, C] contiguous float; with
 // `mask` defined, h's entries count only where mask's are positive; with `relu`, out is clamped at 0.
+// With `block_sums`, also out's column sums over each block of kSumBlock rows [rows / block, C],
+// each summed right after its block is written (still in cache).
 torch::Tensor CsrTimesDense(const torch::Tensor& row_ptr, const torch::Tensor& cols, const torch::Tensor& values,
-                            const torch::Tensor& h, const torch::Tensor& mask = {}, bool relu = false) {
+                            const torch::Tensor& h, const torch::Tensor& mask = {}, bool relu = false,
+                            torch::Tensor* block_sums = nullptr) {
   const int64_t rows = row_ptr.size(0) - 1, c = h.size(1);
   torch::Tensor out = torch::empty({rows, c}, h.options());
   const int64_t* rp = row_ptr.data_ptr<int64_t>();
@@ -36,8 +39,21 @@ torch::Tensor CsrTimesDense(const torch::Tensor& row_ptr, const torch::Tensor& c
   const float* x = h.data_ptr<float>();
   float* o = out.data_ptr<float>();
   const float* m = mask.defined() ? mask.data_ptr<float>() : nullptr;
-  at::parallel_for(0, rows, kRowGrain,
-                   [&](int64_t begin, int64_t end) { CsrRows(rp, col, v, x, m, relu, c, begin, end, o); });
+  if (!block_sums) {
+    at::parallel_for(0, rows, kRowGrain,
+                     [&](int64_t begin, int64_t end) { CsrRows(rp, col, v, x, m, relu, c, begin, end, o); });
+    return out;
+  }
+  const int64_t blocks = (rows + kSumBlock - 1) / kSumBlock;
+  *block_sums = torch::zeros({blocks, c}, h.options());
+  float* sums = block_sums->data_ptr<float>();
+  at::parallel_for(0, blocks, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) {
+      const int64_t begin = b * kSumBlock, end = std::min(rows, begin + kSumBlock);
+      CsrRows(rp, col, v, x, m, relu, c, begin, end, o);
+      AddColumnSums(o + begin * c, end - begin, c, sums + b * c);
+    }
+  });
   return out;
 }
 
@@ -98,6 +114,30 @@ variable_list LinearGrads(AutogradContext* ctx, const torch::Tensor& x, const to
   torch::Tensor dx = ctx->needs_input_grad(0) ? torch::mm(g, w) : torch::Tensor();
   return {dx, torch::mm(g.t(), x), sums.sum(0)};
 }
+
+// y = max(A (h W^T + b), 0), a graph convolution layer. Backward, A^T (g where y > 0) and its column
+// sums for b come from one pass: autograd's linear layer summed that [rows, C] gradient again.
+class LinearGraphReluFunction : public torch::autograd::Function<LinearGraphReluFunction> {
+ public:
+  // Inputs after b: A's and A^T's CSR parts (not differentiated).
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& h, const torch::Tensor& w,
+                               const torch::Tensor& b, const torch::Tensor& row_ptr, const torch::Tensor& cols,
+                               const torch::Tensor& values, const torch::Tensor& t_row_ptr, const torch::Tensor& t_cols,
+                               const torch::Tensor& t_values) {
+    const torch::Tensor t = torch::addmm(b, h, w.t());
+    torch::Tensor y = CsrTimesDense(row_ptr, cols, values, t, {}, /*relu=*/true);
+    ctx->save_for_backward({h, w, t_row_ptr, t_cols, t_values, y});
+    return y;
+  }
+  static variable_list backward(AutogradContext* ctx, variable_list grad) {
+    const variable_list s = ctx->get_saved_variables();
+    torch::Tensor sums;
+    const torch::Tensor g = CsrTimesDense(s[2], s[3], s[4], grad[0].contiguous(), s[5], false, &sums);
+    variable_list grads = LinearGrads(ctx, s[0], s[1], g, sums);
+    grads.resize(9);  // none for the CSR parts
+    return grads;
+  }
+};
 
 // y = max(x W^T + b, 0) with one pass in the backward pass for the ReLU's mask and b's gradient.
 class LinearReluFunction : public torch::autograd::Function<LinearReluFunction> {
@@ -348,6 +388,13 @@ torch::Tensor GraphProduct(const GraphAdjacency& a, const torch::Tensor& h, bool
     return relu ? torch::relu(y) : y;
   }
   return GraphProductFunction::apply(h, a.row_ptr, a.cols, a.values, a.t_row_ptr, a.t_cols, a.t_values, relu);
+}
+
+torch::Tensor LinearGraphRelu(const GraphAdjacency& a, const torch::Tensor& h, const torch::Tensor& w,
+                              const torch::Tensor& b) {
+  if (h.dim() != 2 || h.size(0) != a.n) throw Error("graph layer: features do not match the adjacency");
+  if (!a.row_ptr.defined() || !OnCpuAsFloat(h)) return GraphProduct(a, torch::addmm(b, h, w.t()), true);
+  return LinearGraphReluFunction::apply(h, w, b, a.row_ptr, a.cols, a.values, a.t_row_ptr, a.t_cols, a.t_values);
 }
 
 torch::Tensor LinearRelu(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {

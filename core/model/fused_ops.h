@@ -10,6 +10,8 @@
 //                   pass each way instead of five
 //   BatchedRowDots  the P_F logits: each object vertex's embedding against the K keypoints' ones
 //                   (BatchedRowDotsAndProjection: with the object's projection for the AR modules)
+//   LinearGraphRelu  a graph convolution layer max(A (h W^T + b), 0), the bias gradient summed in
+//                   the graph product's backward pass
 //   LinearRelu, LinearReluDot, AddRelu  a ReLU after a linear layer or a broadcast sum: the backward
 //                   pass masks the gradient and sums it for the bias in one pass instead of three
 // All fall back to LibTorch's own operators for tensors that are not float32 on the CPU.
@@ -28,6 +30,11 @@ struct GraphAdjacency {
 
 // A h for h [n, C] (any C), or max(A h, 0) with relu; differentiable in h.
 torch::Tensor GraphProduct(const GraphAdjacency& a, const torch::Tensor& h, bool relu = false);
+
+// max(A (h W^T + b), 0) for h [n, K], W [O, K], b [O]: a graph convolution layer; differentiable in
+// h, W and b, with b's gradient summed in the graph product's backward pass.
+torch::Tensor LinearGraphRelu(const GraphAdjacency& a, const torch::Tensor& h, const torch::Tensor& w,
+                              const torch::Tensor& b);
 
 // max(x W^T + b, 0) for x [R, K], W [O, K], b [O]: torch::relu(linear) in fewer passes.
 torch::Tensor LinearRelu(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b);

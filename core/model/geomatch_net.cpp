@@ -25,7 +25,7 @@ torch::Tensor GcnEncoderImpl::forward(const torch::Tensor& x, const torch::Tenso
   for (size_t l = 0; l < convs_.size(); ++l) {
     // A (H W) + b = (A H) W + b; the narrow side goes through the sparse product first.
     h = l == 0 ? LinearRelu(GraphProduct(a, h), convs_[l]->weight, convs_[l]->bias)
-               : GraphProduct(a, convs_[l]->forward(h), /*relu=*/true);
+               : LinearGraphRelu(a, h, convs_[l]->weight, convs_[l]->bias);
   }
   return RowNormalize(out_->forward(h)).reshape({b, n, -1});
 }

@@ -150,6 +150,18 @@ GEOMATCH_ROW_KERNEL void AddReluRow(const float* a, const float* b, int64_t c, f
   }
 }
 
+GEOMATCH_ROW_KERNEL void AddColumnSums(const float* x, int64_t rows, int64_t c, float* sums) {
+  for (int64_t r = 0; r < rows; ++r) {
+    const float* row = x + r * c;
+    int64_t j = 0;
+    for (; j + 8 <= c; j += 8) {
+      const Float8 s = GEOMATCH_LOAD8(sums + j) + GEOMATCH_LOAD8(row + j);
+      Store8(sums + j, &s);
+    }
+    for (; j < c; ++j) sums[j] += row[j];
+  }
+}
+
 // The dot product of two rows, in eight partial sums.
 GEOMATCH_ROW_KERNEL float Dot(const float* a, const float* b, int64_t c) {
   Float8 part = {};

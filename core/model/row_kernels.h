@@ -24,6 +24,9 @@ float ReluDotRow(float* y, const float* u, int64_t c);
 // y = max(a + b, 0) over one row of width c.
 void AddReluRow(const float* a, const float* b, int64_t c, float* y);
 
+// sums[j] += x[r][j] over the rows of x [rows, c], in row order.
+void AddColumnSums(const float* x, int64_t rows, int64_t c, float* sums);
+
 // The dot product of two rows.
 float Dot(const float* a, const float* b, int64_t c);
 

@@ -74,6 +74,17 @@ TEST(FusedOps, GraphProductMatchesTheSparseProductWithAndWithoutReluAndItsGradie
           1e-5, "width " + std::to_string(width) + (relu ? " with ReLU" : ""));
     }
   }
+  // A whole graph layer, over 1100 rows: two blocks of the bias sums and a partial one.
+  const int64_t rows = 1100;
+  const torch::Tensor big = RandomAdjacency(rows);
+  const GraphAdjacency layer_a(big);
+  ExpectSameValuesAndGradients(
+      {torch::randn({rows, 37}), torch::randn({40, 37}) * 0.2, torch::randn({40})},
+      [&](const auto& x) { return LinearGraphRelu(layer_a, x[0], x[1], x[2]); },
+      [&](const auto& x) { return torch::relu(torch::mm(big, torch::addmm(x[2], x[0], x[1].t()))); }, 1e-5,
+      "graph layer");
+  EXPECT_THROW(LinearGraphRelu(layer_a, torch::randn({rows + 1, 37}), torch::randn({40, 37}), torch::randn({40})),
+               Error);
   EXPECT_THROW(GraphAdjacency(torch::eye(4)), Error);                           // dense
   EXPECT_THROW(GraphProduct(a, torch::randn({n + 1, 8})), Error);                // rows do not match
 }
@@ -165,6 +176,7 @@ TEST(FusedOps, NanStaysNanAsInLibTorch) {
   EXPECT_TRUE(std::isnan(AddRelu(torch::full({1, 2, 3}, NAN), torch::zeros({2, 3}))[1][1][1].item<float>()));
   EXPECT_TRUE(std::isnan(
       LinearReluDot(nan, torch::ones({3, 40}), torch::zeros({3}), torch::ones({3}), torch::zeros({1}))[1].item<float>()));
+  EXPECT_TRUE(std::isnan(LinearGraphRelu(identity, nan, torch::ones({3, 40}), torch::zeros({3}))[0][0].item<float>()));
   EXPECT_TRUE(std::isnan(RowNormalize(nan)[1][7].item<float>()));
 }
 
