@@ -188,14 +188,10 @@ void RunBench(const BenchArgs& a) {
   std::vector<double> peaks, shares;
   const double flops = StepFlops(c);
   for (int s = 0; s < a.steps + 1; ++s) {
-    const double before = s > 0 ? peaks.back() : 0;
     const std::array<double, 4> t = train_step();
-    if (s == 0) {  // the first step allocates and warms up
-      peaks.push_back(MatmulPeak(peak_x, peak_w, peak_y));
-      continue;
-    }
     peaks.push_back(MatmulPeak(peak_x, peak_w, peak_y));
-    shares.push_back(flops / t[0] / ((before + peaks.back()) / 2));
+    if (s == 0) continue;  // the first step allocates and warms up
+    shares.push_back(flops / t[0] / ((peaks[s - 1] + peaks[s]) / 2));
     times.push_back(t[0]);
     forward.push_back(t[1]);
     backward.push_back(t[2]);

@@ -23,7 +23,6 @@ constexpr int64_t kSumBlock = 512;
 
 bool OnCpuAsFloat(const torch::Tensor& t) { return t.device().is_cpu() && t.scalar_type() == torch::kFloat; }
 
-
 // out = M h for M given as CSR (row pointers, columns, values), h [cols, C] contiguous float; with
 // `mask` defined, h's entries count only where mask's are positive; with `relu`, out is clamped at 0.
 // With `block_sums`, also out's column sums over each block of kSumBlock rows [rows / block, C],
@@ -39,19 +38,14 @@ torch::Tensor CsrTimesDense(const torch::Tensor& row_ptr, const torch::Tensor& c
   const float* x = h.data_ptr<float>();
   float* o = out.data_ptr<float>();
   const float* m = mask.defined() ? mask.data_ptr<float>() : nullptr;
-  if (!block_sums) {
-    at::parallel_for(0, rows, kRowGrain,
-                     [&](int64_t begin, int64_t end) { CsrRows(rp, col, v, x, m, relu, c, begin, end, o); });
-    return out;
-  }
   const int64_t blocks = (rows + kSumBlock - 1) / kSumBlock;
-  *block_sums = torch::zeros({blocks, c}, h.options());
-  float* sums = block_sums->data_ptr<float>();
+  if (block_sums) *block_sums = torch::zeros({blocks, c}, h.options());
+  float* sums = block_sums ? block_sums->data_ptr<float>() : nullptr;
   at::parallel_for(0, blocks, 1, [&](int64_t b0, int64_t b1) {
     for (int64_t b = b0; b < b1; ++b) {
       const int64_t begin = b * kSumBlock, end = std::min(rows, begin + kSumBlock);
       CsrRows(rp, col, v, x, m, relu, c, begin, end, o);
-      AddColumnSums(o + begin * c, end - begin, c, sums + b * c);
+      if (sums) AddColumnSums(o + begin * c, end - begin, c, sums + b * c);
     }
   });
   return out;
@@ -224,20 +218,6 @@ std::pair<torch::Tensor, torch::Tensor> RowDotsGrads(const torch::Tensor& a, con
   return {da, partial.sum(1)};
 }
 
-class BatchedRowDotsFunction : public torch::autograd::Function<BatchedRowDotsFunction> {
- public:
-  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& a_in, const torch::Tensor& k_in) {
-    const torch::Tensor a = a_in.contiguous(), k = k_in.contiguous();
-    ctx->save_for_backward({a, k});
-    return RowDotsForward(a, k);
-  }
-  static variable_list backward(AutogradContext* ctx, variable_list grad) {
-    const variable_list s = ctx->get_saved_variables();
-    const auto [da, dk] = RowDotsGrads(s[0], s[1], grad[0]);
-    return {da, dk};
-  }
-};
-
 // {a k^T, a W^T}: the row dots and a bias-free projection of the same rows. Backward, the
 // projection's share of a's gradient goes into the dots' share by the product itself (beta 1):
 // no zeroing pass over a [B N, E] gradient and no separate sum of the two.
@@ -252,14 +232,8 @@ class RowDotsAndProjectionFunction : public torch::autograd::Function<RowDotsAnd
   static variable_list backward(AutogradContext* ctx, variable_list grad) {
     const variable_list s = ctx->get_saved_variables();
     const torch::Tensor &a = s[0], &k = s[1], &w = s[2];
-    torch::Tensor da, dk;
-    if (grad[0].defined()) {
-      std::tie(da, dk) = RowDotsGrads(a, k, grad[0]);
-    } else {
-      da = torch::zeros_like(a);
-      dk = torch::zeros_like(k);
-    }
-    if (!grad[1].defined()) return {da, dk, torch::zeros_like(w)};
+    // Both gradients are defined: LibTorch passes zeros for an output that was not used.
+    auto [da, dk] = RowDotsGrads(a, k, grad[0]);
     const torch::Tensor g = grad[1].reshape({-1, w.size(0)}), rows = a.view({-1, a.size(2)});
     da.view({-1, a.size(2)}).addmm_(g, w);
     return {da, dk, torch::mm(g.t(), rows)};
@@ -416,17 +390,13 @@ void CheckRowDotShapes(const torch::Tensor& a, const torch::Tensor& k) {
 }
 }  // namespace
 
-torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k) {
-  CheckRowDotShapes(a, k);
-  if (!OnCpuAsFloat(a) || !OnCpuAsFloat(k)) return torch::bmm(a, k.transpose(1, 2));
-  return BatchedRowDotsFunction::apply(a, k);
-}
-
 std::pair<torch::Tensor, torch::Tensor> BatchedRowDotsAndProjection(const torch::Tensor& a, const torch::Tensor& k,
                                                                     const torch::Tensor& w) {
   CheckRowDotShapes(a, k);
   if (w.dim() != 2 || w.size(1) != a.size(-1)) throw Error("row dots and projection: expected W [P, E]");
-  if (!OnCpuAsFloat(a) || !OnCpuAsFloat(k) || !OnCpuAsFloat(w)) return {BatchedRowDots(a, k), torch::matmul(a, w.t())};
+  if (!OnCpuAsFloat(a) || !OnCpuAsFloat(k) || !OnCpuAsFloat(w)) {
+    return {torch::bmm(a, k.transpose(1, 2)), torch::matmul(a, w.t())};
+  }
   const variable_list out = RowDotsAndProjectionFunction::apply(a, k, w);
   return {out[0], out[1]};
 }

@@ -8,8 +8,8 @@
 //                   pass (about 8 ms for 16384 rows); this one keeps A^T from the start
 //   RowNormalize    h / max(|h|, 1e-12) row by row, as torch::nn::functional::normalize, in one
 //                   pass each way instead of five
-//   BatchedRowDots  the P_F logits: each object vertex's embedding against the K keypoints' ones
-//                   (BatchedRowDotsAndProjection: with the object's projection for the AR modules)
+//   BatchedRowDotsAndProjection  the P_F logits (each object vertex's embedding against the K
+//                   keypoints' ones) and the object's projection for the AR modules
 //   LinearGraphRelu  a graph convolution layer max(A (h W^T + b), 0), the bias gradient summed in
 //                   the graph product's backward pass
 //   LinearRelu, LinearReluDot, AddRelu  a ReLU after a linear layer or a broadcast sum: the backward
@@ -43,12 +43,10 @@ torch::Tensor LinearRelu(const torch::Tensor& x, const torch::Tensor& w, const t
 torch::Tensor LinearReluDot(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b, const torch::Tensor& u,
                             const torch::Tensor& d);
 
-// a k^T per sample: [B, N, E] x [B, K, E] -> [B, N, K] for a small K (the keypoints), as torch::bmm
-// with a transposed k, whose backward pass BLAS runs at a few GFLOP/s at K = 6.
-torch::Tensor BatchedRowDots(const torch::Tensor& a, const torch::Tensor& k);
-
-// {a k^T, a W^T} for W [P, E]: BatchedRowDots and a bias-free projection of the same rows, whose
-// backward pass adds the projection's share of a's gradient in the product itself.
+// {a k^T, a W^T} for a [B, N, E], k [B, K, E] and W [P, E]: each row's dots with its sample's K rows
+// of k (the P_F logits: torch::bmm with a transposed k, whose backward BLAS runs at a few GFLOP/s at
+// K = 6) and a bias-free projection of the same rows (the AR modules' input), whose backward pass
+// adds the projection's share of a's gradient in the product itself.
 std::pair<torch::Tensor, torch::Tensor> BatchedRowDotsAndProjection(const torch::Tensor& a, const torch::Tensor& k,
                                                                     const torch::Tensor& w);
 

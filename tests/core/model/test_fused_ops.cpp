@@ -138,33 +138,24 @@ TEST(FusedOps, LinearReluLinearReluDotAndAddReluMatchLibTorch) {
   EXPECT_THROW(AddRelu(torch::randn({3, 5, 4}), torch::randn({2, 4})), Error);
 }
 
-TEST(FusedOps, BatchedRowDotsMatchTheBatchedProductForSixKeypointsAndOtherCounts) {
-  torch::manual_seed(4);
-  // Six keypoints (the register path) over 1100 vertices (two blocks and a part), and other shapes
-  // (the generic path, a width with a tail).
-  for (const auto& [n, k, e] : std::vector<std::array<int64_t, 3>>{{1100, 6, 64}, {30, 6, 13}, {40, 3, 24}}) {
-    ExpectSameValuesAndGradients(
-        {torch::randn({2, n, e}), torch::randn({2, k, e})}, [](const auto& x) { return BatchedRowDots(x[0], x[1]); },
-        [](const auto& x) { return torch::bmm(x[0], x[1].transpose(1, 2)); }, 1e-5,
-        "N " + std::to_string(n) + ", K " + std::to_string(k) + ", E " + std::to_string(e));
-  }
-  EXPECT_THROW(BatchedRowDots(torch::randn({2, 5, 4}), torch::randn({3, 6, 4})), Error);
-}
-
 TEST(FusedOps, RowDotsAndProjectionMatchTheProductsTheyReplace) {
-  torch::manual_seed(5);
+  torch::manual_seed(4);
   // The P_F logits and the object's projection together; both outputs carry a gradient back.
   auto both = [](const std::pair<torch::Tensor, torch::Tensor>& y) {
     return torch::cat({y.first.flatten(), y.second.flatten()});
   };
-  ExpectSameValuesAndGradients(
-      {torch::randn({2, 1100, 64}), torch::randn({2, 6, 64}), torch::randn({12, 64})},
-      [&](const auto& x) { return both(BatchedRowDotsAndProjection(x[0], x[1], x[2])); },
-      [&](const auto& x) { return both({torch::bmm(x[0], x[1].transpose(1, 2)), torch::matmul(x[0], x[2].t())}); },
-      1e-5, "row dots and projection");
-  EXPECT_THROW(BatchedRowDotsAndProjection(torch::randn({2, 5, 4}), torch::randn({2, 6, 4}), torch::randn({3, 5})),
-               Error);
+  // Six keypoints (the register path) over 1100 vertices (two blocks and a part), and other shapes
+  // (the generic path, a width with a tail).
+  for (const auto& [n, k, e] : std::vector<std::array<int64_t, 3>>{{1100, 6, 64}, {30, 6, 13}, {40, 3, 24}}) {
+    ExpectSameValuesAndGradients(
+        {torch::randn({2, n, e}), torch::randn({2, k, e}), torch::randn({12, e})},
+        [&](const auto& x) { return both(BatchedRowDotsAndProjection(x[0], x[1], x[2])); },
+        [&](const auto& x) { return both({torch::bmm(x[0], x[1].transpose(1, 2)), torch::matmul(x[0], x[2].t())}); },
+        1e-5, "N " + std::to_string(n) + ", K " + std::to_string(k) + ", E " + std::to_string(e));
+  }
   EXPECT_THROW(BatchedRowDotsAndProjection(torch::randn({2, 5, 4}), torch::randn({3, 6, 4}), torch::randn({3, 4})),
+               Error);
+  EXPECT_THROW(BatchedRowDotsAndProjection(torch::randn({2, 5, 4}), torch::randn({2, 6, 4}), torch::randn({3, 5})),
                Error);
 }
 
