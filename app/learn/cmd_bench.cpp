@@ -14,6 +14,7 @@
 #include "app/learn/learn_commands.h"
 #include "core/common/rng.h"
 #include "core/model/predict.h"
+#include "core/model/training.h"
 
 namespace geomatch::app {
 namespace {
@@ -163,7 +164,6 @@ void RunBench(const BenchArgs& a) {
   const NetObject& object = in.object;
   const NetHand& hand = in.hand;
   const GraphBatch& batch = in.batch;
-  const std::vector<torch::Tensor> params = net->parameters();
   // Seconds of each timed step: whole, forward (with the loss), backward, optimiser (clip + Adam).
   std::vector<double> times, forward, backward, update;
   auto train_step = [&] {
@@ -171,11 +171,9 @@ void RunBench(const BenchArgs& a) {
     const auto t0 = Clock::now();
     const LossTerms loss = GeoMatchLoss(net->Forward(batch), batch, c);
     const auto t1 = Clock::now();
-    optimizer.zero_grad();
     loss.total.backward();
     const auto t2 = Clock::now();
-    torch::nn::utils::clip_grad_value_(params, c.clip);
-    optimizer.step();
+    ClipAndAdamStep(optimizer, c.clip);
     const auto t3 = Clock::now();
     auto s = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
     return std::array<double, 4>{s(t0, t3), s(t0, t1), s(t1, t2), s(t2, t3)};

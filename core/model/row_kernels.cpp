@@ -1,6 +1,7 @@
 #include "core/model/row_kernels.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/hand/keypoints.h"
 
@@ -225,6 +226,18 @@ GEOMATCH_ROW_KERNEL void RowDotsBackward(const float* a, const float* b, const f
       db[i * c + j] += g[i] * a[j];
     }
     da[j] = acc;
+  }
+}
+
+GEOMATCH_ROW_KERNEL void AdamUpdate(float* __restrict p, const float* __restrict g, float* __restrict m,
+                                    float* __restrict v, int64_t n, const AdamConstants& k) {
+  const float keep1 = k.beta1, add1 = 1.0f - k.beta1, keep2 = k.beta2, add2 = 1.0f - k.beta2;
+  for (int64_t i = 0; i < n; ++i) {
+    const float gi = std::clamp(g[i], -k.clip, k.clip);
+    const float mi = keep1 * m[i] + add1 * gi, vi = keep2 * v[i] + add2 * gi * gi;
+    m[i] = mi;
+    v[i] = vi;
+    p[i] -= k.step_size * mi / (std::sqrt(vi) * k.inv_sqrt_correction2 + k.eps);
   }
 }
 

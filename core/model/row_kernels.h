@@ -39,4 +39,16 @@ void RowDots(const float* a, const float* b, int64_t k, int64_t c, float* out);
 // Backward of RowDots for one row: da = sum_i g_i b_i (written), db_i += g_i a (accumulated).
 void RowDotsBackward(const float* a, const float* b, const float* g, int64_t k, int64_t c, float* da, float* db);
 
+// The constants of one Adam step for one parameter (torch::optim::Adam's formula, value clipping first).
+struct AdamConstants {
+  float clip;                  // gradients are clamped to [-clip, clip]
+  float beta1, beta2;          // the moments' decay
+  float step_size;             // lr / (1 - beta1^t)
+  float inv_sqrt_correction2;  // 1 / sqrt(1 - beta2^t)
+  float eps;
+};
+// Elements [0, n) of one parameter: g clamped, m = b1 m + (1 - b1) g, v = b2 v + (1 - b2) g^2, and
+// p -= step_size m / (sqrt(v) / sqrt(1 - b2^t) + eps). g is read, not written.
+void AdamUpdate(float* p, const float* g, float* m, float* v, int64_t n, const AdamConstants& k);
+
 }  // namespace geomatch::row_kernels

@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/model/fused_ops.h"
 #include "core/model/geomatch_net.h"
+#include "core/model/training.h"
 
 namespace geomatch {
 namespace {
@@ -169,6 +170,57 @@ TEST(FusedOps, NanStaysNanAsInLibTorch) {
       LinearReluDot(nan, torch::ones({3, 40}), torch::zeros({3}), torch::ones({3}), torch::zeros({1}))[1].item<float>()));
   EXPECT_TRUE(std::isnan(LinearGraphRelu(identity, nan, torch::ones({3, 40}), torch::zeros({3}))[0][0].item<float>()));
   EXPECT_TRUE(std::isnan(RowNormalize(nan)[1][7].item<float>()));
+}
+
+// The training step's optimiser against LibTorch's clip_grad_value_ and Adam: five steps on
+// parameters of several sizes (one of them 3 x 70000, so the pass splits across tasks within a
+// parameter) with gradients partly beyond the clip, one parameter without a gradient; the
+// parameters and Adam's state agree, and the gradients are released.
+TEST(FusedOps, ClipAndAdamStepMatchesLibTorchsClipAndAdam) {
+  torch::manual_seed(5);
+  const std::vector<std::vector<int64_t>> shapes = {{256, 67}, {5}, {3, 70000}, {1}, {7, 3}};
+  std::vector<torch::Tensor> ours, theirs, start;
+  for (const auto& s : shapes) {
+    const torch::Tensor p = torch::randn(s);
+    start.push_back(p.clone());
+    ours.push_back(p.clone().requires_grad_(true));
+    theirs.push_back(p.clone().requires_grad_(true));
+  }
+  const auto options = torch::optim::AdamOptions(1e-3).betas({0.9, 0.99});
+  torch::optim::Adam ours_adam(ours, options), theirs_adam(theirs, options);
+  const double clip = 0.8;
+  for (int step = 0; step < 5; ++step) {
+    for (size_t i = 0; i < shapes.size(); ++i) {
+      if (i == 3) continue;  // never gets a gradient: neither optimiser moves it
+      const torch::Tensor g = 2 * torch::randn(shapes[i]);
+      ours[i].mutable_grad() = g.clone();
+      theirs[i].mutable_grad() = g.clone();
+    }
+    ClipAndAdamStep(ours_adam, clip);
+    torch::nn::utils::clip_grad_value_(theirs, clip);
+    theirs_adam.step();
+    for (const torch::Tensor& p : ours) EXPECT_FALSE(p.grad().defined());
+  }
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    EXPECT_LT(MaxDiff(ours[i], theirs[i]), 1e-6) << "parameter " << i;
+    const std::string key = c10::guts::to_string(ours[i].unsafeGetTensorImpl());
+    if (i == 3) {
+      EXPECT_EQ(ours_adam.state().count(key), 0u);
+      continue;
+    }
+    const auto& a = static_cast<const torch::optim::AdamParamState&>(*ours_adam.state().at(key));
+    const auto& b = static_cast<const torch::optim::AdamParamState&>(
+        *theirs_adam.state().at(c10::guts::to_string(theirs[i].unsafeGetTensorImpl())));
+    EXPECT_EQ(a.step(), 5);
+    EXPECT_EQ(a.step(), b.step());
+    EXPECT_LT(MaxDiff(a.exp_avg(), b.exp_avg()), 1e-6) << "parameter " << i;
+    EXPECT_LT(MaxDiff(a.exp_avg_sq(), b.exp_avg_sq()), 1e-6) << "parameter " << i;
+  }
+  // Five steps of lr 1e-3 move a parameter by about 5e-3; the one without a gradient stays.
+  EXPECT_GT(MaxDiff(ours[0], start[0]), 1e-3);
+  EXPECT_EQ(MaxDiff(ours[3], start[3]), 0);
+  torch::optim::Adam decaying(ours, torch::optim::AdamOptions(1e-3).weight_decay(0.1));
+  EXPECT_THROW(ClipAndAdamStep(decaying, clip), Error);
 }
 
 }  // namespace
