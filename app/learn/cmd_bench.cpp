@@ -13,8 +13,8 @@
 #include "app/command_table.h"
 #include "app/learn/learn_commands.h"
 #include "core/common/rng.h"
+#include "core/model/fused_ops.h"
 #include "core/model/predict.h"
-#include "core/model/training.h"
 
 namespace geomatch::app {
 namespace {

@@ -22,6 +22,8 @@ constexpr int64_t kRowGrain = 128;  // rows per task of at::parallel_for
 constexpr int64_t kSumBlock = 512;
 
 bool OnCpuAsFloat(const torch::Tensor& t) { return t.device().is_cpu() && t.scalar_type() == torch::kFloat; }
+// A tensor the row kernels can walk as one float array.
+bool Plain(const torch::Tensor& t) { return OnCpuAsFloat(t) && t.is_contiguous(); }
 
 // out = M h for M given as CSR (row pointers, columns, values), h [cols, C] contiguous float; with
 // `mask` defined, h's entries count only where mask's are positive; with `relu`, out is clamped at 0.
@@ -416,6 +418,63 @@ torch::Tensor RowNormalize(const torch::Tensor& h) {
     return F::normalize(h, F::NormalizeFuncOptions().dim(1));
   }
   return RowNormalizeFunction::apply(h);
+}
+
+void ClipAndAdamStep(torch::optim::Adam& optimizer, double clip) {
+  torch::NoGradGuard no_grad;
+  struct Part {
+    float *p, *m, *v;
+    const float* g;
+    AdamConstants k;
+  };
+  std::vector<Part> parts;
+  std::vector<int64_t> starts = {0};  // parts[i] covers [starts[i], starts[i + 1]) of all elements
+  for (torch::optim::OptimizerParamGroup& group : optimizer.param_groups()) {
+    const auto& o = static_cast<const torch::optim::AdamOptions&>(group.options());
+    if (o.weight_decay() != 0 || o.amsgrad()) throw Error("ClipAndAdamStep: weight decay and AMSGrad are not supported");
+    const auto [beta1, beta2] = o.betas();
+    for (torch::Tensor& p : group.params()) {
+      const torch::Tensor& g = p.grad();
+      if (!g.defined()) continue;  // as Adam does: no gradient, no step
+      std::unique_ptr<torch::optim::OptimizerParamState>& slot =
+          optimizer.state()[c10::guts::to_string(p.unsafeGetTensorImpl())];
+      if (!slot) {
+        auto fresh = std::make_unique<torch::optim::AdamParamState>();
+        fresh->exp_avg(torch::zeros_like(p, torch::MemoryFormat::Preserve));
+        fresh->exp_avg_sq(torch::zeros_like(p, torch::MemoryFormat::Preserve));
+        slot = std::move(fresh);
+      }
+      auto& state = static_cast<torch::optim::AdamParamState&>(*slot);
+      state.step(state.step() + 1);
+      const double t = static_cast<double>(state.step());
+      const AdamConstants k{static_cast<float>(clip), static_cast<float>(beta1), static_cast<float>(beta2),
+                                         static_cast<float>(o.lr() / (1 - std::pow(beta1, t))),
+                                         static_cast<float>(1 / std::sqrt(1 - std::pow(beta2, t))),
+                                         static_cast<float>(o.eps())};
+      torch::Tensor &m = state.exp_avg(), &v = state.exp_avg_sq();
+      if (Plain(p) && Plain(g) && Plain(m) && Plain(v)) {
+        parts.push_back({p.data_ptr<float>(), m.data_ptr<float>(), v.data_ptr<float>(), g.data_ptr<float>(), k});
+        starts.push_back(starts.back() + p.numel());
+      } else {  // another device or layout: the same update in LibTorch's operators
+        const torch::Tensor gc = g.clamp(-clip, clip);
+        m.mul_(beta1).add_(gc, 1 - beta1);
+        v.mul_(beta2).addcmul_(gc, gc, 1 - beta2);
+        p.addcdiv_(m, v.sqrt().mul_(k.inv_sqrt_correction2).add_(o.eps()), -k.step_size);
+      }
+    }
+  }
+  constexpr int64_t kGrain = 1 << 16;  // elements per task: the whole step is one parallel region
+  at::parallel_for(0, starts.back(), kGrain, [&](int64_t begin, int64_t end) {
+    size_t i = static_cast<size_t>(std::upper_bound(starts.begin(), starts.end(), begin) - starts.begin()) - 1;
+    for (; i < parts.size() && starts[i] < end; ++i) {
+      const int64_t from = std::max(begin, starts[i]) - starts[i], to = std::min(end, starts[i + 1]) - starts[i];
+      const Part& q = parts[i];
+      AdamUpdate(q.p + from, q.g + from, q.m + from, q.v + from, to - from, q.k);
+    }
+  });
+  for (torch::optim::OptimizerParamGroup& group : optimizer.param_groups()) {
+    for (torch::Tensor& p : group.params()) p.mutable_grad() = torch::Tensor();
+  }
 }
 
 }  // namespace geomatch

@@ -12,6 +12,7 @@
 //                   keypoints' ones) and the object's projection for the AR modules
 //   LinearGraphRelu  a graph convolution layer max(A (h W^T + b), 0), the bias gradient summed in
 //                   the graph product's backward pass
+//   ClipAndAdamStep  the optimiser step: value clipping and Adam in one pass over all parameters
 //   LinearRelu, LinearReluDot, AddRelu  a ReLU after a linear layer or a broadcast sum: the backward
 //                   pass masks the gradient and sums it for the bias in one pass instead of three
 // All fall back to LibTorch's own operators for tensors that are not float32 on the CPU.
@@ -55,5 +56,13 @@ torch::Tensor AddRelu(const torch::Tensor& a, const torch::Tensor& c);
 
 // Each row of h [R, C] divided by its Euclidean norm (at least 1e-12); differentiable.
 torch::Tensor RowNormalize(const torch::Tensor& h);
+
+// One optimiser step of training: every gradient clamped to [-clip, clip], then Adam's update with
+// torch::optim::Adam's formula, options and state (so checkpoints keep its format). On the CPU it
+// is one parallel pass over all parameters: LibTorch's clamp and Adam took about ten operators,
+// each a parallel region, per parameter (22-26 ms a step at the paper preset with 2 threads, 5 ms
+// with 1). The gradients are released afterwards, so the next backward pass writes them instead of
+// adding them to zeros. Throws geomatch::Error for weight decay or AMSGrad, which it does not do.
+void ClipAndAdamStep(torch::optim::Adam& optimizer, double clip);
 
 }  // namespace geomatch

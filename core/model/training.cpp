@@ -12,7 +12,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
-#include "core/model/row_kernels.h"
+#include "core/model/fused_ops.h"
 
 #ifndef GEOMATCH_GIT_REVISION
 #define GEOMATCH_GIT_REVISION "unknown"
@@ -70,64 +70,6 @@ void WriteHistory(const fs::path& out, const std::vector<EpochMetrics>& history)
 }
 
 }  // namespace
-
-void ClipAndAdamStep(torch::optim::Adam& optimizer, double clip) {
-  torch::NoGradGuard no_grad;
-  struct Part {
-    float *p, *m, *v;
-    const float* g;
-    row_kernels::AdamConstants k;
-  };
-  std::vector<Part> parts;
-  std::vector<int64_t> starts = {0};  // parts[i] covers [starts[i], starts[i + 1]) of all elements
-  for (torch::optim::OptimizerParamGroup& group : optimizer.param_groups()) {
-    const auto& o = static_cast<const torch::optim::AdamOptions&>(group.options());
-    if (o.weight_decay() != 0 || o.amsgrad()) throw Error("ClipAndAdamStep: weight decay and AMSGrad are not supported");
-    for (torch::Tensor& p : group.params()) {
-      const torch::Tensor& g = p.grad();
-      if (!g.defined()) continue;  // as Adam does: no gradient, no step
-      std::unique_ptr<torch::optim::OptimizerParamState>& slot =
-          optimizer.state()[c10::guts::to_string(p.unsafeGetTensorImpl())];
-      if (!slot) {
-        auto fresh = std::make_unique<torch::optim::AdamParamState>();
-        fresh->exp_avg(torch::zeros_like(p, torch::MemoryFormat::Preserve));
-        fresh->exp_avg_sq(torch::zeros_like(p, torch::MemoryFormat::Preserve));
-        slot = std::move(fresh);
-      }
-      auto& state = static_cast<torch::optim::AdamParamState&>(*slot);
-      state.step(state.step() + 1);
-      const auto [beta1, beta2] = o.betas();
-      const double t = static_cast<double>(state.step());
-      const row_kernels::AdamConstants k{static_cast<float>(clip), static_cast<float>(beta1), static_cast<float>(beta2),
-                                         static_cast<float>(o.lr() / (1 - std::pow(beta1, t))),
-                                         static_cast<float>(1 / std::sqrt(1 - std::pow(beta2, t))),
-                                         static_cast<float>(o.eps())};
-      torch::Tensor &m = state.exp_avg(), &v = state.exp_avg_sq();
-      auto plain = [](const torch::Tensor& x) { return x.device().is_cpu() && x.scalar_type() == torch::kFloat && x.is_contiguous(); };
-      if (plain(p) && plain(g) && plain(m) && plain(v)) {
-        parts.push_back({p.data_ptr<float>(), m.data_ptr<float>(), v.data_ptr<float>(), g.data_ptr<float>(), k});
-        starts.push_back(starts.back() + p.numel());
-      } else {  // another device or layout: the same update in LibTorch's operators
-        const torch::Tensor gc = g.clamp(-clip, clip);
-        m.mul_(beta1).add_(gc, 1 - beta1);
-        v.mul_(beta2).addcmul_(gc, gc, 1 - beta2);
-        p.addcdiv_(m, v.sqrt().mul_(k.inv_sqrt_correction2).add_(o.eps()), -k.step_size);
-      }
-    }
-  }
-  constexpr int64_t kGrain = 1 << 16;  // elements per task: the whole step is one parallel region
-  at::parallel_for(0, starts.back(), kGrain, [&](int64_t begin, int64_t end) {
-    size_t i = static_cast<size_t>(std::upper_bound(starts.begin(), starts.end(), begin) - starts.begin()) - 1;
-    for (; i < parts.size() && starts[i] < end; ++i) {
-      const int64_t from = std::max(begin, starts[i]) - starts[i], to = std::min(end, starts[i + 1]) - starts[i];
-      const Part& q = parts[i];
-      row_kernels::AdamUpdate(q.p + from, q.g + from, q.m + from, q.v + from, to - from, q.k);
-    }
-  });
-  for (torch::optim::OptimizerParamGroup& group : optimizer.param_groups()) {
-    for (torch::Tensor& p : group.params()) p.mutable_grad() = torch::Tensor();
-  }
-}
 
 std::vector<EpochMetrics> Train(const ModelConfig& config, const TrainingSet& set, const TrainOptions& options) {
   if (options.train.empty()) throw Error("no training samples");

@@ -9,7 +9,6 @@
 #include "core/common/error.h"
 #include "core/model/fused_ops.h"
 #include "core/model/geomatch_net.h"
-#include "core/model/training.h"
 
 namespace geomatch {
 namespace {
