@@ -21,7 +21,6 @@ add_executable(geomatch
   cmd_ik.cpp
   cmd_eval.cpp
   cmd_shake_bench.cpp
-  grasp_assets.cpp
   cmd_synth.cpp
   cmd_dataset.cpp
   cmd_baseline.cpp

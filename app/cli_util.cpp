@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/common/error.h"
+#include "core/common/input_file.h"
 
 #include "core/common/data_paths.h"
 
@@ -43,10 +44,8 @@ std::pair<int, int> ParseShard(const std::string& text) {
 }
 
 std::string ReadFileText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::error_code ec;
+  return std::filesystem::exists(path, ec) ? ReadInputFile(path, kMaxBinaryInputBytes) : std::string();
 }
 
 int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
@@ -60,6 +59,15 @@ std::filesystem::path SelfExecutable(const std::string& command) {
 
 void AddProtocolOption(CLI::App* command, std::string* protocol, const std::string& help) {
   command->add_option("--protocol", *protocol, help)->check(CLI::IsMember({"gendexgrasp", "gravity"}))->capture_default_str();
+}
+
+void AddEngineOption(CLI::App* command, std::string* engine) {
+  command
+      ->add_option("--engine", *engine,
+                   "physics engine of the test: ode (the default; the paper's tables) or mujoco (docs/PROTOCOL.md, "
+                   "\"The MuJoCo engine\")")
+      ->check(CLI::IsMember({"ode", "mujoco"}))
+      ->capture_default_str();
 }
 
 void AddPenetrationFieldOption(CLI::App* command, std::string* field) {

@@ -31,15 +31,17 @@ std::string JoinList(const std::vector<std::string>& items);
 std::vector<size_t> ParseTries(const std::string& text, const std::string& option = "--tries");
 // The key a data set files an object under: a mesh path's stem, else the name itself.
 std::string ObjectKey(const std::string& name_or_mesh);
-// A file's bytes ("" when it cannot be read).
+// A file's bytes ("" when it is missing; geomatch::Error when it is no regular file or too large).
 std::string ReadFileText(const std::filesystem::path& path);
 // Default worker count: all cores.
 int DefaultJobs();
 // This program's own executable (the main job and onboarding run their steps as its children);
 // throws geomatch::Error naming `command` when /proc/self/exe cannot be read.
 std::filesystem::path SelfExecutable(const std::string& command);
-// Adds --protocol gendexgrasp|gravity (the physics test, core/sim/shake_test.h) to a command.
+// Adds --protocol gendexgrasp|gravity (the physics test, core/sim/shake.h) to a command.
 void AddProtocolOption(CLI::App* command, std::string* protocol, const std::string& help);
+// Adds --engine ode|mujoco (which engine runs the physics test, core/sim/sim_world.h).
+void AddEngineOption(CLI::App* command, std::string* engine);
 // --penetration-field grid|tree: what IK's penetration term reads, the object's distance on a
 // grid (the default, fast) or SurfaceDistance's tree search (exact at every point, as before).
 void AddPenetrationFieldOption(CLI::App* command, std::string* field);

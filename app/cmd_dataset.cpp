@@ -7,7 +7,7 @@
 #include "app/cli_util.h"
 #include "app/command_table.h"
 #include "app/commands.h"
-#include "app/grasp_assets.h"
+#include "core/eval/report_merge.h"
 #include "app/scene_builder.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
@@ -119,30 +119,17 @@ struct FromGraspsArgs {
   std::vector<std::string> held;
 };
 
-// One report's verdicts on every grasp of `grasps` (read from `grasps_file`, whose BatchIdentity is
+// One report's verdicts on every grasp of `grasps` (read from `grasps_file`, whose batch identity is
 // `batch`), refusing a report of other grasps or a shard.
 GraspVerdicts ReportVerdicts(const std::string& report_file, const std::vector<GraspEntry>& grasps,
-                             const std::string& grasps_file, const nlohmann::json& batch) {
-  const nlohmann::json report = ReadJsonFile(report_file);
-  if (!report.contains("batch") || !report["batch"].is_object() || report["batch"].value("id", "") != batch["id"]) {
-    ThrowFileError(report_file, "is not an eval report of " + grasps_file + " (another batch of grasps)");
-  }
+                             const std::string& grasps_file, const BatchId& batch) {
+  const EvalReport report = ReadReport(report_file);
+  CheckReportCoversBatch(report, batch, report_file, grasps_file);
   GraspVerdicts v;
-  v.protocol = report.value("shake_test_protocol", "gendexgrasp");
+  // A verdict of another engine is another test (an ODE one keeps its protocol's name alone).
+  v.protocol = report.engine == "ode" ? report.protocol : report.protocol + "@" + report.engine;
   v.held.assign(grasps.size(), false);
-  std::vector<bool> seen(grasps.size(), false);
-  for (const GraspOutcome& o : ReportOutcomes(report, report_file)) {
-    if (o.index < 0 || o.index >= static_cast<int>(grasps.size()) || seen[o.index]) {
-      ThrowFileError(report_file, "grasp index " + std::to_string(o.index) + " is out of range or repeated");
-    }
-    seen[o.index] = true;
-    v.held[o.index] = o.success;
-  }
-  const auto n = std::count(seen.begin(), seen.end(), true);
-  if (n != static_cast<long>(grasps.size())) {
-    ThrowFileError(report_file, "has " + std::to_string(n) + " of the " + std::to_string(grasps.size()) +
-                                    " grasps: merge its shards first (eval --merge)");
-  }
+  for (const GraspOutcome& o : report.grasps) v.held[o.index] = o.success;
   return v;
 }
 
@@ -151,7 +138,7 @@ void FromGrasps(const FromGraspsArgs& a, const DataRoot& root) {
   if (std::filesystem::exists(a.out)) ThrowFileError(a.out, "already exists; write the data set into a new folder");
   const GraspDataset like = GraspDataset::Open(a.like);
   const GraspsFile file = ReadGraspsFile(a.grasps);
-  const nlohmann::json batch = BatchIdentity(file.grasps, a.grasps);  // hashes every pose: once
+  const BatchId batch = MakeBatchId(file.grasps, a.grasps);  // hashes every pose: once
   std::vector<GraspVerdicts> verdicts;
   for (const std::string& report : a.held) {
     verdicts.push_back(ReportVerdicts(report, file.grasps, a.grasps, batch));
@@ -171,7 +158,7 @@ void FromGrasps(const FromGraspsArgs& a, const DataRoot& root) {
     keys.push_back({hand_names[g.hand], ObjectKey(g.object)});
   }
   nlohmann::json provenance = {{"file", std::filesystem::path(a.grasps).filename().string()},
-                               {"batch", batch["id"]}};
+                               {"batch", batch.id}};
   if (file.method) provenance["method"] = *file.method;
   if (file.model) provenance["model"] = *file.model;
   const auto counts = WriteDatasetFromGrasps(like, file.grasps, keys, verdicts, a.grasps, provenance, a.out);

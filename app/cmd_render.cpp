@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/scene_builder.h"
 #include "core/common/atomic_file.h"
+#include "core/common/input_file.h"
 #include "core/common/error.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/point_cloud_io.h"
@@ -18,7 +19,7 @@
 #include "core/hand/kinematics.h"
 #include "core/hand/hand_cloud.h"
 #include "core/formats/pose_file.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/text.h"
@@ -37,7 +38,7 @@ render::TextDraw FittedCaption(const std::string& text, float y, int width) {
 struct RenderOptions {
   std::string hand, pose, object, cloud, scalar, keypoints, out;
   std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
-  std::string scalar_title = "likelihood", protocol = "gendexgrasp", heatmap = "surface";
+  std::string scalar_title = "likelihood", protocol = "gendexgrasp", engine = "ode", heatmap = "surface";
   bool rest = false, no_grid = false;
   double shake_time = -1;  // >= 0: draw the shake test's recorded state at this time (s)
 };
@@ -66,8 +67,9 @@ std::vector<std::string> SplitViews(const std::string& text) {
 }
 
 std::vector<float> ReadScalars(const std::filesystem::path& path, int expected) {
+  CheckInputFile(path, kMaxTextInputBytes);
   std::ifstream in(path);
-  if (!in) ThrowFileError(path, std::filesystem::exists(path) ? "cannot open" : "scalar file not found");
+  if (!in) ThrowFileError(path, "cannot open");
   std::vector<float> values;
   std::string word;
   while (in >> word) {
@@ -133,7 +135,7 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     std::vector<Eigen::Isometry3d> T = LinkTransforms(*hand, q);
     if (shake) {
       // The grasp's state at that time of its shake test: hand links and object as recorded.
-      const SimOptions sim = ProtocolOptions(ParseProtocol(o.protocol));
+      const SimOptions sim = ProtocolOptions(ParseProtocol(o.protocol), ParseEngine(o.engine));
       const ShakeResult r =
           RunShakeTest(PrepareSimHand(*hand), MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
       const ShakeFrame& frame = FrameAt(r, o.shake_time);
@@ -210,6 +212,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--backend", o.backend, "osmesa | glfw | auto")->capture_default_str();
   AddProtocolOption(cmd, &o.protocol, "with --shake-time: the physics test, gendexgrasp or gravity");
+  AddEngineOption(cmd, &o.engine);
   cmd->add_option("--shake-time", o.shake_time,
                   "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)")
       ->check(FiniteRange(0.0, 8.34));

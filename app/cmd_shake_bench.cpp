@@ -12,18 +12,18 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/grasp_assets.h"
 #include "app/progress.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/data/grasp_dataset.h"
+#include "core/eval/shake_batch.h"
 
 namespace geomatch::app {
 namespace {
 
 struct BenchArgs {
-  std::string grasps, protocol = "gendexgrasp", out, reference;
+  std::string grasps, protocol = "gendexgrasp", engine = "ode", out, reference;
   int per_hand = 12, fine = 8;
   int contacts_per_sphere = 0, contacts_per_body = -1, iterations = 0, substeps = 0;  // 0: as the test
 };
@@ -98,6 +98,11 @@ std::string Table(const std::vector<Row>& rows, const std::vector<std::string>& 
 
 // "4 contacts per sphere, all per body, 40 iterations, 4 substeps"
 std::string Describe(const SimOptions& o) {
+  if (o.engine == Engine::kMujoco) {
+    char text[96];
+    std::snprintf(text, sizeof text, "MuJoCo, %.3g ms steps, %d iterations", 1000 * o.mujoco.timestep, o.mujoco.iterations);
+    return text;
+  }
   return std::to_string(o.contacts_per_sphere) + " contacts per sphere, " +
          (o.contacts_per_body > 0 ? std::to_string(o.contacts_per_body) : std::string("all")) + " per body, " +
          std::to_string(o.solver_iterations) + " iterations, " + std::to_string(o.substeps) + " substeps";
@@ -111,21 +116,24 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
   std::vector<std::string> hands;
   for (int i : sample) {
     if (!assets.hands.count(grasps[i].hand)) hands.push_back(grasps[i].hand);
-    LoadGraspAssets(grasps[i], i, a.grasps, true, root, &assets);
+    LoadGraspAssets(grasps[i], i, a.grasps, true, root, ParseEngine(a.engine), &assets);
   }
   const std::string grasps_hash = HashText(ReadFileText(a.grasps));
-  const SimOptions test = ProtocolOptions(ParseProtocol(a.protocol));
-  SimOptions candidate = test, reference = test;
+  const SimOptions test = ProtocolOptions(ParseProtocol(a.protocol), ParseEngine(a.engine));
+  const bool ode_candidate = a.contacts_per_sphere > 0 || a.contacts_per_body >= 0 || a.iterations > 0 || a.substeps > 0;
+  if (ode_candidate && test.engine != Engine::kOde) throw Error("the candidate's settings are ODE's: use them with --engine ode");
+  SimOptions candidate = test;
+  const SimOptions reference = Finer(test, a.fine);
   if (a.contacts_per_sphere > 0) candidate.contacts_per_sphere = a.contacts_per_sphere;
   if (a.contacts_per_body >= 0) candidate.contacts_per_body = a.contacts_per_body;
   if (a.iterations > 0) candidate.solver_iterations = a.iterations;
   if (a.substeps > 0) candidate.substeps = a.substeps;
-  reference.substeps *= a.fine;
   // An earlier run's reference verdicts, when they are of the same grasps, protocol and step.
   std::map<int, Run> earlier;
   if (!a.reference.empty()) {
     const nlohmann::json old = ReadJsonFile(a.reference);
-    if (old.value("protocol", "") != a.protocol || old.value("reference_substeps", 0) != reference.substeps ||
+    if (old.value("protocol", "") != a.protocol || old.value("engine", "ode") != a.engine ||
+        old.value("reference_fine", old.value("reference_substeps", 0) / test.substeps) != a.fine ||
         old.value("shake_test_revision", 0) != kShakeTestRevision || old.value("grasps_file", "") != grasps_hash) {
       ThrowFileError(a.reference, "is not a shake-bench run of these grasps with this protocol, reference step and revision");
     }
@@ -134,8 +142,7 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
     }
   }
   std::cerr << "shake-bench: " << sample.size() << " grasps of " << hands.size() << " hands, " << a.protocol
-            << " protocol; candidate: " << Describe(candidate) << "; reference: "
-            << reference.substeps << " substeps\n";
+            << " protocol; candidate: " << Describe(candidate) << "; reference: " << Describe(reference) << "\n";
   const auto reference_of = [&](const GraspEntry& g, int i) {
     const auto it = earlier.find(i);
     return it != earlier.end() ? it->second : RunOne(assets, g, reference);
@@ -161,7 +168,8 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
             << ") and a " << a.fine << "x finer step, one after another in one process:\n\n"
             << table;
   if (!a.out.empty()) {
-    WriteJsonFileAtomically(a.out, {{"protocol", a.protocol}, {"shake_test_revision", kShakeTestRevision},
+    WriteJsonFileAtomically(a.out, {{"protocol", a.protocol}, {"engine", a.engine},
+                                    {"shake_test_revision", kShakeTestRevision}, {"reference_fine", a.fine},
                                     {"candidate", {{"contacts_per_sphere", candidate.contacts_per_sphere},
                                                    {"contacts_per_body", candidate.contacts_per_body},
                                                    {"solver_iterations", candidate.solver_iterations},
@@ -182,6 +190,7 @@ void AddShakeBenchCommand(CLI::App& app) {
   cmd->add_option("--per-hand", a.per_hand, "the first N distinct grasps of each hand")
       ->capture_default_str()->check(CLI::Range(1, 100000));
   AddProtocolOption(cmd, &a.protocol, "physics test: gendexgrasp (the default) or gravity");
+  AddEngineOption(cmd, &a.engine);
   cmd->add_option("--fine", a.fine, "the reference's step is this many times finer")
       ->capture_default_str()->check(CLI::Range(2, 64));
   cmd->add_option("--contacts-per-sphere", a.contacts_per_sphere, "candidate: deepest contacts kept per hand sphere (1-4)")

@@ -33,6 +33,7 @@
 #include "core/geometry/point_cloud_io.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
+#include "core/sim/convex_decomposition.h"
 #include "core/synth/grasp_synth.h"
 
 namespace geomatch::app {
@@ -43,7 +44,7 @@ namespace fs = std::filesystem;
 constexpr int kCloudPoints = 2048;  // docs/PROTOCOL.md, "Inputs and point clouds"
 
 struct SynthArgs {
-  std::string hand, objects, out, keypoints, shard = "0/1", protocol = "gendexgrasp";
+  std::string hand, objects, out, keypoints, shard = "0/1", protocol = "gendexgrasp", engine = "ode";
   int per_object = 40, jobs = 0, max_attempts = 0;
   uint64_t seed = 0;
   double keypoint_radius = 0;
@@ -64,6 +65,12 @@ nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uin
                      {"success_m", s.success_displacement}, {"revision", kShakeTestRevision}}}};
   // Only when not the paper's, so data sets made before the protocol was selectable keep their id.
   if (s.protocol != Protocol::kGenDexGrasp) j["shake"]["protocol"] = ProtocolName(s.protocol);
+  // Only when not ODE, likewise.
+  if (s.engine != Engine::kOde) {
+    j["shake"]["engine"] = EngineName(s.engine);
+    j["shake"]["engine_revision"] = EngineRevision(s.engine);
+    j["shake"]["dt"] = s.mujoco.timestep;
+  }
   // Only when set, so data sets made before the setting existed keep their id.
   if (o.keypoint_radius > 0) j["keypoint_radius_m"] = o.keypoint_radius;
   return j;
@@ -121,7 +128,8 @@ class SynthJob {
  public:
   SynthJob(const SynthArgs& a, const DataRoot& root)
       : a_(a), out_(a.out), hand_(LoadHand(a.hand, root)), keypoint_file_(KeypointFileFor(hand_, a.keypoints)),
-        keypoints_(LoadKeypoints(keypoint_file_, hand_)), sim_(ProtocolOptions(ParseProtocol(a.protocol))) {
+        keypoints_(LoadKeypoints(keypoint_file_, hand_)),
+        sim_(ProtocolOptions(ParseProtocol(a.protocol), ParseEngine(a.engine))) {
     if (a.per_object < 1) throw Error("--per-object must be at least 1");
     max_attempts_ = a.max_attempts > 0 ? a.max_attempts : std::max(100, 20 * a.per_object);
     std::tie(shard_i_, shard_n_) = ParseShard(a.shard);
@@ -170,6 +178,8 @@ void SynthJob::LoadObjects(const DataRoot& root) {
     w.name = all_objects[k];
     w.key = ObjectKey(w.name);
     objects_.push_back(MakeSynthObject(w.key, std::move(mesh)));
+    // MuJoCo's convex pieces before the workers fork, so that they share them.
+    if (sim_.engine == Engine::kMujoco) ObjectPieces(objects_.back().sim);
     work_.push_back(std::move(w));
   }
   if (work_.empty()) throw Error("shard " + a_.shard + " has no objects (" + std::to_string(all_objects.size()) + " listed)");
@@ -378,6 +388,7 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--max-attempts", a.max_attempts, "attempts per object at most (default max(100, 20 x per-object))");
   cmd->add_option("--keypoints", a.keypoints, "keypoint JSON (default: the hand's own)");
   AddProtocolOption(cmd, &a.protocol, "physics test a grasp must pass to be kept: gendexgrasp or gravity");
+  AddEngineOption(cmd, &a.engine);
   cmd->add_option("--seed", a.seed, "base seed of all attempts")->capture_default_str();
   cmd->add_option("--keypoint-radius", a.keypoint_radius,
                   "m: contacts only this near a keypoint of the same finger or the palm (0: anywhere on it)")

@@ -2,7 +2,8 @@
 
 #include "core/hand/hand_cloud.h"
 #include "core/hand/kinematics.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
+#include "core/sim/sim_assets.h"
 
 namespace geomatch::app {
 

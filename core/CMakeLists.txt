@@ -8,14 +8,26 @@ add_library(geomatch_common
   common/xml_check.cpp
   common/process_pool.cpp
   common/subprocess.cpp
-  common/zip_check.cpp)
+  common/zip_check.cpp
+  common/input_file.cpp
+  common/hash.cpp)
 target_include_directories(geomatch_common PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(ZLIB REQUIRED)
 target_link_libraries(geomatch_common PUBLIC nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 target_compile_definitions(geomatch_common PRIVATE
   GEOMATCH_ASSETS_DIR="${GEOMATCH_ASSETS_DIR}")
 
+# Convex hulls (MuJoCo's convex pieces, the grasp-quality wrench spaces) with reentrant qhull
+# (Debian: libqhull-dev).
+find_path(GEOMATCH_QHULL_R_INCLUDE libqhull_r/libqhull_r.h)
+find_library(GEOMATCH_QHULL_R_LIBRARY NAMES qhull_r)
+if(NOT GEOMATCH_QHULL_R_INCLUDE OR NOT GEOMATCH_QHULL_R_LIBRARY)
+  message(FATAL_ERROR "reentrant qhull (libqhull_r/libqhull_r.h, libqhull_r.so) not found: "
+    "install libqhull-dev (scripts/setup.sh) or set GEOMATCH_QHULL_R_INCLUDE and GEOMATCH_QHULL_R_LIBRARY")
+endif()
+
 add_library(geomatch_geometry
+  geometry/convex_hull.cpp
   geometry/tri_mesh.cpp
   geometry/mesh_io.cpp
   geometry/primitives.cpp
@@ -29,7 +41,8 @@ add_library(geomatch_geometry
   geometry/surface_field.cpp
   geometry/normal_estimation.cpp)
 target_include_directories(geomatch_geometry PUBLIC ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp)
+target_include_directories(geomatch_geometry PRIVATE ${GEOMATCH_QHULL_R_INCLUDE})
+target_link_libraries(geomatch_geometry PUBLIC geomatch_common Eigen3::Eigen PRIVATE assimp::assimp ${GEOMATCH_QHULL_R_LIBRARY})
 
 add_library(geomatch_hand
   hand/mesh_resolver.cpp
@@ -51,7 +64,8 @@ add_library(geomatch_formats
   formats/grasps_file.cpp
   formats/likelihood_maps_file.cpp
   formats/pose_file.cpp
-  formats/contacts_file.cpp)
+  formats/contacts_file.cpp
+  formats/report_file.cpp)
 target_link_libraries(geomatch_formats PUBLIC geomatch_hand)
 
 add_library(geomatch_data
@@ -71,15 +85,29 @@ target_link_libraries(geomatch_ik PUBLIC geomatch_hand geomatch_formats PRIVATE 
 
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(geomatch_sim
-  sim/shake_test.cpp
-  sim/shake_world.cpp
+  sim/sim_options.cpp
+  sim/sim_assets.cpp
+  sim/shake.cpp
+  sim/ode_world.cpp
+  sim/mujoco_world.cpp
+  sim/convex_decomposition.cpp
   sim/sim_contacts.cpp
   sim/ode_util.cpp)
-target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
+# The second engine (Debian: libmujoco-dev), and the convex pieces MuJoCo's collisions need:
+# HACD (libbullet-extras-dev) after meshoptimizer's simplification (libmeshoptimizer-dev).
+find_package(mujoco REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_path(GEOMATCH_HACD_INCLUDE HACD/hacdHACD.h PATH_SUFFIXES bullet REQUIRED)
+find_library(GEOMATCH_HACD_LIBRARY NAMES HACD REQUIRED)
+target_include_directories(geomatch_sim PRIVATE ${GEOMATCH_HACD_INCLUDE})
+target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE mujoco::mujoco meshoptimizer::meshoptimizer
+  ${GEOMATCH_HACD_LIBRARY})
 
 add_library(geomatch_eval
-  eval/grasp_eval.cpp)
-target_link_libraries(geomatch_eval PUBLIC geomatch_formats)
+  eval/grasp_eval.cpp
+  eval/shake_batch.cpp
+  eval/report_merge.cpp)
+target_link_libraries(geomatch_eval PUBLIC geomatch_formats geomatch_sim geomatch_data)
 
 add_library(geomatch_synth
   synth/grasp_synth.cpp

@@ -26,7 +26,9 @@
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/ik_solver.h"
-#include "core/sim/shake_test.h"
+#include "core/eval/shake_batch.h"
+#include "core/sim/convex_decomposition.h"
+#include "core/sim/shake.h"
 #include "python/py_arrays.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -70,65 +72,83 @@ struct PyObject {
   std::unique_ptr<SimObject> sim;
 };
 
-py::dict ShakeDict(const ShakeResult& r) {
+py::dict ShakeDict(const GraspOutcome& o) {
   py::dict d;
-  d["success"] = r.success;
-  d["blew_up"] = r.blew_up;
-  d["failure"] = r.failure;
-  d["displacement"] = ToArray(std::vector<double>(r.displacement.begin(), r.displacement.end()));
-  d["settle_displacement"] = r.settle_displacement;
-  d["settle_rotation"] = r.settle_rotation;
-  d["trial_contacts"] = std::vector<int>(r.trial_contacts.begin(), r.trial_contacts.end());
-  d["initial_penetration"] = r.initial_penetration;
-  d["contacts"] = r.contacts_after_settle;
-  d["refined_q"] = ToArray(r.refined_q);
-  d["seconds"] = r.seconds;
+  d["success"] = o.success;
+  d["blew_up"] = o.blew_up;
+  d["failure"] = o.failure;
+  d["cause"] = o.cause;
+  d["lost_at"] = o.lost_at;
+  d["displacement"] = ToArray(std::vector<double>(o.displacement.begin(), o.displacement.end()));
+  d["settle_displacement"] = o.settle_displacement;
+  d["settle_rotation"] = o.settle_rotation;
+  d["trial_contacts"] = std::vector<int>(o.trial_contacts.begin(), o.trial_contacts.end());
+  d["initial_penetration"] = o.initial_penetration;
+  d["contacts"] = o.contacts;
+  d["refined_q"] = ToArray(o.refined_q);
+  d["seconds"] = o.seconds;
+  if (o.trials_count > 0) {
+    d["trials"] = o.trials_count;
+    d["p_hat"] = static_cast<double>(o.trials_held) / o.trials_count;
+  }
   return d;
 }
 
-SimOptions Protocol(const std::string& name) { return ProtocolOptions(ParseProtocol(name)); }
-
-py::dict ShakeTest(PyHand& hand, PyObject& object, const py::handle& q, const std::string& protocol) {
-  const Eigen::VectorXd pose = hand.Pose(q);
-  const SimOptions options = Protocol(protocol);
-  const SimHand& sim_hand = hand.Sim();
-  const SimObject& sim_object = object.Sim();
-  ShakeResult r;
-  {
-    py::gil_scoped_release release;
-    r = RunShakeTest(sim_hand, sim_object, pose, options);
-  }
-  return ShakeDict(r);
+BatchOptions Physics(const std::string& protocol, const std::string& engine, int trials, uint64_t trial_seed) {
+  BatchOptions o;
+  o.sim = ProtocolOptions(ParseProtocol(protocol), ParseEngine(engine));
+  if (trials < 0 || trials > 1000) throw Error("trials must be within 0..1000");
+  if (trials > 0) o.trials = DefaultTrials(trials, trial_seed);
+  return o;
 }
 
-// Many poses over forked workers (each test is a function of its pose alone, so the results do
-// not depend on `jobs`); the same dicts as shake_test, in the order of the poses.
-py::list ShakeTestBatch(PyHand& hand, PyObject& object, const py::handle& qs, const std::string& protocol, int jobs) {
-  const std::vector<Eigen::VectorXd> poses = PoseRows(qs, PoseSize(*hand.model), hand.model->name());
-  const SimOptions options = Protocol(protocol);
-  if (jobs < 1) throw Error("jobs must be at least 1");
+GraspEntry Entry(const PyHand& hand, const PyObject& object, Eigen::VectorXd q) {
+  GraspEntry g;
+  g.hand = hand.model->name();
+  g.object = object.name;
+  g.q = std::move(q);
+  return g;
+}
+
+py::dict ShakeTest(PyHand& hand, PyObject& object, const py::handle& q, const std::string& protocol,
+                   const std::string& engine, int trials, uint64_t trial_seed) {
+  const BatchOptions options = Physics(protocol, engine, trials, trial_seed);
+  const GraspEntry grasp = Entry(hand, object, hand.Pose(q));
   const SimHand& sim_hand = hand.Sim();
   const SimObject& sim_object = object.Sim();
-  std::vector<ShakeResult> results(poses.size());
+  GraspOutcome o;
   {
     py::gil_scoped_release release;
-    ProcessPool pool(std::min<int>(jobs, static_cast<int>(std::max<size_t>(1, poses.size()))), [&](const std::string& task) {
-      const ShakeResult r = RunShakeTest(sim_hand, sim_object, poses[std::stoul(task)], options);
-      return EncodeShake(r);
-    });
-    for (size_t i = 0; i < poses.size(); ++i) pool.Submit(std::to_string(i));
-    while (auto done = pool.Next()) {
-      const size_t i = std::stoul(done->task);
-      if (done->lost) {
-        results[i].blew_up = true;
-        results[i].failure = "worker process died (" + done->result + ")";
-      } else {
-        results[i] = DecodeShake(done->result);
-      }
-    }
+    o = TestGrasp(sim_hand, sim_object, grasp, 0, options);
+  }
+  return ShakeDict(o);
+}
+
+// Many poses over forked workers (core/eval/shake_batch.h: each test is a function of its pose
+// alone, so the results do not depend on `jobs`); the same dicts as shake_test, in order.
+py::list ShakeTestBatch(PyHand& hand, PyObject& object, const py::handle& qs, const std::string& protocol,
+                        const std::string& engine, int trials, uint64_t trial_seed, int jobs) {
+  const std::vector<Eigen::VectorXd> poses = PoseRows(qs, PoseSize(*hand.model), hand.model->name());
+  BatchOptions options = Physics(protocol, engine, trials, trial_seed);
+  if (jobs < 1) throw Error("jobs must be at least 1");
+  options.jobs = jobs;
+  GraspAssets assets;
+  assets.sim.emplace(hand.model->name(), hand.Sim());
+  assets.objects.emplace(object.name, object.Sim());
+  if (options.sim.engine == Engine::kMujoco) ObjectPieces(assets.objects.at(object.name));
+  std::vector<GraspEntry> grasps;
+  std::vector<int> indices;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    grasps.push_back(Entry(hand, object, poses[i]));
+    indices.push_back(static_cast<int>(i));
+  }
+  std::vector<GraspOutcome> outcomes;
+  {
+    py::gil_scoped_release release;
+    outcomes = RunShakeBatch(assets, grasps, indices, options);
   }
   py::list out;
-  for (const ShakeResult& r : results) out.append(ShakeDict(r));
+  for (const GraspOutcome& o : outcomes) out.append(ShakeDict(o));
   return out;
 }
 
@@ -288,7 +308,7 @@ void BindPredict(py::module_& m);  // py_predict.cpp
 
 PYBIND11_MODULE(geomatch, m) {
   using namespace geomatch::python;
-  m.doc() = "GeoMatch Studio from Python: URDF hands with FK, objects, the ODE shake test, IK, a headless renderer";
+  m.doc() = "GeoMatch Studio from Python: URDF hands with FK, objects, the shake test (ODE or MuJoCo), IK, a headless renderer";
   static py::exception<geomatch::Error> error(m, "Error", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -298,12 +318,16 @@ PYBIND11_MODULE(geomatch, m) {
     }
   });
   m.attr("shake_test_revision") = geomatch::kShakeTestRevision;
+  m.attr("mujoco_engine_revision") = geomatch::kMujocoEngineRevision;
   BindHand(m);
   BindObject(m);
   m.def("shake_test", &ShakeTest, py::arg("hand"), py::arg("object"), py::arg("q"), py::arg("protocol") = "gendexgrasp",
-        "the shake test of pose q (MultiDex layout); a dict with the verdict and per-push displacements (m)");
+        py::arg("engine") = "ode", py::arg("trials") = 0, py::arg("trial_seed") = 0,
+        "the shake test of pose q (MultiDex layout); a dict with the verdict and per-push displacements (m); with "
+        "trials, p_hat: the share of that many runs from perturbed poses (5 mm, 5 degrees) that held");
   m.def("shake_test_batch", &ShakeTestBatch, py::arg("hand"), py::arg("object"), py::arg("qs"),
-        py::arg("protocol") = "gendexgrasp", py::arg("jobs") = 2,
+        py::arg("protocol") = "gendexgrasp", py::arg("engine") = "ode", py::arg("trials") = 0, py::arg("trial_seed") = 0,
+        py::arg("jobs") = 2,
         "the shake test of every row of qs (B, pose_size) over `jobs` worker processes, in order");
   m.def("ik", &Ik, py::arg("hand"), py::arg("object") = nullptr, py::arg("contacts"), py::arg("normals") = py::none(),
         py::arg("weights") = py::none(), py::arg("penetration") = true, py::arg("restarts") = 0,

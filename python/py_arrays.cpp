@@ -114,42 +114,4 @@ py::array_t<double> TransformsArray(const std::vector<Eigen::Isometry3d>& T) {
   return out;
 }
 
-std::string EncodeShake(const ShakeResult& r) {
-  nlohmann::json d = nlohmann::json::array();
-  for (double x : r.displacement) d.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
-  return nlohmann::json{{"success", r.success},
-                        {"blew_up", r.blew_up},
-                        {"failure", r.failure},
-                        {"displacement", d},
-                        {"settle", r.settle_displacement},
-                        {"settle_rotation", r.settle_rotation},
-                        {"trial_contacts", r.trial_contacts},
-                        {"penetration", r.initial_penetration},
-                        {"contacts", r.contacts_after_settle},
-                        {"refined_q", std::vector<double>(r.refined_q.data(), r.refined_q.data() + r.refined_q.size())},
-                        {"seconds", r.seconds}}
-      .dump();
-}
-
-ShakeResult DecodeShake(const std::string& line) {
-  const nlohmann::json j = nlohmann::json::parse(line);
-  ShakeResult r;
-  r.success = j.at("success");
-  r.blew_up = j.at("blew_up");
-  r.failure = j.at("failure");
-  for (int k = 0; k < 6; ++k) {
-    const auto& v = j.at("displacement").at(k);
-    r.displacement[k] = v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>();
-  }
-  r.settle_displacement = j.at("settle");
-  r.settle_rotation = j.at("settle_rotation");
-  r.trial_contacts = j.at("trial_contacts").get<std::array<int, 6>>();
-  r.initial_penetration = j.at("penetration");
-  r.contacts_after_settle = j.at("contacts");
-  const std::vector<double> q = j.at("refined_q");
-  r.refined_q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
-  r.seconds = j.at("seconds");
-  return r;
-}
-
 }  // namespace geomatch::python

@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "core/sim/shake_test.h"
 
 namespace geomatch::python {
 
@@ -32,8 +31,5 @@ py::array_t<int64_t> ToIntArray(const Eigen::MatrixXi& m);
 // (n, 4, 4) homogeneous transforms.
 py::array_t<double> TransformsArray(const std::vector<Eigen::Isometry3d>& T);
 
-// A shake result as one text line and back (the batch's worker processes return them).
-std::string EncodeShake(const ShakeResult& r);
-ShakeResult DecodeShake(const std::string& line);
 
 }  // namespace geomatch::python

@@ -28,6 +28,13 @@ if(CTAGS)
   set_tests_properties(Style.NoFileOver500LinesNoFunctionOver100 PROPERTIES LABELS unit)
 endif()
 
+# docs/COMMANDS.md is the programs' --help (scripts/gen_commands.sh); fails when it is stale.
+# Not in the sanitizer build, whose unit_tests target builds neither program.
+if(NOT GEOMATCH_SANITIZE)
+  add_test(NAME Docs.CommandsMatchHelp COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen_commands.sh --check ${PROJECT_SOURCE_DIR}/docs/COMMANDS.md $<TARGET_FILE:geomatch> $<TARGET_FILE:geomatch-learn>)
+  set_tests_properties(Docs.CommandsMatchHelp PROPERTIES LABELS unit)
+endif()
+
 # One test program per core library, its sources mirroring core/<folder>/ (test_<file>.cpp).
 geomatch_add_test(test_common LABEL unit SOURCES core/common/test_process_pool.cpp core/common/test_zip_check.cpp)
 target_compile_definitions(test_common PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -41,13 +48,13 @@ geomatch_add_test(test_hand LABEL unit SOURCES
   core/hand/test_mimic.cpp)
 geomatch_add_test(test_formats LABEL unit SOURCES
   core/formats/test_grasps_file.cpp core/formats/test_likelihood_maps_file.cpp core/formats/test_pose_file.cpp
-  core/formats/test_contacts_file.cpp LIBS geomatch_formats)
+  core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp LIBS geomatch_formats)
 geomatch_add_test(test_data LABEL unit SOURCES
   core/data/test_catalog.cpp core/data/test_grasp_dataset.cpp core/data/test_multidex.cpp
   core/data/test_dataset_from_grasps.cpp)
 geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp LIBS geomatch_eval)
 geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/test_pose_step.cpp LIBS geomatch_ik)
-geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake_test.cpp core/sim/test_ode_verdicts.cpp LIBS geomatch_sim)
+geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake.cpp core/sim/test_ode_verdicts.cpp LIBS geomatch_sim)
 target_compile_definitions(test_sim PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp LIBS geomatch_synth)
 geomatch_add_test(test_baselines LABEL unit SOURCES core/baselines/test_baselines.cpp LIBS geomatch_baselines geomatch_sim)

@@ -64,7 +64,7 @@ void WriteTables(const Plan& plan, const std::vector<MethodResult>& methods, std
 MethodResult Summary(const std::string& label, const fs::path& report) {
   MethodResult m;
   m.label = label;
-  const auto outcomes = ReadReportOutcomes(report);
+  const auto outcomes = ReadReport(report).grasps;
   m.per_hand = Summarise(outcomes);
   for (const auto& o : outcomes) {
     ++m.grasps;

@@ -10,7 +10,7 @@
 #include "core/common/error.h"
 #include "core/data/grasp_dataset.h"
 #include "core/common/subprocess.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 
 namespace geomatch::app {
 

@@ -9,7 +9,7 @@
 #include "core/common/error.h"
 #include "core/eval/grasp_eval.h"
 #include "core/formats/grasps_file.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 #include "render/plot.h"
 
 namespace geomatch::app {
@@ -53,7 +53,7 @@ const CurveMethod kCeilingMethod = {"true-contacts", "true contacts + IK (a perf
 void AddCurveReport(const std::vector<GraspEntry>& grasps, const fs::path& report, const std::vector<uint64_t>& seed_of,
                     const std::string& method, const std::string& protocol, CurveResults* results) {
   if (grasps.size() != seed_of.size()) throw Error("the comparison's grasps and their seeds differ in number");
-  for (const GraspOutcome& o : ReadReportOutcomes(report)) {
+  for (const GraspOutcome& o : ReadReport(report).grasps) {
     if (o.index < 0 || o.index >= static_cast<int>(grasps.size()) || !grasps[o.index].tries) {
       ThrowFileError(report, "grasp " + std::to_string(o.index) + " is not one of the comparison's best-of-k grasps");
     }

@@ -149,7 +149,13 @@ void InspectorState::SolveIk() {
 
 void InspectorState::SetProtocol(Protocol protocol) {
   if (protocol == shake_options_.protocol) return;
-  shake_options_ = ProtocolOptions(protocol);
+  shake_options_ = ProtocolOptions(protocol, shake_options_.engine);
+  ClearShake();
+}
+
+void InspectorState::SetEngine(Engine engine) {
+  if (engine == shake_options_.engine) return;
+  shake_options_ = ProtocolOptions(shake_options_.protocol, engine);
   ClearShake();
 }
 

@@ -18,7 +18,7 @@
 #include "core/geometry/surface_distance.h"
 #include "core/hand/hand_cloud.h"
 #include "core/ik/ik_solver.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 #include "render/camera.h"
 
 namespace geomatch::app {
@@ -98,6 +98,7 @@ class InspectorState {
   const SimOptions& shake_options() const { return shake_options_; }
   // The physics test RunShake runs (clears a recording made with the other).
   void SetProtocol(Protocol protocol);
+  void SetEngine(Engine engine);
   double shake_time = 0;  // s
   bool shake_view = true;
   // Object displacement (m) from its start to the frame at shake_time.
@@ -174,7 +175,7 @@ class InspectorState {
   int ik_version_ = 0;
   std::optional<SimHand> sim_hand_;  // built on the first shake test of a hand
   std::optional<SimObject> sim_object_;     // built on first shake test with an object
-  SimOptions shake_options_;
+  SimOptions shake_options_ = ProtocolOptions(Protocol::kGenDexGrasp);
   std::optional<ShakeResult> shake_;
   std::optional<GraspDataset> dataset_;
   const GraspRecord* dataset_grasp_ = nullptr;

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/common/error.h"
+#include "core/common/input_file.h"
 
 namespace geomatch {
 namespace {
@@ -32,6 +33,7 @@ void SyncFile(const std::filesystem::path& path) {
 
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::function<void(std::ostream&)>& write) {
+  CheckReplaceable(path);
   const std::filesystem::path parent =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code made;
@@ -66,7 +68,7 @@ void WriteTextAtomically(const std::filesystem::path& path, std::string_view tex
 void PrepareOutput(const std::filesystem::path& path, bool is_folder) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!is_folder && fs::is_directory(path, ec)) ThrowFileError(path, "is a folder, not a file to write");
+  if (!is_folder) CheckReplaceable(path);
   // The nearest folder that exists: nothing is created now, so a command that fails later (bad
   // input found after this check) leaves no empty folders behind; the writers create the rest.
   fs::path folder = fs::absolute(is_folder ? path : (path.has_parent_path() ? path.parent_path() : fs::path(".")), ec);

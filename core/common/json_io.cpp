@@ -7,21 +7,16 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/input_file.h"
 
 namespace geomatch {
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    ThrowFileError(path, std::filesystem::exists(path) ? "cannot open file" : "no such file");
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  const std::string text = ReadInputFile(path, kMaxTextInputBytes);
   try {
-    return nlohmann::json::parse(buffer.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // Turn the parser's byte offset into a line number for the message.
-    const std::string text = buffer.str();
     const size_t upto = std::min<size_t>(e.byte, text.size());
     const long line = 1 + std::count(text.begin(), text.begin() + upto, '\n');
     ThrowFileError(path, "invalid JSON at line " + std::to_string(line));

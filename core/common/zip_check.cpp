@@ -1,4 +1,5 @@
 #include "core/common/zip_check.h"
+#include "core/common/input_file.h"
 
 #include <zlib.h>
 
@@ -151,6 +152,7 @@ std::vector<ZipEntryCheck> VerifyZipBytes(std::string_view bytes, const std::str
 }
 
 std::vector<ZipEntryCheck> VerifyZipArchive(const std::filesystem::path& path, const std::string& context) {
+  CheckInputFile(path, kMaxBinaryInputBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowFileError(path, "cannot open");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

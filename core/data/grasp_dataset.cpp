@@ -1,4 +1,5 @@
 #include "core/data/grasp_dataset.h"
+#include "core/common/input_file.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -28,6 +29,8 @@ std::string Where(const fs::path& path, int line) { return path.string() + ":" +
 // The records of one grasps file. A last line without its newline is a write cut short: with
 // `torn_ok` it is reported through `valid_bytes` (the length to keep), otherwise it is an error.
 std::vector<GraspRecord> ReadRecords(const fs::path& path, bool torn_ok, size_t* valid_bytes, bool* torn) {
+  // A data set's log holds every attempt: the binary cap, not the text one.
+  CheckInputFile(path, kMaxBinaryInputBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowFileError(path, "cannot open");
   std::stringstream buffer;
@@ -131,14 +134,6 @@ class DirLock {
 };
 
 }  // namespace
-
-std::string HashText(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
 
 nlohmann::json ToJson(const GraspRecord& r) {
   return {{"hand", r.hand},

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/hash.h"
 #include "core/geometry/point_cloud.h"
 
 namespace geomatch {
@@ -64,9 +65,6 @@ struct Manifest {
   std::map<std::string, ManifestObject> objects;
   nlohmann::json generator = nlohmann::json::object();
 };
-
-// 16 hex digits of FNV-1a over the text: the hashes of the manifest.
-std::string HashText(const std::string& text);
 
 Manifest ReadManifest(const std::filesystem::path& dir);
 // Merges `update` into <dir>/manifest.json under a lock (shards may run at once) and returns the

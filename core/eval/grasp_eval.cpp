@@ -7,11 +7,10 @@
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
+#include "core/hand/kinematics.h"
 
 namespace geomatch {
 namespace {
-
-constexpr int kJointsStart = 9;  // q = [t 3 | r6 6 | joints]
 
 double Mean(const std::vector<double>& v) {
   double s = 0;
@@ -20,46 +19,6 @@ double Mean(const std::vector<double>& v) {
 }
 
 }  // namespace
-
-nlohmann::json ToJson(const GraspOutcome& o) {
-  nlohmann::json d = nlohmann::json::array();
-  for (double x : o.displacement) d.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
-  return {{"index", o.index},
-          {"hand", o.hand},
-          {"object", o.object},
-          {"success", o.success},
-          {"blew_up", o.blew_up},
-          {"failure", o.failure},
-          {"displacement_m", d},
-          {"initial_penetration_m", o.initial_penetration},
-          {"contacts", o.contacts},
-          {"settle_displacement_m", o.settle_displacement},
-          {"settle_rotation_rad", o.settle_rotation},
-          {"seconds", o.seconds},
-          {"q", std::vector<double>(o.q.data(), o.q.data() + o.q.size())}};
-}
-
-GraspOutcome OutcomeFromJson(const nlohmann::json& j) {
-  GraspOutcome o;
-  o.index = j.at("index");
-  o.hand = j.at("hand");
-  o.object = j.at("object");
-  o.success = j.at("success");
-  o.blew_up = j.at("blew_up");
-  o.failure = j.at("failure");
-  for (int k = 0; k < 6; ++k) {
-    const auto& v = j.at("displacement_m").at(k);
-    o.displacement[k] = v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>();
-  }
-  o.initial_penetration = j.at("initial_penetration_m");
-  o.contacts = j.at("contacts");
-  o.settle_displacement = j.value("settle_displacement_m", 0.0);  // reports before issue 25 lack them
-  o.settle_rotation = j.value("settle_rotation_rad", 0.0);
-  o.seconds = j.at("seconds");
-  const std::vector<double> q = j.at("q");
-  o.q = Eigen::Map<const Eigen::VectorXd>(q.data(), q.size());
-  return o;
-}
 
 std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& outcomes) {
   std::map<std::string, HandSummary> out;
@@ -74,7 +33,7 @@ std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& ou
     po.first += o.success;
     ++po.second;
     penetration[o.hand] += o.initial_penetration;
-    if (o.success && o.q.size() > kJointsStart) good[o.hand][o.object].push_back(o.q.tail(o.q.size() - kJointsStart));
+    if (o.success && o.q.size() > kPoseJoints) good[o.hand][o.object].push_back(o.q.tail(o.q.size() - kPoseJoints));
   }
   for (auto& [name, h] : out) {
     h.success_rate = 100.0 * h.successes / h.grasps;
@@ -103,9 +62,7 @@ std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& ou
   return out;
 }
 
-nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::string& shard) {
-  nlohmann::json grasps = nlohmann::json::array();
-  for (const GraspOutcome& o : outcomes) grasps.push_back(ToJson(o));
+nlohmann::json HandsSummaryJson(const std::vector<GraspOutcome>& outcomes) {
   nlohmann::json hands = nlohmann::json::object();
   for (const auto& [name, h] : Summarise(outcomes)) {
     nlohmann::json objects = nlohmann::json::object();
@@ -121,12 +78,7 @@ nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::
                    {"mean_initial_penetration_m", h.mean_penetration},
                    {"objects", objects}};
   }
-  return {{"protocol", "docs/PROTOCOL.md, Evaluation protocol (ODE shake test)"},
-          {"shard", shard},
-          {"diversity_note", "per_object: (a) population std per joint, mean over joints then objects; "
-                             "pooled: (b) sample std of all joint values of the hand's successful grasps"},
-          {"hands", hands},
-          {"grasps", grasps}};
+  return hands;
 }
 
 std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
@@ -186,23 +138,6 @@ std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
     }
   }
   return md.str();
-}
-
-std::vector<GraspOutcome> ReadReportOutcomes(const std::filesystem::path& path) {
-  return ReportOutcomes(ReadJsonFile(path), path);
-}
-
-std::vector<GraspOutcome> ReportOutcomes(const nlohmann::json& j, const std::filesystem::path& path) {
-  if (!j.is_object() || !j.contains("grasps") || !j["grasps"].is_array()) {
-    ThrowFileError(path, "not an evaluation report (no \"grasps\" list)");
-  }
-  std::vector<GraspOutcome> out;
-  try {
-    for (const auto& g : j["grasps"]) out.push_back(OutcomeFromJson(g));
-  } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("malformed grasp outcome: ") + e.what());
-  }
-  return out;
 }
 
 RateInterval WilsonInterval(int successes, int n, double z) {

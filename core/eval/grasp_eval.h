@@ -1,7 +1,7 @@
 #pragma once
-// Batch evaluation of grasps (docs/PROTOCOL.md, "Evaluation protocol" and "Metrics"): per-grasp
-// results, success and diversity per hand and object, JSON and Markdown reports. The grasps
-// file they evaluate is core/formats/grasps_file.h.
+// What a batch's outcomes add up to (docs/PROTOCOL.md, "Metrics"): success and diversity per
+// hand and object, intervals, and the Markdown report. The report file itself is
+// core/formats/report_file.h; the batch runner core/eval/shake_batch.h.
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
@@ -10,29 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "core/formats/grasps_file.h"
+#include "core/formats/report_file.h"
 
 namespace geomatch {
 
-struct GraspOutcome {
-  int index = 0;  // position in the grasps file (kept through shards and merges)
-  std::string hand, object;
-  bool success = false, blew_up = false;
-  std::string failure;
-  std::array<double, 6> displacement{};
-  double initial_penetration = 0;
-  int contacts = 0;
-  // How far the object moved (m) and turned (rad) before the pushes (kGenDexGrasp's settle; 0 for
-  // kGravity, which has none): a "held" grasp that tipped the object over is a lucky one.
-  double settle_displacement = 0, settle_rotation = 0;
-  double seconds = 0;
-  Eigen::VectorXd q;  // the evaluated pose (for diversity)
-};
 // Held grasps that moved the object more than this, or turned it more, during the settle.
 inline constexpr double kSettleMoveWarn = 0.01;                 // m
 inline constexpr double kSettleTurnWarn = 15 * 3.14159265358979 / 180;  // rad
-nlohmann::json ToJson(const GraspOutcome& o);
-GraspOutcome OutcomeFromJson(const nlohmann::json& j);
 
 struct HandSummary {
   int grasps = 0, successes = 0, blow_ups = 0;
@@ -52,13 +36,9 @@ struct RateInterval {
 };
 RateInterval WilsonInterval(int successes, int n, double z = 1.959964);
 
-nlohmann::json ReportJson(const std::vector<GraspOutcome>& outcomes, const std::string& shard);
+// The report's per-hand summary ("hands": success, diversity, penetration, per object).
+nlohmann::json HandsSummaryJson(const std::vector<GraspOutcome>& outcomes);
 // A Markdown table laid out like the paper's Table 1 (success %, diversity (a) / (b)), plus a
 // per-object table.
 std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes);
-// Reads the grasp outcomes of a report (for merging shards).
-std::vector<GraspOutcome> ReadReportOutcomes(const std::filesystem::path& path);
-// The same from a report already parsed; `path` names it in errors.
-std::vector<GraspOutcome> ReportOutcomes(const nlohmann::json& report, const std::filesystem::path& path);
-
 }  // namespace geomatch

@@ -1,4 +1,5 @@
 #include "core/geometry/mesh_io.h"
+#include "core/common/input_file.h"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -84,6 +85,7 @@ TriMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& optio
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) ThrowFileError(path, "mesh file not found");
   if (std::filesystem::is_directory(path, ec)) ThrowFileError(path, "is a folder, not a mesh");
+  CheckInputFile(path, kMaxBinaryInputBytes);  // assimp would block on a FIFO
   if (std::filesystem::file_size(path, ec) == 0) ThrowFileError(path, "mesh file is empty");
 
   Assimp::Importer importer;

@@ -1,4 +1,5 @@
 #include "core/geometry/point_cloud_io.h"
+#include "core/common/input_file.h"
 
 #include <array>
 #include <cstring>
@@ -89,6 +90,7 @@ PlyHeader ReadPlyHeader(const std::filesystem::path& path, std::istream& in) {
 }
 
 PointCloud ReadPly(const std::filesystem::path& path) {
+  CheckInputFile(path, kMaxBinaryInputBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowFileError(path, "cannot open point cloud file");
   const PlyHeader header = ReadPlyHeader(path, in);
@@ -146,6 +148,7 @@ PointCloud ReadPly(const std::filesystem::path& path) {
 }
 
 PointCloud ReadXyz(const std::filesystem::path& path) {
+  CheckInputFile(path, kMaxTextInputBytes);
   std::ifstream in(path);
   if (!in) ThrowFileError(path, "cannot open point cloud file");
   std::vector<std::array<double, 6>> rows;

@@ -1,4 +1,5 @@
 #include "core/hand/hand_model.h"
+#include "core/common/input_file.h"
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -264,8 +265,9 @@ class VisualLoader {
 
 HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
                           const HandProfile& profile, const std::vector<fs::path>& mesh_roots) {
+  CheckInputFile(urdf_path, kMaxTextInputBytes);
   std::ifstream in(urdf_path, std::ios::binary);
-  if (!in) ThrowFileError(urdf_path, fs::exists(urdf_path) ? "cannot open URDF" : "URDF not found");
+  if (!in) ThrowFileError(urdf_path, "cannot open URDF");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string xml = buffer.str();

@@ -1,4 +1,5 @@
 #include "core/model/multidex_pickle.h"
+#include "core/common/input_file.h"
 
 #include <torch/serialize.h>
 #include <torch/torch.h>
@@ -16,6 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::vector<char> ReadBytes(const fs::path& path) {
+  CheckInputFile(path, kMaxBinaryInputBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowFileError(path, "cannot open");
   return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

@@ -29,7 +29,7 @@
 #include "core/hand/hand_cloud.h"
 #include "core/hand/keypoints.h"
 #include "core/ik/ik_solver.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 
 namespace geomatch {
 
@@ -127,7 +127,8 @@ SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const
 
 // One attempt: start, anneal, gate, shake test. Deterministic in `seed`.
 SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object, uint64_t seed,
-                               const SynthOptions& options = {}, const SimOptions& sim = {});
+                               const SynthOptions& options = {},
+                               const SimOptions& sim = ProtocolOptions(Protocol::kGenDexGrasp));
 
 // The synthesis energy's local solve from a given pose (no annealing, no gates, no shake test):
 // each contact group whose candidate nearest the object lies within `reach` (m) of its surface

@@ -16,7 +16,7 @@
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 #include "render/image.h"
 #include "tests/test_util.h"
 

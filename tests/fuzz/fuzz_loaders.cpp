@@ -24,6 +24,7 @@
 #include "core/formats/grasps_file.h"
 #include "core/formats/likelihood_maps_file.h"
 #include "core/formats/pose_file.h"
+#include "core/formats/report_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/point_cloud_io.h"
 #include "core/hand/hand_model.h"
@@ -67,7 +68,7 @@ void LoadJson(const uint8_t* data, size_t size) {
     case 0: ReadGraspsFile(path); break;
     case 1: ReadContacts(path); break;
     case 2: ReadLikelihoodMaps(path); break;
-    case 3: ReadReportOutcomes(path); break;
+    case 3: ReadReport(path); break;
     case 4: LoadKeypoints(path, Gripper()); break;
     case 5: ReadPose(path, Gripper()); break;
     case 6: LoadHandProfile(path); break;

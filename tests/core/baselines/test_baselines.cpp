@@ -12,7 +12,7 @@
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/grasp_touch.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -50,8 +50,7 @@ double LeastClearance(const HandModel& hand, const SurfaceDistance& surface, con
 int HeldApproachGrasps(const Fixture& f, int count) {
   const auto grasps = BaselineGrasps(BaselineMethod::kApproachAndClose, f.hand, f.keypoints, f.Object(), count, 11);
   EXPECT_EQ(static_cast<int>(grasps.size()), count);
-  const HandCollision collision = MakeHandCollision(f.hand);
-  const HandCloud hand_cloud = SampleHandCloud(f.hand, RestPose(f.hand), kHandCloudSize, kHandCloudSeed);
+  const SimHand sim_hand = PrepareSimHand(f.hand);
   const SimObject object = MakeSimObject("box", f.mesh);
   int held = 0, touching = 0;
   for (const BaselineGrasp& g : grasps) {
@@ -61,10 +60,10 @@ int HeldApproachGrasps(const Fixture& f, int count) {
     touching += clearance < 0.003;
     for (int d = 0; d < f.hand.NumDof(); ++d) {
       const Joint& j = f.hand.joints()[f.hand.DofJoint(d)];
-      EXPECT_GE(g.q[9 + d], j.lower);
-      EXPECT_LE(g.q[9 + d], j.upper);
+      EXPECT_GE(g.q[kPoseJoints + d], j.lower);
+      EXPECT_LE(g.q[kPoseJoints + d], j.upper);
     }
-    held += RunShakeTest(f.hand, collision, hand_cloud, object, g.q).success;
+    held += RunShakeTest(sim_hand, object, g.q).success;
   }
   // Fingers that close past the object (it was not between them) are a failed grasp, not an
   // error; but the approach must reach the object from some of the sides.

@@ -1,11 +1,10 @@
-// Batch evaluation: success and the two diversity measures on hand-computed numbers, reports that
-// read back what was written, and files that are not reports.
+// What a batch adds up to: success and the two diversity measures on hand-computed numbers, the
+// Markdown report, and the intervals.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/common/error.h"
-#include "core/common/json_io.h"
 #include "core/eval/grasp_eval.h"
 #include "tests/test_util.h"
 
@@ -50,36 +49,10 @@ TEST(GraspEval, SuccessAndDiversityMatchHandComputedValues) {
   EXPECT_EQ(h.per_object.at("o2"), std::make_pair(1, 2));
 }
 
-TEST(GraspEval, AReportReadsBackItsOutcomes) {
-  TempDir dir;
-  const auto outcomes = Outcomes();
-  WriteJsonFileAtomically(dir / "r.json", ReportJson(outcomes, "0/1"));
-  const auto back = ReadReportOutcomes(dir / "r.json");
-  ASSERT_EQ(back.size(), outcomes.size());
-  for (size_t i = 0; i < back.size(); ++i) {
-    EXPECT_EQ(back[i].index, outcomes[i].index);
-    EXPECT_EQ(back[i].success, outcomes[i].success);
-    EXPECT_EQ(back[i].failure, outcomes[i].failure);
-    EXPECT_EQ(back[i].displacement, outcomes[i].displacement);  // infinity survives as null
-    EXPECT_TRUE(back[i].q.isApprox(outcomes[i].q, 0));
-  }
-  const std::string md = ReportMarkdown(outcomes);
+TEST(GraspEval, TheMarkdownReportHasTheTableAndThePerObjectRows) {
+  const std::string md = ReportMarkdown(Outcomes());
   EXPECT_NE(md.find("75.00"), std::string::npos) << md;
   EXPECT_NE(md.find("| h | o2 | 1 | 2 |"), std::string::npos) << md;
-}
-
-TEST(GraspEval, AFileThatIsNotAReportIsAOneLineError) {
-  TempDir dir;
-  const auto grasps = dir.Write("g.json", R"({"grasps": [{"hand": "h"}]})");
-  const auto other = dir.Write("o.json", R"({"hands": {}})");
-  for (const auto& path : {grasps, other}) {
-    try {
-      ReadReportOutcomes(path);
-      ADD_FAILURE() << path << " was read as a report";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-    }
-  }
 }
 
 // Wilson score intervals against values worked by hand from the formula (z = 1.96).

@@ -86,7 +86,7 @@ TEST(MultiDexPickle, BadFilesGiveOneLineErrorsNamingTheFile) {
 
   std::ofstream(dir / "text.pt") << "not a pickle";
   EXPECT_NE(ErrorOf([&] { ReadMultiDex(dir / "text.pt", clouds); }).find("text.pt"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ReadMultiDex(dir / "missing.pt", clouds); }).find("missing.pt: cannot open"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadMultiDex(dir / "missing.pt", clouds); }).find("missing.pt: not found"), std::string::npos);
   // The clouds file where the grasps file belongs: a dict without 'metadata'.
   EXPECT_NE(ErrorOf([&] { ReadMultiDex(clouds, clouds); }).find("has no 'metadata' entry"), std::string::npos);
   // The grasps file where the clouds file belongs.

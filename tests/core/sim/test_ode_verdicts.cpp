@@ -12,7 +12,7 @@
 
 #include "core/geometry/mesh_io.h"
 #include "core/hand/kinematics.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 #include "tests/test_util.h"
 
 namespace geomatch {

@@ -106,7 +106,7 @@ TEST(Synthesis, KeptGraspsHoldAndRespectTheGates) {
     EXPECT_LE(c.energy.distance, options.max_contact_distance);
     EXPECT_LE(c.energy.penetration, options.max_penetration);
     // The kept pose holds when tested again from scratch, and its joints are within limits.
-    EXPECT_TRUE(RunShakeTest(b.hand, b.synth.collision(), b.synth.cloud(), b.object.sim, c.q).success);
+    EXPECT_TRUE(RunShakeTest(b.synth.sim_hand(), b.object.sim, c.q).success);
     const Eigen::VectorXd joints = c.q.tail(b.hand.NumDof());
     EXPECT_TRUE((joints.array() >= b.hand.LowerLimits().array() - 1e-12).all());
     EXPECT_TRUE((joints.array() <= b.hand.UpperLimits().array() + 1e-12).all());

@@ -1,4 +1,4 @@
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,84 +8,22 @@
 #include "core/common/error.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
-#include "core/sim/ode_util.h"
-#include "core/sim/shake_world.h"
+#include "core/sim/sim_world.h"
 
 namespace geomatch {
 
 const char* const kPushNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
-const char* ProtocolName(Protocol protocol) { return protocol == Protocol::kGravity ? "gravity" : "gendexgrasp"; }
-
-Protocol ParseProtocol(const std::string& name) {
-  if (name == "gendexgrasp") return Protocol::kGenDexGrasp;
-  if (name == "gravity") return Protocol::kGravity;
-  throw Error("unknown protocol '" + name + "' (known: gendexgrasp, gravity)");
-}
-
-SimOptions ProtocolOptions(Protocol protocol) {
-  SimOptions o;
-  o.softness_step = o.step / o.substeps;
-  if (protocol == Protocol::kGenDexGrasp) return o;
-  o.protocol = Protocol::kGravity;
-  o.step = 1.0 / 60;
-  o.substeps = 8;  // the reference's 2 flip 12 of 48 verdicts against 16 substeps (PROTOCOL.md)
-  o.friction = 3;
-  o.density = 500;
-  o.stiffness = 1000;
-  o.damping = 0;
-  o.linear_damping = 0;
-  o.angular_damping = 0;
-  o.gravity = 9.8;
-  o.trial_steps = 100;
-  o.settle_steps = 0;
-  o.push_steps = 0;
-  o.softness_step = o.step / o.substeps;
-  return o;
-}
-
-HandCollision MakeHandCollision(const HandModel& hand, double spacing, int max_per_link) {
-  HandCollision out;
-  for (int l = 0; l < static_cast<int>(hand.links().size()); ++l) {
-    TriMesh mesh;
-    for (const Visual& v : hand.links()[l].visuals) Append(mesh, Transformed(v.mesh, v.T_link_visual));
-    if (mesh.NumFaces() == 0) continue;
-    const double area = SurfaceArea(mesh);
-    const int count = std::clamp(static_cast<int>(std::ceil(area / (spacing * spacing))), 4, max_per_link);
-    // Even coverage: farthest-point subsample of a dense area-weighted sample.
-    const PointCloud dense = SampleSurface(mesh, 16 * count, 1000 + l).cloud;
-    std::vector<int> chosen = {0};
-    Eigen::VectorXd nearest = (dense.points.rowwise() - dense.points.row(0)).rowwise().squaredNorm();
-    while (static_cast<int>(chosen.size()) < count) {
-      int next = 0;
-      nearest.maxCoeff(&next);
-      chosen.push_back(next);
-      nearest = nearest.cwiseMin((dense.points.rowwise() - dense.points.row(next)).rowwise().squaredNorm());
-    }
-    // Radius from the spacing actually achieved; centres sit one radius inside the surface, so
-    // the sphere touches the surface at the sample point and stays inside a flat face.
-    const double achieved = std::sqrt(area / count);
-    const double radius = std::clamp(0.6 * achieved, 0.002, 0.008);
-    for (int i : chosen) {
-      const Eigen::Vector3d p = dense.points.row(i).transpose(), n = dense.normals.row(i).transpose();
-      out.spheres.push_back({l, p - radius * n, radius});
-    }
+const char* FailureCauseName(FailureCause cause) {
+  switch (cause) {
+    case FailureCause::kNone: return "";
+    case FailureCause::kPenetration: return "penetration";
+    case FailureCause::kPushLost: return "push";
+    case FailureCause::kTrialLost: return "trial";
+    case FailureCause::kBlewUp: return "blow-up";
+    case FailureCause::kError: return "error";
   }
-  if (out.spheres.empty()) throw Error("hand '" + hand.name() + "' has no geometry to collide with");
-  return out;
-}
-
-SimObject MakeSimObject(const std::string& name, TriMesh mesh) {
-  SimObject o;
-  o.name = name;
-  o.volume = SignedVolume(mesh);
-  if (!(o.volume > 1e-9)) {
-    throw Error("object '" + name + "' has no enclosed volume (" + std::to_string(o.volume) +
-                " m^3): the physics test needs a closed, outward-facing mesh");
-  }
-  o.distance = std::make_shared<SurfaceDistance>(mesh);
-  o.mesh = std::move(mesh);
-  return o;
+  return "";
 }
 
 const ShakeFrame& FrameAt(const ShakeResult& result, double t) {
@@ -141,20 +79,52 @@ Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const
   return refined;
 }
 
+std::pair<size_t, size_t> PhaseFrames(const ShakeResult& result, const SimOptions& o, int k) {
+  // Frame i is at time i * step (gravity trials after the first share no start frame).
+  const int per = o.protocol == Protocol::kGravity ? o.trial_steps : o.push_steps;
+  const bool gravity = o.protocol == Protocol::kGravity;
+  const int first = (gravity ? 0 : o.settle_steps) + k * per;
+  const size_t n = result.frames.size();
+  // A later trial restarts from the grasp: its first frame is the one after the last trial's end.
+  return {std::min<size_t>(n, first + (gravity && k > 0)), std::min<size_t>(n, first + per + 1)};
+}
+
+std::vector<PenetratingPoint> PenetratingPoints(const SimHand& hand, const SurfaceDistance& object,
+                                                const Eigen::VectorXd& q) {
+  CheckPose(*hand.hand, q);
+  const auto T = LinkTransforms(*hand.hand, q);
+  std::vector<PenetratingPoint> inside;
+  for (int i = 0; i < hand.cloud.Size(); ++i) {
+    const Eigen::Vector3d p = T[hand.cloud.link[i]] * hand.cloud.p_link.row(i).transpose();
+    const double depth = -object.Signed(p);
+    if (depth > 0) inside.push_back({p, depth});
+  }
+  return inside;
+}
+
 namespace {
 
 // The deepest point of the hand cloud inside the object at link transforms T (m; 0 if none).
-double DeepestPenetration(const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T, const SurfaceDistance& object) {
+double DeepestPenetration(const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T, const SurfaceDistance& object,
+                          Eigen::Vector3d* where) {
   double deepest = 0;
   for (int i = 0; i < cloud.Size(); ++i) {
     const Eigen::Vector3d p = T[cloud.link[i]] * cloud.p_link.row(i).transpose();
-    deepest = std::max(deepest, -object.Signed(p));
+    const double depth = -object.Signed(p);
+    if (depth > deepest) {
+      deepest = depth;
+      *where = p;
+    }
   }
   return deepest;
 }
 
+std::unique_ptr<sim_detail::SimWorld> MakeWorld(const sim_detail::WorldInputs& in) {
+  return in.options.engine == Engine::kMujoco ? sim_detail::MakeMujocoWorld(in) : sim_detail::MakeOdeWorld(in);
+}
+
 // The six pushes, one window each; a window that blew up moves infinitely far. False if one did.
-bool Push(sim_detail::ShakeWorld& world, const SimOptions& o, std::array<double, 6>* displacement) {
+bool Push(sim_detail::SimWorld& world, const SimOptions& o, std::array<double, 6>* displacement) {
   const double force = o.push_acceleration * world.ObjectMass();
   bool ok = true;
   for (int k = 0; k < 6 && ok; ++k) {
@@ -167,28 +137,27 @@ bool Push(sim_detail::ShakeWorld& world, const SimOptions& o, std::array<double,
   return ok;
 }
 
-constexpr double kGoneDistance = 0.05;  // m: an object this far away and touching nothing has fallen out
-
 // kGravity: six worlds from the grasp, each with gravity along one axis direction; the contacts
 // at each trial's end and how far the object moved. The recording plays the trials one after
 // another. False if one blew up.
-bool GravityTrials(const HandModel& hand, const HandCollision& collision, const SimObject& object,
-                   const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q, const SimOptions& o,
-                   ShakeResult* result, bool record) {
+bool GravityTrials(const sim_detail::WorldInputs& base, ShakeResult* result, bool record) {
+  const SimOptions& o = base.options;
   for (int k = 0; k < 6; ++k) {
     std::vector<ShakeFrame> frames;
-    sim_detail::ShakeWorld world(hand, collision, object, T0, q, result->refined_q, o, record ? &frames : nullptr);
+    sim_detail::WorldInputs in = base;
+    in.frames = record ? &frames : nullptr;
+    const auto world = MakeWorld(in);
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     g[k / 2] = (k % 2 == 0 ? 1.0 : -1.0) * o.gravity;
-    world.SetGravity(g);
+    world->SetGravity(g);
     bool ok = true, gone = false;
     for (int i = 0; i < o.trial_steps && ok && !gone; ++i) {
-      ok = world.Step(Eigen::Vector3d::Zero());
+      ok = world->Step(Eigen::Vector3d::Zero());
       // Fallen out of the hand: the trial is lost (and free fall is not a blow-up).
-      gone = world.contacts() == 0 && (world.ObjectPosition() - world.StartPosition()).norm() > kGoneDistance;
+      gone = world->contacts() == 0 && (world->ObjectPosition() - world->StartPosition()).norm() > o.gone_distance;
     }
-    result->trial_contacts[k] = ok && !gone ? world.contacts() : 0;
-    result->displacement[k] = ok ? (world.ObjectPosition() - world.StartPosition()).norm()
+    result->trial_contacts[k] = ok && !gone ? world->contacts() : 0;
+    result->displacement[k] = ok ? (world->ObjectPosition() - world->StartPosition()).norm()
                                  : std::numeric_limits<double>::infinity();
     if (k == 0) result->contacts_after_settle = result->trial_contacts[0];
     const double offset = k * o.trial_steps * o.step;
@@ -204,31 +173,35 @@ bool GravityTrials(const HandModel& hand, const HandCollision& collision, const 
 
 // The verdict from what the physics did: blown up, started too deep, or moved too far.
 void Judge(const SimOptions& o, ShakeResult* result) {
+  char text[128];
   if (result->blew_up) {
     result->failure = "simulation blew up";
+    result->cause = FailureCause::kBlewUp;
   } else if (result->initial_penetration > o.max_initial_penetration) {
     // Contacts deep inside a mesh mean nothing physical (ODE sees only the triangles near each
     // sphere; a palm through two walls can "hold" a box): such grasps fail, whatever moved.
-    char text[96];
     std::snprintf(text, sizeof text, "hand starts %.1f mm inside the object", 1000 * result->initial_penetration);
     result->failure = text;
+    result->cause = FailureCause::kPenetration;
   } else if (o.protocol == Protocol::kGravity) {
     for (int k = 0; k < 6; ++k) {
       if (result->trial_contacts[k] == 0) {
-        char text[96];
         std::snprintf(text, sizeof text, "lost the object under gravity along %s (it moved %.1f cm)", kPushNames[k],
                       100 * result->displacement[k]);
         result->failure = text;
+        result->cause = FailureCause::kTrialLost;
+        result->lost_at = k;
         break;
       }
     }
   } else {
     for (int k = 0; k < 6; ++k) {
       if (result->displacement[k] >= o.success_displacement) {
-        char text[96];
         std::snprintf(text, sizeof text, "object moved %.1f cm during the %s push", 100 * result->displacement[k],
                       kPushNames[k]);
         result->failure = text;
+        result->cause = FailureCause::kPushLost;
+        result->lost_at = k;
         break;
       }
     }
@@ -238,35 +211,29 @@ void Judge(const SimOptions& o, ShakeResult* result) {
 
 }  // namespace
 
-SimHand PrepareSimHand(const HandModel& hand) {
-  return {&hand, MakeHandCollision(hand), SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed)};
-}
-
-ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eigen::VectorXd& q,
-                         const SimOptions& options, bool record) {
-  return RunShakeTest(*hand.hand, hand.collision, hand.cloud, object, q, options, record);
-}
-
-ShakeResult RunShakeTest(const HandModel& hand, const HandCollision& collision, const HandCloud& cloud,
-                         const SimObject& object, const Eigen::VectorXd& q, const SimOptions& o, bool record) {
+ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eigen::VectorXd& q, const SimOptions& o,
+                         bool record) {
   const auto wall_start = std::chrono::steady_clock::now();
-  CheckPose(hand, q);
-  const auto T0 = LinkTransforms(hand, q);
-  sim_detail::EnsureOde();
+  const HandModel& model = *hand.hand;
+  CheckPose(model, q);
+  CheckOptions(o);
+  const auto T0 = LinkTransforms(model, q);
   ShakeResult result;
-  result.initial_penetration = DeepestPenetration(cloud, T0, *object.distance);
-  result.refined_q = o.refine ? RefineGrasp(hand, cloud, *object.distance, q, o) : q;
-
+  result.engine = EngineName(o.engine);
+  result.engine_revision = EngineRevision(o.engine);
+  result.initial_penetration = DeepestPenetration(hand.cloud, T0, *object.distance, &result.deepest_point);
+  result.refined_q = o.refine ? RefineGrasp(model, hand.cloud, *object.distance, q, o) : q;
+  const sim_detail::WorldInputs in{hand, object, T0, q, result.refined_q, o, record ? &result.frames : nullptr};
   if (o.protocol == Protocol::kGravity) {
-    result.blew_up = !GravityTrials(hand, collision, object, T0, q, o, &result, record);
+    result.blew_up = !GravityTrials(in, &result, record);
   } else {
-    sim_detail::ShakeWorld world(hand, collision, object, T0, q, result.refined_q, o, record ? &result.frames : nullptr);
+    const auto world = MakeWorld(in);
     bool ok = true;
-    for (int i = 0; i < o.settle_steps && ok; ++i) ok = world.Step(Eigen::Vector3d::Zero());
-    result.contacts_after_settle = world.contacts();
-    result.settle_displacement = (world.ObjectPosition() - world.StartPosition()).norm();
-    result.settle_rotation = world.ObjectTurn();
-    ok = ok && Push(world, o, &result.displacement);
+    for (int i = 0; i < o.settle_steps && ok; ++i) ok = world->Step(Eigen::Vector3d::Zero());
+    result.contacts_after_settle = world->contacts();
+    result.settle_displacement = (world->ObjectPosition() - world->StartPosition()).norm();
+    result.settle_rotation = world->ObjectTurn();
+    ok = ok && Push(*world, o, &result.displacement);
     result.blew_up = !ok;
   }
   Judge(o, &result);

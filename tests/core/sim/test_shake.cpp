@@ -9,7 +9,8 @@
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/primitives.h"
 #include "core/hand/kinematics.h"
-#include "core/sim/shake_test.h"
+#include "core/sim/shake.h"
+#include "core/sim/sim_assets.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -17,8 +18,7 @@ namespace {
 
 struct Gripper2AndBox {
   HandModel hand = LoadHand("gripper2", std::nullopt);
-  HandCollision collision = MakeHandCollision(hand);
-  HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
+  SimHand sim = PrepareSimHand(hand);
   // The bundled 5 x 5 x 8 cm box, centred at the origin.
   SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
 
@@ -33,7 +33,7 @@ struct Gripper2AndBox {
 
 TEST(ShakeTest, ParallelJawSqueezingABoxHolds) {
   Gripper2AndBox s;
-  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0148));
+  const ShakeResult r = RunShakeTest(s.sim, s.box, s.Pose(0.0148));
   EXPECT_TRUE(r.success) << r.failure;
   EXPECT_FALSE(r.blew_up);
   EXPECT_GT(r.contacts_after_settle, 0);
@@ -48,21 +48,21 @@ TEST(ShakeTest, ContactCapsBoundTheContactsAndKeepTheSqueezeHolding) {
   // the deepest one per sphere, or a few per jaw spread over its patch, still holds the box.
   Gripper2AndBox s;
   const Eigen::VectorXd q = s.Pose(0.0148);
-  const ShakeResult all = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q);
-  SimOptions per_sphere;
+  const ShakeResult all = RunShakeTest(s.sim, s.box, q);
+  SimOptions per_sphere = ProtocolOptions(Protocol::kGenDexGrasp);
   per_sphere.contacts_per_sphere = 1;
-  const ShakeResult one = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, per_sphere);
+  const ShakeResult one = RunShakeTest(s.sim, s.box, q, per_sphere);
   SimOptions per_body = per_sphere;
   per_body.contacts_per_body = 3;
-  const ShakeResult capped = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, per_body);
+  const ShakeResult capped = RunShakeTest(s.sim, s.box, q, per_body);
   EXPECT_TRUE(all.success && one.success && capped.success) << all.failure << one.failure << capped.failure;
-  EXPECT_LE(one.contacts_after_settle, static_cast<int>(s.collision.spheres.size()));
+  EXPECT_LE(one.contacts_after_settle, static_cast<int>(s.sim.collision.spheres.size()));
   // Two jaw bodies touch the box (the palm stays clear of it), three contacts each at most.
   EXPECT_GE(capped.contacts_after_settle, 2);
   EXPECT_LE(capped.contacts_after_settle, 2 * 3);
   // One per body: one per jaw.
   per_body.contacts_per_body = 1;
-  const ShakeResult single = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, per_body);
+  const ShakeResult single = RunShakeTest(s.sim, s.box, q, per_body);
   EXPECT_EQ(single.contacts_after_settle, 2);
 }
 
@@ -71,16 +71,16 @@ TEST(ShakeTest, SoftnessMeantAtTheTestsOwnStepChangesNothingThere) {
   // used as they are: the same run bit for bit as options that leave the step unsaid.
   Gripper2AndBox s;
   const Eigen::VectorXd q = s.Pose(0.0148);
-  const SimOptions unsaid;
   const SimOptions said = ProtocolOptions(Protocol::kGenDexGrasp);
+  SimOptions unsaid = said;
+  unsaid.softness_step = 0;
   EXPECT_DOUBLE_EQ(said.softness_step, said.step / said.substeps);
-  const ShakeResult a = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, unsaid);
-  const ShakeResult b = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, said);
+  const ShakeResult a = RunShakeTest(s.sim, s.box, q, unsaid);
+  const ShakeResult b = RunShakeTest(s.sim, s.box, q, said);
   for (int k = 0; k < 6; ++k) EXPECT_EQ(a.displacement[k], b.displacement[k]) << kPushNames[k];
   // At a finer step with the softness kept, the squeeze holds as it does at the test's step.
-  SimOptions finer = said;
-  finer.substeps *= 4;
-  const ShakeResult c = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, finer);
+  const SimOptions finer = Finer(said, 4);
+  const ShakeResult c = RunShakeTest(s.sim, s.box, q, finer);
   EXPECT_TRUE(c.success) << c.failure;
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(c.displacement[k], a.displacement[k], 0.005) << kPushNames[k];
 }
@@ -90,17 +90,17 @@ TEST(ShakeTest, TheRefinementClosesAnAlmostTouchingGrasp) {
   // (to their limit) and the grasp holds; switched off, the targets stay where the jaws are.
   Gripper2AndBox s;
   const Eigen::VectorXd q = s.Pose(0.011);
-  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q);
+  const ShakeResult r = RunShakeTest(s.sim, s.box, q);
   EXPECT_TRUE(r.success) << r.failure;
   EXPECT_DOUBLE_EQ(r.refined_q[kPoseJoints], s.hand.UpperLimits()[0]);
-  SimOptions no_refine;
+  SimOptions no_refine = ProtocolOptions(Protocol::kGenDexGrasp);
   no_refine.refine = false;
-  EXPECT_TRUE(RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, no_refine).refined_q.isApprox(q));
+  EXPECT_TRUE(RunShakeTest(s.sim, s.box, q, no_refine).refined_q.isApprox(q));
 }
 
 TEST(ShakeTest, OpenGripperNotTouchingFails) {
   Gripper2AndBox s;
-  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0));
+  const ShakeResult r = RunShakeTest(s.sim, s.box, s.Pose(0.0));
   EXPECT_FALSE(r.success);
   EXPECT_FALSE(r.blew_up);
   EXPECT_EQ(r.contacts_after_settle, 0);
@@ -112,7 +112,7 @@ TEST(ShakeTest, OpenGripperNotTouchingFails) {
 
 TEST(ShakeTest, HandDeepInsideTheObjectIsNeverASuccess) {
   Gripper2AndBox s;
-  const ShakeResult r = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.02, -0.01));
+  const ShakeResult r = RunShakeTest(s.sim, s.box, s.Pose(0.02, -0.01));
   EXPECT_FALSE(r.success) << "a hand inside the box held it";
   EXPECT_GT(r.initial_penetration, 0.01);
 }
@@ -120,8 +120,8 @@ TEST(ShakeTest, HandDeepInsideTheObjectIsNeverASuccess) {
 TEST(ShakeTest, SameGraspSameResult) {
   Gripper2AndBox s;
   const Eigen::VectorXd q = s.Pose(0.012);
-  const ShakeResult a = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, {}, true);
-  const ShakeResult b = RunShakeTest(s.hand, s.collision, s.cloud, s.box, q, {}, true);
+  const ShakeResult a = RunShakeTest(s.sim, s.box, q, ProtocolOptions(Protocol::kGenDexGrasp), true);
+  const ShakeResult b = RunShakeTest(s.sim, s.box, q, ProtocolOptions(Protocol::kGenDexGrasp), true);
   EXPECT_EQ(a.success, b.success);
   EXPECT_EQ(a.displacement, b.displacement);
   ASSERT_EQ(a.frames.size(), b.frames.size());
@@ -150,7 +150,7 @@ TEST(ShakeTest, MimicHandsHoldABoxWithTheirLinkagesIntact) {
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.translation() = Eigen::Vector3d(0, 0, -0.09);
     const Eigen::VectorXd q = MakePose(hand, base, Eigen::VectorXd::Constant(1, jaw));
-    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, {}, true);
+    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, ProtocolOptions(Protocol::kGenDexGrasp), true);
     EXPECT_TRUE(r.success) << name << ": " << r.failure << " (refined target " << r.refined_q.tail(1)[0] << ")";
     double worst = 0;
     for (const ShakeFrame& frame : r.frames) {
@@ -170,7 +170,7 @@ TEST(ShakeTest, MimicHandsHoldABoxWithTheirLinkagesIntact) {
 TEST(ShakeTest, GravityProtocolHoldsTheSqueezedBoxAndLosesTheOpenOne) {
   Gripper2AndBox s;
   const SimOptions gravity = ProtocolOptions(Protocol::kGravity);
-  const ShakeResult held = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0148), gravity, true);
+  const ShakeResult held = RunShakeTest(s.sim, s.box, s.Pose(0.0148), gravity, true);
   EXPECT_TRUE(held.success) << held.failure;
   for (int k = 0; k < 6; ++k) {
     EXPECT_GT(held.trial_contacts[k], 0) << kPushNames[k];
@@ -179,7 +179,7 @@ TEST(ShakeTest, GravityProtocolHoldsTheSqueezedBoxAndLosesTheOpenOne) {
   EXPECT_NEAR(held.frames.back().time, ProtocolDuration(gravity), 1e-9);
   EXPECT_EQ(PhaseAt(gravity, 0.5), "gravity +x");
   EXPECT_EQ(PhaseAt(gravity, ProtocolDuration(gravity) - 0.01), "gravity -z");
-  const ShakeResult open = RunShakeTest(s.hand, s.collision, s.cloud, s.box, s.Pose(0.0), gravity);
+  const ShakeResult open = RunShakeTest(s.sim, s.box, s.Pose(0.0), gravity);
   EXPECT_FALSE(open.success);
   EXPECT_NE(open.failure.find("lost the object under gravity"), std::string::npos) << open.failure;
   EXPECT_EQ(ParseProtocol("gravity"), Protocol::kGravity);
@@ -196,7 +196,7 @@ TEST(ShakeTest, DataHandsAloneHoldTheirPose) {
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.translation() = Eigen::Vector3d(0.5, 0, 0);
     const Eigen::VectorXd q = MakePose(hand, base, hand.RestJoints());
-    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, {}, true);
+    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, ProtocolOptions(Protocol::kGenDexGrasp), true);
     EXPECT_FALSE(r.blew_up) << info.name;
     EXPECT_EQ(r.contacts_after_settle, 0) << info.name;
     const auto T = LinkTransforms(hand, q);
@@ -225,8 +225,7 @@ TEST(ShakeTest, AShadowhandGraspGetsTheSameVerdictWithAnEightTimesFinerStep) {
   const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<int>(values.size()));
   const SimHand sim_hand = PrepareSimHand(hand);
   const SimObject sphere = MakeSimObject("contactdb+sphere_medium", LoadMesh(ResolveObject("contactdb+sphere_medium", root)));
-  SimOptions fine;
-  fine.substeps *= 8;
+  const SimOptions fine = Finer(ProtocolOptions(Protocol::kGenDexGrasp), 8);
   const ShakeResult coarse_result = RunShakeTest(sim_hand, sphere, q);
   const ShakeResult fine_result = RunShakeTest(sim_hand, sphere, q, fine);
   const auto worst = [](const ShakeResult& r) { return *std::max_element(r.displacement.begin(), r.displacement.end()); };
@@ -255,7 +254,7 @@ TEST(ShakeTest, TheRefinementClosesTheFingersButLeavesTheShadowhandsWrist) {
   TriMesh ball = MakeSphere(radius);
   ball.vertices.rowwise() += (p + (radius + 0.002) * n).transpose();
   const SimObject object = MakeSimObject("ball", ball);
-  const Eigen::VectorXd refined = RefineGrasp(hand, cloud, *object.distance, q);
+  const Eigen::VectorXd refined = RefineGrasp(hand, cloud, *object.distance, q, ProtocolOptions(Protocol::kGenDexGrasp));
   const std::vector<bool> wrist = hand.WristDofs();
   // The fingertip point's own gradient on the wrist joints is far from zero: without the rule
   // the step would turn the wrist.
@@ -278,7 +277,7 @@ TEST(ShakeTest, TheRefinementClosesTheFingersButLeavesTheShadowhandsWrist) {
 }
 
 TEST(ShakeTest, RecordingIsIndexedByProtocolTime) {
-  const SimOptions o;
+  const SimOptions o = ProtocolOptions(Protocol::kGenDexGrasp);
   EXPECT_NEAR(ProtocolDuration(o), 500.0 / 60, 1e-12);
   EXPECT_EQ(PhaseAt(o, 0.0), "settle");
   EXPECT_EQ(PhaseAt(o, 3.32), "settle");
@@ -303,8 +302,8 @@ TEST(ShakeTest, BadInputIsRejected) {
   Gripper2AndBox s;
   Eigen::VectorXd q = s.Pose(0.01);
   q[0] = std::nan("");
-  EXPECT_THROW(RunShakeTest(s.hand, s.collision, s.cloud, s.box, q), Error);
-  EXPECT_THROW(RunShakeTest(s.hand, s.collision, s.cloud, s.box, Eigen::VectorXd::Zero(4)), Error);
+  EXPECT_THROW(RunShakeTest(s.sim, s.box, q), Error);
+  EXPECT_THROW(RunShakeTest(s.sim, s.box, Eigen::VectorXd::Zero(4)), Error);
   TriMesh open;  // one triangle encloses nothing
   open.vertices = Vertices(3, 3);
   open.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0;

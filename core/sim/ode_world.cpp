@@ -1,4 +1,4 @@
-#include "core/sim/shake_world.h"
+#include "core/sim/ode_world.h"
 
 #include <ode/ode.h>
 
@@ -17,22 +17,6 @@
 
 namespace geomatch::sim_detail {
 namespace {
-
-// kg per rigid hand body, not the URDFs' inertials (they range from 1 g to 1 kg). Gravity is off,
-// so what the hand holds does not depend on it, but how well QuickStep solves the chain does: at
-// 0.1 kg, 1/240 s steps left chains of light links yielding under the push (of 53 sampled grasps
-// of the five hands, 13 failed that hold with 1/1920 s steps). At 0.5 kg all 53 verdicts match
-// the 1/1920 s ones, at the cost of the 1/240 s steps.
-constexpr double kLinkMass = 0.5;
-constexpr double kLinkInertiaRadius = 0.03;  // m: inertia of a finger whose mass sits ~3 cm out
-constexpr double kMaxDriveEffort = 10;       // N m (N for sliders): what one drive may exert
-// A coupled joint's motor is a linkage, not an actuator: strong enough that contact never moves
-// it off its coupling (the tests hold it within 1e-3 rad), bounded so a wedged linkage cannot
-// blow the world up.
-constexpr double kMaxCouplingEffort = 1000;
-constexpr double kMaxCorrectingSpeed = 0.2;  // m/s: how fast ODE may separate penetrating geoms
-constexpr double kBlowUpSpeed = 10;          // m/s
-constexpr double kBlowUpDistance = 1.0;      // m
 
 // Owns one ODE world for one test; destroyed on every path out.
 class World {
@@ -65,6 +49,7 @@ class World {
   int contacts_per_sphere = 4;
   int contacts_per_body = 0;  // 0: all
   std::vector<FoundContact> found;  // this ODE step's contacts, before they become joints
+  std::vector<dJointFeedback> feedback;  // their forces, when recording
   int contact_count = 0;
 };
 
@@ -114,11 +99,25 @@ void SetMotor(const DofDrive& d, double speed, double effort) {
   }
 }
 
-}  // namespace
 
-struct ShakeWorld::Impl {
-  Impl(const HandModel& hand, const SimOptions& options, std::vector<ShakeFrame>* frames)
-      : hand(hand), o(options), frames(frames), dt(options.step / options.substeps) {}
+class OdeWorld : public SimWorld {
+ public:
+  explicit OdeWorld(const WorldInputs& in);
+  bool Step(const Eigen::Vector3d& force) override;
+  void SetGravity(const Eigen::Vector3d& g) override { dWorldSetGravity(w.world, g.x(), g.y(), g.z()); }
+  Eigen::Vector3d ObjectPosition() const override {
+    const dReal* p = dBodyGetPosition(w.object_body);
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  Eigen::Vector3d StartPosition() const override { return start_position; }
+  double ObjectTurn() const override {
+    return Eigen::AngleAxisd(start_rotation.transpose() * BodyPose(w.object_body).linear()).angle();
+  }
+  double ObjectMass() const override { return mass; }
+  int contacts() const override { return w.contact_count; }
+
+ private:
+  bool StepOrThrow(const Eigen::Vector3d& force);
   void SetUpWorld();
   void BuildObject(const SimObject& object);
   void BuildHand(const HandCollision& collision, const std::vector<Eigen::Isometry3d>& T0);
@@ -129,11 +128,16 @@ struct ShakeWorld::Impl {
   void JointState(const Joint& joint, double* value, double* rate) const;
   bool Healthy() const;
   void Snapshot();
-  Eigen::Vector3d ObjectPosition() const {
-    const dReal* p = dBodyGetPosition(w.object_body);
-    return Eigen::Vector3d(p[0], p[1], p[2]);
-  }
 
+  // Before the world exists: ODE initialised for this thread, and QuickStep's process-wide
+  // generator (it reorders constraints) reseeded, so a run depends only on its inputs (run tests
+  // in parallel as processes, not threads).
+  struct Prelude {
+    Prelude() {
+      EnsureOde();
+      dRandSetSeed(0);
+    }
+  } prelude;
   const HandModel& hand;
   const SimOptions& o;
   std::vector<ShakeFrame>* frames;
@@ -155,26 +159,26 @@ struct ShakeWorld::Impl {
 };
 
 
-void ShakeWorld::Impl::SetUpWorld() {
+void OdeWorld::SetUpWorld() {
   dWorldSetGravity(w.world, 0, 0, 0);
-  const auto [erp, cfm] = SoftnessAtStep(0.2, 1e-6, o.softness_step, dt);
+  const auto [erp, cfm] = SoftnessAtStep(o.erp, o.cfm, o.softness_step, dt);
   dWorldSetERP(w.world, erp);
   dWorldSetCFM(w.world, cfm);
   dWorldSetQuickStepNumIterations(w.world, o.solver_iterations);
-  dWorldSetContactMaxCorrectingVel(w.world, kMaxCorrectingSpeed);
-  dWorldSetContactSurfaceLayer(w.world, 0.0005);
+  dWorldSetContactMaxCorrectingVel(w.world, o.max_correcting_speed);
+  dWorldSetContactSurfaceLayer(w.world, o.surface_layer);
   dWorldSetAutoDisableFlag(w.world, 0);
   w.contacts_per_sphere = std::clamp(o.contacts_per_sphere, 1, 4);
   w.contacts_per_body = std::max(0, o.contacts_per_body);
   w.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
   w.surface.mu = o.friction;
-  const auto [soft_erp, soft_cfm] = SoftnessAtStep(0.2, 1e-5, o.softness_step, dt);
+  const auto [soft_erp, soft_cfm] = SoftnessAtStep(o.contact_erp, o.contact_cfm, o.softness_step, dt);
   w.surface.soft_erp = soft_erp;
   w.surface.soft_cfm = soft_cfm;
 }
 
 // The object: a trimesh body with its centre of mass at the body origin.
-void ShakeWorld::Impl::BuildObject(const SimObject& object) {
+void OdeWorld::BuildObject(const SimObject& object) {
   const TriMesh& mesh = object.mesh;
   w.vertices.resize(3 * mesh.vertices.rows());
   for (int v = 0; v < mesh.vertices.rows(); ++v) {
@@ -204,7 +208,7 @@ void ShakeWorld::Impl::BuildObject(const SimObject& object) {
 
 // The hand: one body per link that a movable joint starts (fixed joints merge into the parent),
 // the root held kinematically where the grasp puts it, and the collision spheres.
-void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vector<Eigen::Isometry3d>& T0) {
+void OdeWorld::BuildHand(const HandCollision& collision, const std::vector<Eigen::Isometry3d>& T0) {
   num_links = static_cast<int>(hand.links().size());
   body_link.assign(num_links, 0);
   for (const Joint& joint : hand.joints()) {
@@ -212,7 +216,7 @@ void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vect
   }
   bodies.assign(num_links, nullptr);
   dMass link_mass;
-  dMassSetSphereTotal(&link_mass, kLinkMass, kLinkInertiaRadius);
+  dMassSetSphereTotal(&link_mass, o.link_mass, o.link_inertia_radius);
   for (int l = 0; l < num_links; ++l) {
     if (body_link[l] != l) continue;
     bodies[l] = dBodyCreate(w.world);
@@ -240,7 +244,7 @@ void ShakeWorld::Impl::BuildHand(const HandCollision& collision, const std::vect
 
 // Every movable joint a hinge or slider between its link's body and its parent's, limited. An
 // actuated joint is driven to `targets`; a coupled joint follows its actuated joint (Drive()).
-void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q,
+void OdeWorld::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q,
                                    const Eigen::VectorXd& targets) {
   std::vector<int> drive_of_dof(hand.NumDof(), -1);
   std::vector<const Joint*> order;  // actuated joints first: a coupled joint's drive refers to one
@@ -283,7 +287,7 @@ void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, con
 // without the refinement's squeeze holds nothing, as in the protocol.
 //
 // A coupled joint tracks its actuated joint with its motor (the actuated joint's rate times the
-// multiplier, plus the remaining error closed within one ODE step, up to kMaxCouplingEffort),
+// multiplier, plus the remaining error closed within one ODE step, up to options.max_coupling_effort),
 // and ProjectCouplings() then puts it exactly on its coupling after each ODE step. ODE has no
 // constraint that couples two hinges of different bodies. The motor alone lags when contact
 // jolts the actuated joint (the four-bar gripper squeezing a box): by 0.03-0.09 rad with
@@ -291,12 +295,12 @@ void ShakeWorld::Impl::BuildDrives(const std::vector<Eigen::Isometry3d>& T0, con
 // The projection on top of QuickStep's lag ratchets the box out of the jaws; on top of the direct
 // solver's it is a correction of a few 1e-3 rad. The coupling is one-way: a coupled link's
 // contact loads its motor, not the actuator.
-void ShakeWorld::Impl::Drive() {
+void OdeWorld::Drive() {
   for (const DofDrive& d : drives) {
     if (d.follows >= 0) {
       const DofDrive& p = drives[d.follows];
       const double e = d.multiplier * DriveValue(p) + d.offset - DriveValue(d);
-      SetMotor(d, d.multiplier * DriveRate(p) + e / dt, kMaxCouplingEffort);
+      SetMotor(d, d.multiplier * DriveRate(p) + e / dt, o.max_coupling_effort);
       continue;
     }
     const double e = d.target - DriveValue(d);
@@ -305,14 +309,14 @@ void ShakeWorld::Impl::Drive() {
     // the spring's force; the cap is what keeps ODE's motor from overshooting.
     const double speed = o.damping > 0 ? std::clamp(o.stiffness / o.damping * e, -o.max_speed, o.max_speed)
                                        : (e > 0 ? o.max_speed : e < 0 ? -o.max_speed : 0.0);
-    SetMotor(d, speed, std::min(std::abs(o.stiffness * e - o.damping * v), kMaxDriveEffort));
+    SetMotor(d, speed, std::min(std::abs(o.stiffness * e - o.damping * v), o.max_drive_effort));
   }
 }
 
 // A joint's value and rate as its bodies' poses and velocities show them (ODE's own hinge angle
 // differs by up to 0.007 rad when contact loads the hinge off its axis; the recording and the
 // coupling must agree with the poses).
-void ShakeWorld::Impl::JointState(const Joint& joint, double* value, double* rate) const {
+void OdeWorld::JointState(const Joint& joint, double* value, double* rate) const {
   const dBodyID parent = bodies[body_link[joint.parent_link]], child = bodies[joint.child_link];
   const Eigen::Isometry3d T_joint = BodyPose(parent) * T_body_link[joint.parent_link] * joint.T_parent_joint;
   const Eigen::Isometry3d motion = T_joint.inverse() * BodyPose(child);
@@ -339,7 +343,7 @@ void ShakeWorld::Impl::JointState(const Joint& joint, double* value, double* rat
 // at multiplier x its actuated joint's value + offset, its velocity the coupling's rate on top of
 // its parent body's motion. Drives are in joint order after the actuated ones, and joint order
 // has parents first, so a body is placed after the bodies above it.
-void ShakeWorld::Impl::ProjectCouplings() {
+void OdeWorld::ProjectCouplings() {
   for (const DofDrive& d : drives) {
     if (d.follows < 0) continue;
     const DofDrive& p = drives[d.follows];
@@ -381,7 +385,7 @@ void ShakeWorld::Impl::ProjectCouplings() {
 
 // Non-finite state never recovers, and ODE aborts the process (dxNormalize4) if it steps it
 // again: checked after every ODE step. The other blow-up signs wait for the protocol step.
-bool ShakeWorld::Impl::Finite() const {
+bool OdeWorld::Finite() const {
   if (!ObjectPosition().allFinite()) return false;
   const dReal* q = dBodyGetQuaternion(w.object_body);
   if (!Eigen::Vector4d(q[0], q[1], q[2], q[3]).allFinite()) return false;
@@ -391,11 +395,11 @@ bool ShakeWorld::Impl::Finite() const {
   return true;
 }
 
-bool ShakeWorld::Impl::Healthy() const {
+bool OdeWorld::Healthy() const {
   const Eigen::Vector3d p = ObjectPosition();
   const dReal* v = dBodyGetLinearVel(w.object_body);
   const Eigen::Vector3d vel(v[0], v[1], v[2]);
-  if (!p.allFinite() || !vel.allFinite() || vel.norm() > kBlowUpSpeed || (p - start_position).norm() > kBlowUpDistance) {
+  if (!p.allFinite() || !vel.allFinite() || vel.norm() > o.blow_up_speed || (p - start_position).norm() > o.blow_up_distance) {
     return false;
   }
   for (int l = 0; l < num_links; ++l) {
@@ -404,36 +408,39 @@ bool ShakeWorld::Impl::Healthy() const {
   return true;
 }
 
-void ShakeWorld::Impl::Snapshot() {
+void OdeWorld::Snapshot() {
   if (!frames) return;
   ShakeFrame f;
   f.time = time;
   f.object = BodyPose(w.object_body) * Eigen::Translation3d(-com);
   f.links.resize(num_links);
   for (int l = 0; l < num_links; ++l) f.links[l] = BodyPose(bodies[body_link[l]]) * T_body_link[l];
+  for (size_t i = 0; i < w.found.size() && i < w.feedback.size(); ++i) {
+    const dContactGeom& g = w.found[i].contact.geom;
+    FrameContact c;
+    c.point = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]);
+    c.normal = -Eigen::Vector3d(g.normal[0], g.normal[1], g.normal[2]);  // ODE's points into the object
+    const dReal* force = w.feedback[i].f1;  // on body 1, the object
+    c.force = Eigen::Vector3d(force[0], force[1], force[2]);
+    for (int l = 0; l < num_links && c.link < 0; ++l) c.link = bodies[l] == w.found[i].hand ? l : -1;
+    f.contacts.push_back(c);
+  }
   frames->push_back(std::move(f));
 }
 
-ShakeWorld::ShakeWorld(const HandModel& hand, const HandCollision& collision, const SimObject& object,
-                       const std::vector<Eigen::Isometry3d>& T0, const Eigen::VectorXd& q,
-                       const Eigen::VectorXd& targets, const SimOptions& options, std::vector<ShakeFrame>* frames) {
-  // QuickStep reorders constraints with ODE's process-wide generator: reseed it so a run
-  // depends only on its inputs (and run tests in parallel as processes, not threads).
-  dRandSetSeed(0);
-  impl_ = std::make_unique<Impl>(hand, options, frames);
-  impl_->SetUpWorld();
-  impl_->BuildObject(object);
-  impl_->BuildHand(collision, T0);
-  impl_->BuildDrives(T0, q, targets);
-  impl_->direct_solver = hand.NumCoupled() > 0;
-  impl_->start_position = impl_->ObjectPosition();
-  impl_->start_rotation = BodyPose(impl_->w.object_body).linear();
-  impl_->Snapshot();
+OdeWorld::OdeWorld(const WorldInputs& in)
+    : hand(*in.hand.hand), o(in.options), frames(in.frames), dt(in.options.step / in.options.substeps) {
+  SetUpWorld();
+  BuildObject(in.object);
+  BuildHand(in.hand.collision, in.T0);
+  BuildDrives(in.T0, in.q, in.targets);
+  direct_solver = hand.NumCoupled() > 0;
+  start_position = ObjectPosition();
+  start_rotation = BodyPose(w.object_body).linear();
+  Snapshot();
 }
 
-ShakeWorld::~ShakeWorld() = default;
-
-bool ShakeWorld::Step(const Eigen::Vector3d& force) {
+bool OdeWorld::Step(const Eigen::Vector3d& force) {
   try {
     return StepOrThrow(force);
   } catch (const OdeFault&) {
@@ -441,48 +448,45 @@ bool ShakeWorld::Step(const Eigen::Vector3d& force) {
   }
 }
 
-bool ShakeWorld::StepOrThrow(const Eigen::Vector3d& force) {
-  Impl& m = *impl_;
-  World& w = m.w;
-  const double lin_keep = std::exp(-m.o.linear_damping * m.dt), ang_keep = std::exp(-m.o.angular_damping * m.dt);
-  for (int s = 0; s < m.o.substeps; ++s) {
+bool OdeWorld::StepOrThrow(const Eigen::Vector3d& force) {
+  const double lin_keep = std::exp(-o.linear_damping * dt), ang_keep = std::exp(-o.angular_damping * dt);
+  for (int s = 0; s < o.substeps; ++s) {
     dJointGroupEmpty(w.contacts);
     w.found.clear();
     dSpaceCollide2(w.object_geom, reinterpret_cast<dGeomID>(w.hand_space), &w, &NearCallback);
     CapContacts(w.found, w.contacts_per_body);
-    for (FoundContact& f : w.found) {
+    // Forces are read back only when recording; feedback does not change the step.
+    if (frames) w.feedback.assign(w.found.size(), dJointFeedback{});
+    for (size_t i = 0; i < w.found.size(); ++i) {
+      FoundContact& f = w.found[i];
       f.contact.surface = w.surface;
       const dJointID j = dJointCreateContact(w.world, w.contacts, &f.contact);
       dJointAttach(j, f.object, f.hand);
+      if (frames) dJointSetFeedback(j, &w.feedback[i]);
     }
     w.contact_count = static_cast<int>(w.found.size());
-    m.Drive();
+    Drive();
     if (force.squaredNorm() > 0) dBodyAddForce(w.object_body, force.x(), force.y(), force.z());
-    if (m.direct_solver) {
-      dWorldStep(w.world, m.dt);
-      if (!m.Finite()) return false;
-      m.ProjectCouplings();
+    if (direct_solver) {
+      dWorldStep(w.world, dt);
+      if (!Finite()) return false;
+      ProjectCouplings();
     } else {
-      dWorldQuickStep(w.world, m.dt);
+      dWorldQuickStep(w.world, dt);
     }
-    if (!m.Finite()) return false;
+    if (!Finite()) return false;
     const dReal* v = dBodyGetLinearVel(w.object_body);
     const dReal* a = dBodyGetAngularVel(w.object_body);
     dBodySetLinearVel(w.object_body, v[0] * lin_keep, v[1] * lin_keep, v[2] * lin_keep);
     dBodySetAngularVel(w.object_body, a[0] * ang_keep, a[1] * ang_keep, a[2] * ang_keep);
   }
-  m.time += m.o.step;
-  m.Snapshot();
-  return m.Healthy();
+  time += o.step;
+  Snapshot();
+  return Healthy();
 }
 
-Eigen::Vector3d ShakeWorld::ObjectPosition() const { return impl_->ObjectPosition(); }
-Eigen::Vector3d ShakeWorld::StartPosition() const { return impl_->start_position; }
-double ShakeWorld::ObjectTurn() const {
-  return Eigen::AngleAxisd(impl_->start_rotation.transpose() * BodyPose(impl_->w.object_body).linear()).angle();
-}
-void ShakeWorld::SetGravity(const Eigen::Vector3d& g) { dWorldSetGravity(impl_->w.world, g.x(), g.y(), g.z()); }
-double ShakeWorld::ObjectMass() const { return impl_->mass; }
-int ShakeWorld::contacts() const { return impl_->w.contact_count; }
+}  // namespace
+
+std::unique_ptr<SimWorld> MakeOdeWorld(const WorldInputs& in) { return std::make_unique<OdeWorld>(in); }
 
 }  // namespace geomatch::sim_detail

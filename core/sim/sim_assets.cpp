@@ -1,0 +1,60 @@
+#include "core/sim/sim_assets.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/geometry/surface_sampler.h"
+#include "core/hand/kinematics.h"
+
+namespace geomatch {
+
+HandCollision MakeHandCollision(const HandModel& hand, double spacing, int max_per_link) {
+  HandCollision out;
+  for (int l = 0; l < static_cast<int>(hand.links().size()); ++l) {
+    TriMesh mesh;
+    for (const Visual& v : hand.links()[l].visuals) Append(mesh, Transformed(v.mesh, v.T_link_visual));
+    if (mesh.NumFaces() == 0) continue;
+    const double area = SurfaceArea(mesh);
+    const int count = std::clamp(static_cast<int>(std::ceil(area / (spacing * spacing))), 4, max_per_link);
+    // Even coverage: farthest-point subsample of a dense area-weighted sample.
+    const PointCloud dense = SampleSurface(mesh, 16 * count, 1000 + l).cloud;
+    std::vector<int> chosen = {0};
+    Eigen::VectorXd nearest = (dense.points.rowwise() - dense.points.row(0)).rowwise().squaredNorm();
+    while (static_cast<int>(chosen.size()) < count) {
+      int next = 0;
+      nearest.maxCoeff(&next);
+      chosen.push_back(next);
+      nearest = nearest.cwiseMin((dense.points.rowwise() - dense.points.row(next)).rowwise().squaredNorm());
+    }
+    // Radius from the spacing actually achieved; centres sit one radius inside the surface, so
+    // the sphere touches the surface at the sample point and stays inside a flat face.
+    const double achieved = std::sqrt(area / count);
+    const double radius = std::clamp(0.6 * achieved, 0.002, 0.008);
+    for (int i : chosen) {
+      const Eigen::Vector3d p = dense.points.row(i).transpose(), n = dense.normals.row(i).transpose();
+      out.spheres.push_back({l, p - radius * n, radius});
+    }
+  }
+  if (out.spheres.empty()) throw Error("hand '" + hand.name() + "' has no geometry to collide with");
+  return out;
+}
+
+SimObject MakeSimObject(const std::string& name, TriMesh mesh) {
+  SimObject o;
+  o.name = name;
+  o.volume = SignedVolume(mesh);
+  if (!(o.volume > 1e-9)) {
+    throw Error("object '" + name + "' has no enclosed volume (" + std::to_string(o.volume) +
+                " m^3): the physics test needs a closed, outward-facing mesh");
+  }
+  o.distance = std::make_shared<SurfaceDistance>(mesh);
+  o.mesh = std::move(mesh);
+  return o;
+}
+
+SimHand PrepareSimHand(const HandModel& hand) {
+  return {&hand, MakeHandCollision(hand), SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed)};
+}
+
+}  // namespace geomatch

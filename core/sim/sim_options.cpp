@@ -1,0 +1,180 @@
+#include "core/sim/sim_options.h"
+
+#include <cmath>
+
+#include "core/common/error.h"
+
+namespace geomatch {
+namespace {
+
+// MuJoCo's numbers for both protocols (docs/PROTOCOL.md, "The MuJoCo engine"). 
+constexpr MujocoSettings kMujoco{
+    .timestep = 1.0 / 240,  // the ODE engine's step; the step study shows it converged
+    .iterations = 50,
+    .noslip_iterations = 0,
+    .impratio = 1,
+    .elliptic_cones = true,  // friction 10 makes pyramidal cones' rows ill-conditioned
+    .multi_ccd = true,       // a flat pad on a flat face is a patch, not one point
+    .solref_timeconst = 0.01,
+    .solref_dampratio = 1,
+    .solimp_dmin = 0.95,
+    .solimp_dmax = 0.99,
+    .solimp_width = 0.001,
+    .margin = 0,
+    .hand_geometry = HandGeometry::kLinkHulls,
+    .coupling_timeconst = 0.01,
+    .min_drive_damping = 100,
+};
+
+// The paper's test (GenDexGrasp's Isaac Gym test as coded; docs/PROTOCOL.md, "Evaluation
+// protocol"), every number of it and of the engines' discretisation.
+constexpr SimOptions kGenDexGraspTable{
+    .protocol = Protocol::kGenDexGrasp,
+    .engine = Engine::kOde,
+    .step = 1.0 / 60,
+    .settle_steps = 200,
+    .push_steps = 50,
+    .push_acceleration = 0.5,  // force 5000 V at density 10000
+    .success_displacement = 0.02,
+    .gravity = 0,
+    .trial_steps = 0,
+    .density = 10000,
+    .linear_damping = 10,
+    .angular_damping = 100,
+    .friction = 10,
+    .stiffness = 400,
+    .damping = 400,
+    .max_speed = 0.8,
+    .max_drive_effort = 10,
+    // Gravity is off, so what the hand holds does not depend on the mass, but how well
+    // QuickStep solves the chain does: at 0.1 kg, 1/240 s steps left chains of light links
+    // yielding under the push (revision 3).
+    .link_mass = 0.5,
+    .link_inertia_radius = 0.03,
+    .max_initial_penetration = 0.01,
+    .blow_up_speed = 10,
+    .blow_up_distance = 1,
+    .gone_distance = 0.05,
+    .refine = true,
+    .refine_distance = 0.005,
+    .refine_step = 0.5,
+    .substeps = 4,  // dt = 1/240 s
+    .solver_iterations = 40,
+    .contacts_per_sphere = 4,
+    .contacts_per_body = 0,
+    .softness_step = 1.0 / 240,
+    .erp = 0.2,
+    .cfm = 1e-6,
+    .contact_erp = 0.2,
+    .contact_cfm = 1e-5,
+    .surface_layer = 0.0005,
+    .max_correcting_speed = 0.2,
+    .max_coupling_effort = 1000,
+    .mujoco = kMujoco,
+};
+
+// DexGraspNet's validator as coded (docs/PROTOCOL.md, "Gravity protocol"), with 8 ODE substeps
+// per 1/60 s step where the reference takes 2 (the reference's 2 flip 12 of 48 verdicts against
+// 16 substeps).
+constexpr SimOptions kGravityTable{
+    .protocol = Protocol::kGravity,
+    .engine = Engine::kOde,
+    .step = 1.0 / 60,
+    .settle_steps = 0,
+    .push_steps = 0,
+    .push_acceleration = 0,
+    .success_displacement = 0.02,
+    .gravity = 9.8,
+    .trial_steps = 100,
+    .density = 500,
+    .linear_damping = 0,
+    .angular_damping = 0,
+    .friction = 3,
+    .stiffness = 1000,
+    .damping = 0,
+    .max_speed = 0.8,
+    .max_drive_effort = 10,
+    .link_mass = 0.5,
+    .link_inertia_radius = 0.03,
+    .max_initial_penetration = 0.01,
+    .blow_up_speed = 10,
+    .blow_up_distance = 1,
+    .gone_distance = 0.05,
+    .refine = true,
+    .refine_distance = 0.005,
+    .refine_step = 0.5,
+    .substeps = 8,
+    .solver_iterations = 40,
+    .contacts_per_sphere = 4,
+    .contacts_per_body = 0,
+    .softness_step = 1.0 / 480,
+    .erp = 0.2,
+    .cfm = 1e-6,
+    .contact_erp = 0.2,
+    .contact_cfm = 1e-5,
+    .surface_layer = 0.0005,
+    .max_correcting_speed = 0.2,
+    .max_coupling_effort = 1000,
+    .mujoco = kMujoco,
+};
+
+}  // namespace
+
+const char* ProtocolName(Protocol protocol) { return protocol == Protocol::kGravity ? "gravity" : "gendexgrasp"; }
+
+Protocol ParseProtocol(const std::string& name) {
+  if (name == "gendexgrasp") return Protocol::kGenDexGrasp;
+  if (name == "gravity") return Protocol::kGravity;
+  throw Error("unknown protocol '" + name + "' (known: gendexgrasp, gravity)");
+}
+
+const char* EngineName(Engine engine) { return engine == Engine::kMujoco ? "mujoco" : "ode"; }
+
+Engine ParseEngine(const std::string& name) {
+  if (name == "ode") return Engine::kOde;
+  if (name == "mujoco") return Engine::kMujoco;
+  throw Error("unknown engine '" + name + "' (known: ode, mujoco)");
+}
+
+int EngineRevision(Engine engine) { return engine == Engine::kMujoco ? kMujocoEngineRevision : kShakeTestRevision; }
+
+SimOptions ProtocolOptions(Protocol protocol, Engine engine) {
+  SimOptions o = protocol == Protocol::kGravity ? kGravityTable : kGenDexGraspTable;
+  o.engine = engine;
+  return o;
+}
+
+void CheckOptions(const SimOptions& o) {
+  auto positive = [](double v, const char* what) {
+    if (!(v > 0) || !std::isfinite(v)) throw Error(std::string("physics options: ") + what + " must be positive");
+  };
+  positive(o.step, "the protocol step");
+  positive(o.link_mass, "the hand bodies' mass");
+  positive(o.density, "the object's density");
+  if (o.protocol == Protocol::kGravity) {
+    positive(o.trial_steps, "the trial length");
+  } else {
+    positive(o.push_steps, "the push length");
+  }
+  if (o.engine == Engine::kOde) {
+    positive(o.substeps, "the ODE substeps");
+    positive(o.solver_iterations, "the ODE solver iterations");
+  } else {
+    positive(o.mujoco.timestep, "MuJoCo's timestep");
+    positive(o.mujoco.iterations, "MuJoCo's solver iterations");
+    const double per_step = o.step / o.mujoco.timestep;
+    if (std::abs(per_step - std::round(per_step)) > 1e-6) {
+      throw Error("physics options: MuJoCo's timestep must divide the protocol step");
+    }
+  }
+}
+
+SimOptions Finer(const SimOptions& options, int factor) {
+  if (factor < 1) throw Error("a finer step needs a factor of at least 1");
+  SimOptions o = options;
+  o.substeps *= factor;
+  o.mujoco.timestep /= factor;
+  return o;
+}
+
+}  // namespace geomatch
