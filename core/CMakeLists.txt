@@ -77,9 +77,18 @@ add_library(geomatch_sim
   sim/ode_util.cpp)
 target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE)
 
+# Grasp quality builds its wrench hulls with reentrant qhull (Debian: libqhull-dev).
+find_path(GEOMATCH_QHULL_R_INCLUDE libqhull_r/libqhull_r.h)
+find_library(GEOMATCH_QHULL_R_LIBRARY NAMES qhull_r)
+if(NOT GEOMATCH_QHULL_R_INCLUDE OR NOT GEOMATCH_QHULL_R_LIBRARY)
+  message(FATAL_ERROR "reentrant qhull (libqhull_r/libqhull_r.h, libqhull_r.so) not found: "
+    "install libqhull-dev (scripts/setup.sh) or set GEOMATCH_QHULL_R_INCLUDE and GEOMATCH_QHULL_R_LIBRARY")
+endif()
 add_library(geomatch_eval
-  eval/grasp_eval.cpp)
-target_link_libraries(geomatch_eval PUBLIC geomatch_formats)
+  eval/grasp_eval.cpp
+  eval/grasp_quality.cpp)
+target_include_directories(geomatch_eval PRIVATE ${GEOMATCH_QHULL_R_INCLUDE})
+target_link_libraries(geomatch_eval PUBLIC geomatch_formats PRIVATE ${GEOMATCH_QHULL_R_LIBRARY})
 
 add_library(geomatch_synth
   synth/grasp_synth.cpp
