@@ -45,7 +45,8 @@ geomatch_add_test(test_formats LABEL unit SOURCES
 geomatch_add_test(test_data LABEL unit SOURCES
   core/data/test_catalog.cpp core/data/test_grasp_dataset.cpp core/data/test_multidex.cpp
   core/data/test_dataset_from_grasps.cpp)
-geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp LIBS geomatch_eval)
+geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp
+  core/eval/test_grasp_quality.cpp LIBS geomatch_eval)
 geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/test_pose_step.cpp LIBS geomatch_ik)
 geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake_test.cpp LIBS geomatch_sim)
 geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp LIBS geomatch_synth)
