@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   # core
   libeigen3-dev libassimp-dev liburdfdom-dev libode-dev libceres-dev libtorch-dev
-  nlohmann-json3-dev libcli11-dev libnanoflann-dev libstb-dev zlib1g-dev
+  nlohmann-json3-dev libcli11-dev libnanoflann-dev libstb-dev zlib1g-dev libqhull-dev
   # BLAS: the pthread OpenBLAS is much faster than the reference BLAS other packages pull in
   libopenblas0-pthread
   # render + GUI
