@@ -106,7 +106,8 @@ target_link_libraries(geomatch_sim PUBLIC geomatch_hand PRIVATE PkgConfig::ODE m
 add_library(geomatch_eval
   eval/grasp_eval.cpp
   eval/shake_batch.cpp
-  eval/report_merge.cpp)
+  eval/report_merge.cpp
+  eval/grasp_quality.cpp)
 target_link_libraries(geomatch_eval PUBLIC geomatch_formats geomatch_sim geomatch_data)
 
 add_library(geomatch_synth

@@ -8,13 +8,18 @@ PACKAGES=(
   build-essential cmake pkg-config git
   # core
   libeigen3-dev libassimp-dev liburdfdom-dev libode-dev libceres-dev libtorch-dev
-  nlohmann-json3-dev libcli11-dev libnanoflann-dev libstb-dev zlib1g-dev
+  nlohmann-json3-dev libcli11-dev libnanoflann-dev libstb-dev zlib1g-dev libqhull-dev
+  # the second physics engine, and the convex pieces its collisions need (HACD after
+  # meshoptimizer's simplification)
+  libmujoco-dev libbullet-extras-dev libmeshoptimizer-dev
   # BLAS: the pthread OpenBLAS is much faster than the reference BLAS other packages pull in
   libopenblas0-pthread
   # render + GUI
   libglfw3-dev libosmesa6-dev libgl-dev libimgui-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
+  # the inspector's scripted GUI test: keys and clicks under Xvfb
+  xdotool
   # the Python module and its tests
   pybind11-dev python3-dev python3-pytest python3-numpy
   # the size check of the style guide (scripts/check_size.sh)
