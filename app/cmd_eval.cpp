@@ -19,7 +19,7 @@ namespace {
 
 struct EvalArgs {
   std::string grasps, dataset, hand, out, markdown, shard = "0/1", protocol = "gendexgrasp", engine = "ode";
-  std::vector<std::string> merge;
+  std::vector<std::string> merge, set;
   int jobs = 0, trials = 0;
   uint64_t trial_seed = 0;
 };
@@ -48,7 +48,8 @@ void WriteReports(const EvalArgs& a, EvalReport report) {
   if (md.empty()) md = std::filesystem::path(a.out).replace_extension(".md");
   const std::string text = "Physics test: the " + report.protocol + " protocol on " + report.engine + " (shake test revision " +
                            std::to_string(report.shake_test_revision) + ", engine revision " +
-                           std::to_string(report.engine_revision) + ", docs/PROTOCOL.md).\n\n" +
+                           std::to_string(report.engine_revision) + ", docs/PROTOCOL.md)" +
+                           (report.settings.empty() ? std::string() : ", with " + JoinList(report.settings)) + ".\n\n" +
                            ReportMarkdown(report.grasps);
   WriteTextAtomically(md, text);
   std::cout << text << "report -> " << a.out << ", " << md.string() << "\n";
@@ -67,6 +68,11 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   const std::vector<GraspEntry> grasps = a.dataset.empty() ? ReadGrasps(a.grasps) : DatasetGrasps(a.dataset, a.hand);
   BatchOptions options;
   options.sim = ProtocolOptions(ParseProtocol(a.protocol), ParseEngine(a.engine));
+  for (const std::string& kv : a.set) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw Error("--set needs key=value, got '" + kv + "'");
+    SetOption(options.sim, kv.substr(0, eq), kv.substr(eq + 1));
+  }
   options.jobs = a.jobs > 0 ? a.jobs : DefaultJobs();
   if (a.trials > 0) options.trials = DefaultTrials(a.trials, a.trial_seed);
   GraspAssets assets;
@@ -96,6 +102,8 @@ void RunEval(const EvalArgs& a, const DataRoot& root) {
   report.engine = a.engine;
   report.engine_revision = EngineRevision(options.sim.engine);
   report.trials = options.trials;
+  report.settings = a.set;
+  report.quality = QualityConventions(options.sim);
   report.grasps = RunShakeBatch(assets, grasps, indices, options);
   WriteReports(a, std::move(report));
 }
@@ -124,6 +132,9 @@ void AddEvalCommand(CLI::App& app) {
                   "its success probability is the share that hold (the verdict stays the unperturbed run's)")
       ->check(CLI::Range(0, 1000));
   cmd->add_option("--trial-seed", a.trial_seed, "seed of the trials' perturbations")->capture_default_str();
+  cmd->add_option("--set", a.set,
+                  "key=value: one number of the test away from the protocol's table, for a sensitivity study (the "
+                  "report records it; docs/PROTOCOL.md lists the keys)");
   cmd->add_option("-o,--out", a.out, "report JSON")->required();
   cmd->callback([data] { RunEval(a, ResolveDataRoot(*data)); });
 }

@@ -26,6 +26,7 @@ struct BenchArgs {
   std::string grasps, protocol = "gendexgrasp", engine = "ode", out, reference;
   int per_hand = 12, fine = 8;
   int contacts_per_sphere = 0, contacts_per_body = -1, iterations = 0, substeps = 0;  // 0: as the test
+  std::vector<std::string> set;  // candidate: key=value of any physics number
 };
 
 struct Run {
@@ -121,9 +122,19 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
   const std::string grasps_hash = HashText(ReadFileText(a.grasps));
   const SimOptions test = ProtocolOptions(ParseProtocol(a.protocol), ParseEngine(a.engine));
   const bool ode_candidate = a.contacts_per_sphere > 0 || a.contacts_per_body >= 0 || a.iterations > 0 || a.substeps > 0;
-  if (ode_candidate && test.engine != Engine::kOde) throw Error("the candidate's settings are ODE's: use them with --engine ode");
+  if (ode_candidate && test.engine != Engine::kOde) {
+    throw Error("--contacts-per-sphere, --contacts-per-body, --iterations and --substeps are ODE's: use them with --engine ode, "
+                "or --set for MuJoCo's");
+  }
   SimOptions candidate = test;
+  for (const std::string& kv : a.set) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw Error("--set needs key=value, got '" + kv + "'");
+    SetOption(candidate, kv.substr(0, eq), kv.substr(eq + 1));
+  }
   const SimOptions reference = Finer(test, a.fine);
+  std::string candidate_text = Describe(candidate);
+  for (size_t k = 0; k < a.set.size(); ++k) candidate_text += (k ? ", " : "; ") + a.set[k];
   if (a.contacts_per_sphere > 0) candidate.contacts_per_sphere = a.contacts_per_sphere;
   if (a.contacts_per_body >= 0) candidate.contacts_per_body = a.contacts_per_body;
   if (a.iterations > 0) candidate.solver_iterations = a.iterations;
@@ -142,7 +153,7 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
     }
   }
   std::cerr << "shake-bench: " << sample.size() << " grasps of " << hands.size() << " hands, " << a.protocol
-            << " protocol; candidate: " << Describe(candidate) << "; reference: " << Describe(reference) << "\n";
+            << " protocol; candidate: " << candidate_text << "; reference: " << Describe(reference) << "\n";
   const auto reference_of = [&](const GraspEntry& g, int i) {
     const auto it = earlier.find(i);
     return it != earlier.end() ? it->second : RunOne(assets, g, reference);
@@ -164,7 +175,7 @@ void RunBench(const BenchArgs& a, const DataRoot& root) {
   const std::string table = Table(rows, hands, ProtocolDuration(test), a.fine);
   std::cout << "Shake test (revision " << kShakeTestRevision << ", " << a.protocol << " protocol, "
             << ProtocolDuration(test) << " s simulated: " << Describe(test) << ") against a candidate ("
-            << Describe(candidate)
+            << candidate_text
             << ") and a " << a.fine << "x finer step, one after another in one process:\n\n"
             << table;
   if (!a.out.empty()) {
@@ -199,6 +210,9 @@ void AddShakeBenchCommand(CLI::App& app) {
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--iterations", a.iterations, "candidate: QuickStep iterations")->check(CLI::Range(1, 1000));
   cmd->add_option("--substeps", a.substeps, "candidate: ODE steps per protocol step")->check(CLI::Range(1, 256));
+  cmd->add_option("--set", a.set,
+                  "candidate: key=value of any number of the test (e.g. mujoco.impratio=10, friction=3; "
+                  "docs/PROTOCOL.md lists them)");
   cmd->add_option("-o,--out", a.out, "per-grasp verdicts and times as JSON");
   cmd->add_option("--reference", a.reference, "take the reference verdicts from an earlier run's -o file (same grasps)");
   cmd->callback([data] { RunBench(a, ResolveDataRoot(*data)); });

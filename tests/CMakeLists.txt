@@ -52,7 +52,7 @@ geomatch_add_test(test_formats LABEL unit SOURCES
 geomatch_add_test(test_data LABEL unit SOURCES
   core/data/test_catalog.cpp core/data/test_grasp_dataset.cpp core/data/test_multidex.cpp
   core/data/test_dataset_from_grasps.cpp)
-geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp
+geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp core/eval/test_shake_batch.cpp
   core/eval/test_grasp_quality.cpp LIBS geomatch_eval)
 geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/test_pose_step.cpp LIBS geomatch_ik)
 geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake.cpp core/sim/test_ode_verdicts.cpp LIBS geomatch_sim)

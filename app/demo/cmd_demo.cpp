@@ -79,9 +79,17 @@ class DemoJob {
     args.insert(args.end(), data_.begin(), data_.end());
     return args;
   }
+  // The shake test of a joined grasps file under `protocol` on the run's engine.
+  std::vector<std::string> Eval(const fs::path& grasps, const std::string& protocol, const fs::path& report) const {
+    return WithData({"eval", "--grasps", grasps.string(), "--protocol", protocol, "--engine", a_.engine, "-j", jobs_, "-o",
+                     report.string()});
+  }
   void Train(const std::string& title, const std::string& name, const std::string& hands, const fs::path& run_dir,
              const std::vector<std::string>& extra = {}) {
     std::vector<std::string> args = {"train", "--dataset", dataset_.string(), "--preset", "cpu", "--hands", hands};
+    if (a_.train_per_object > 0 && std::find(extra.begin(), extra.end(), "--per-object") == extra.end()) {
+      args.insert(args.end(), {"--per-object", std::to_string(a_.train_per_object)});
+    }
     args.insert(args.end(), extra.begin(), extra.end());
     if (std::find(extra.begin(), extra.end(), "--epochs") == extra.end()) {
       args.insert(args.end(), {"--epochs", std::to_string(plan_.epochs)});
@@ -129,7 +137,7 @@ void DemoJob::Synthesise() {
                   std::to_string(plan_.train.size()) + " objects",
               "synth-" + h,
               WithData({"synth", "--hand", h, "--objects", list, "--per-object", std::to_string(plan_.per_object),
-                        "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o", dataset_.string()}));
+                        "--engine", a_.engine, "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o", dataset_.string()}));
   }
 }
 
@@ -145,7 +153,7 @@ void DemoJob::SynthesiseTruth() {
                     " test (the ceiling's ground truth)",
                 "truth-" + p + "-" + h,
                 WithData({"synth", "--hand", h, "--objects", JoinList(plan_.test), "--per-object", n, "--protocol", p,
-                          "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o",
+                          "--engine", a_.engine, "--keypoint-radius", std::to_string(a_.keypoint_radius), "-j", jobs_, "-o",
                           curve_.TruthDir(out_, p).string()}));
     }
     truth_.emplace(p, GraspDataset::Open(curve_.TruthDir(out_, p)));
@@ -306,7 +314,7 @@ void DemoJob::ShakeTests() {
     const fs::path joined = out_ / ("grasps-" + method + ".json"), report = out_ / ("eval-" + method + ".json");
     WriteGraspsFile(joined, JoinGraspsFiles(files_[method], joined), -1);
     run_->RunOnce("shake test: " + label, "eval-" + method,
-                  WithData({"eval", "--grasps", joined.string(), "-j", jobs_, "-o", report.string()}), report, {joined});
+                  Eval(joined, "gendexgrasp", report), report, {joined});
     methods_.push_back(Summary(label, report));
     methods_.back().group = group;
   }
@@ -329,8 +337,7 @@ void DemoJob::CurveTests() {
       const fs::path report = out_ / ("eval-tries-" + m.key + "-" + protocol + ".json");
       run_->RunOnce("shake test (" + protocol + "): " + m.label + ", best of " + curve_.TriesList() + " tries",
                     "eval-tries-" + m.key + "-" + protocol,
-                    WithData({"eval", "--grasps", joined.string(), "--protocol", protocol, "-j", jobs_, "-o", report.string()}),
-                    report, {joined});
+                    Eval(joined, protocol, report), report, {joined});
       AddCurveReport(joined_file.grasps, report, seed_of, m.key, protocol, &curve_results_);
     }
   }
@@ -349,8 +356,7 @@ void DemoJob::CeilingTests() {
     for (GraspEntry& e : file.grasps) e.tries = 1;
     WriteGraspsFile(joined, file, -1);
     run_->RunOnce(title, "eval-truth-" + p,
-                  WithData({"eval", "--grasps", joined.string(), "--protocol", p, "-j", jobs_, "-o", report.string()}),
-                  report, {joined});
+                  Eval(joined, p, report), report, {joined});
     AddCurveReport(file.grasps, report, std::vector<uint64_t>(file.grasps.size(), 0), kCeilingMethod.key, p,
                    &curve_results_);
   }
@@ -389,6 +395,11 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--train-objects", a.train_objects, "training objects (a,b or a list file; names or meshes)");
   cmd->add_option("--test-objects", a.test_objects, "held-out objects (a,b or a list file, e.g. assets/splits/heldout_nonconvex.txt)");
   cmd->add_option("--dataset", a.dataset, "train on this existing data set instead of synthesising one");
+  cmd->add_option("--train-per-object", a.train_per_object,
+                  "train on the first N kept grasps per hand and object of the data set only (train --per-object; a "
+                  "learning curve's sizes from one data set)")
+      ->check(CLI::Range(1, 100000));
+  AddEngineOption(cmd, &a.engine);
   cmd->add_option("--per-object", a.per_object, "synthesised grasps per hand and object (default 40; quick 2)");
   cmd->add_option("--epochs", a.epochs, "training epochs (default 30; quick 1)");
   cmd->add_option("--keypoint-radius", a.keypoint_radius,

@@ -19,8 +19,10 @@ struct DemoArgs {
               new_hand;
   std::string tries, protocols = "gendexgrasp,gravity";  // the comparison at equal effort (demo_tries.h)
   std::string first_chain = "argmax";  // of GeoMatch's tries there (predict --first-chain)
+  std::string engine = "ode";          // of every physics test (eval, synth --engine)
   int per_object = 0, epochs = 0, jobs = 0, candidates = 1, seeds = 3;
   int ceiling = 0;  // with --tries: held grasps per hand and held-out object whose own contacts set the ceiling
+  int train_per_object = 0;  // train on the first N kept grasps per hand and object only (0: all)
   double keypoint_radius = 0;  // synth --keypoint-radius (m): training grasps whose keypoints touch
   double spread = 0;           // of GeoMatch's tries in the comparison (predict --spread)
   bool real = false, quick = false, robustness = false, single = false, ablations = false;

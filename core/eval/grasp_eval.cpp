@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "core/common/json_io.h"
+#include "core/common/rng.h"
 #include "core/hand/kinematics.h"
 
 namespace geomatch {
@@ -24,9 +25,17 @@ std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& ou
   std::map<std::string, HandSummary> out;
   std::map<std::string, std::map<std::string, std::vector<Eigen::VectorXd>>> good;  // hand -> object -> joints
   std::map<std::string, double> penetration;
+  std::map<std::string, std::vector<double>> p_hats;
   for (const GraspOutcome& o : outcomes) {
     HandSummary& h = out[o.hand];
     ++h.grasps;
+    if (!o.success) ++h.causes[o.cause.empty() ? std::string("unknown") : o.cause];
+    if (o.trials_count > 0) p_hats[o.hand].push_back(static_cast<double>(o.trials_held) / o.trials_count);
+    if (o.epsilon) {
+      ++h.with_quality;
+      h.mean_epsilon += *o.epsilon;
+      h.mean_volume += o.volume.value_or(0);
+    }
     h.successes += o.success;
     h.blow_ups += o.blew_up;
     auto& po = h.per_object[o.object];
@@ -37,6 +46,17 @@ std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& ou
   }
   for (auto& [name, h] : out) {
     h.success_rate = 100.0 * h.successes / h.grasps;
+    if (h.with_quality > 0) {
+      h.mean_epsilon /= h.with_quality;
+      h.mean_volume /= h.with_quality;
+    }
+    if (!p_hats[name].empty()) {
+      const MeanInterval p = BootstrapMean(p_hats[name]);
+      h.with_trials = static_cast<int>(p_hats[name].size());
+      h.mean_p = p.mean;
+      h.p_low = p.low;
+      h.p_high = p.high;
+    }
     h.mean_penetration = penetration[name] / h.grasps;
     // (a) per object: population std of each joint, mean over joints, then over objects.
     std::vector<double> per_object;
@@ -62,6 +82,36 @@ std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& ou
   return out;
 }
 
+std::map<std::string, std::map<std::string, HandSummary>> SummariseByMethod(const std::vector<GraspOutcome>& outcomes) {
+  std::map<std::string, std::vector<GraspOutcome>> by_method;
+  for (const GraspOutcome& o : outcomes) by_method[o.method].push_back(o);
+  std::map<std::string, std::map<std::string, HandSummary>> out;
+  for (const auto& [method, list] : by_method) out[method] = Summarise(list);
+  return out;
+}
+
+MeanInterval BootstrapMean(const std::vector<double>& values, int resamples, uint64_t seed) {
+  MeanInterval m;
+  if (values.empty()) return m;
+  for (double v : values) m.mean += v;
+  m.mean /= values.size();
+  m.low = m.high = m.mean;
+  if (values.size() < 2 || resamples < 2) return m;
+  Rng rng(seed);
+  std::vector<double> means(resamples);
+  const int n = static_cast<int>(values.size());
+  for (double& mean : means) {
+    double sum = 0;
+    for (int i = 0; i < n; ++i) sum += values[rng.UniformInt(n)];
+    mean = sum / n;
+  }
+  std::sort(means.begin(), means.end());
+  // The 2.5th and 97.5th percentiles, by the nearest-rank rule.
+  m.low = means[static_cast<size_t>(std::floor(0.025 * (resamples - 1)))];
+  m.high = means[static_cast<size_t>(std::ceil(0.975 * (resamples - 1)))];
+  return m;
+}
+
 nlohmann::json HandsSummaryJson(const std::vector<GraspOutcome>& outcomes) {
   nlohmann::json hands = nlohmann::json::object();
   for (const auto& [name, h] : Summarise(outcomes)) {
@@ -76,10 +126,54 @@ nlohmann::json HandsSummaryJson(const std::vector<GraspOutcome>& outcomes) {
                    {"diversity_per_object_rad", h.diversity_object},
                    {"diversity_pooled_rad", h.diversity_pooled},
                    {"mean_initial_penetration_m", h.mean_penetration},
+                   {"failure_causes", h.causes},
                    {"objects", objects}};
+    if (h.with_trials > 0) {
+      hands[name]["success_probability"] = {{"grasps", h.with_trials}, {"mean", h.mean_p}, {"low", h.p_low}, {"high", h.p_high},
+                                            {"interval", "95% bootstrap over grasps, 1000 resamples, seed 1"}};
+    }
+    if (h.with_quality > 0) hands[name]["quality"] = {{"mean_epsilon", h.mean_epsilon}, {"mean_volume", h.mean_volume}};
   }
   return hands;
 }
+
+namespace {
+
+// Per method and hand: held, why the others failed, the success probability and the quality.
+std::string MethodTable(const std::vector<GraspOutcome>& outcomes) {
+  std::ostringstream md;
+  md.setf(std::ios::fixed);
+  md << "| method | hand | held | failure causes | success probability, mean [95% CI] | mean epsilon | mean volume |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& [method, hands] : SummariseByMethod(outcomes)) {
+    for (const auto& [hand, h] : hands) {
+      std::string causes;
+      for (const auto& [cause, n] : h.causes) causes += (causes.empty() ? "" : ", ") + cause + " " + std::to_string(n);
+      md << "| " << (method.empty() ? "-" : method) << " | " << hand << " | " << h.successes << "/" << h.grasps << " | "
+         << (causes.empty() ? "-" : causes) << " | ";
+      md.precision(2);
+      if (h.with_trials > 0) {
+        md << h.mean_p << " [" << h.p_low << ", " << h.p_high << "] (" << h.with_trials << ")";
+      } else {
+        md << "-";
+      }
+      md << " | ";
+      md.precision(4);
+      if (h.with_quality > 0) {
+        md << h.mean_epsilon << " | " << std::scientific << h.mean_volume << std::fixed;
+      } else {
+        md << "- | -";
+      }
+      md << " |\n";
+    }
+  }
+  md << "\nFailure causes: penetration (the hand starts over 1 cm inside), push (a push moved the object 2 cm), "
+        "trial (a gravity trial lost it), blow-up, error. Success probability: the share of perturbed copies of each "
+        "grasp that held (eval --trials). Epsilon and volume: docs/PROTOCOL.md, \"Grasp quality\".\n\n";
+  return md.str();
+}
+
+}  // namespace
 
 std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
   const auto summary = Summarise(outcomes);
@@ -131,6 +225,7 @@ std::string ReportMarkdown(const std::vector<GraspOutcome>& outcomes) {
        << either << " of " << held << " moved more than 1 cm (" << moved << ") or turned more than 15 deg (" << turned
        << ").\n\n";
   }
+  md << MethodTable(outcomes);
   md << "| hand | object | success | grasps |\n|---|---|---|---|\n";
   for (const auto& [name, h] : summary) {
     for (const auto& [object, c] : h.per_object) {

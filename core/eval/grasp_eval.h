@@ -25,9 +25,27 @@ struct HandSummary {
   double diversity_pooled = 0;    // (b) rad: all successful grasps of the hand, sample std of all joint values
   double mean_penetration = 0;    // m, over all grasps
   std::map<std::string, std::pair<int, int>> per_object;  // object -> (successes, grasps)
+  std::map<std::string, int> causes;  // failure cause ("push", "trial", ...) -> failed grasps
+  // Success probability (grasps with trials only): the mean of their p-hat, and its 95%
+  // bootstrap interval over grasps (kBootstrapResamples, seeded).
+  int with_trials = 0;
+  double mean_p = 0, p_low = 0, p_high = 0;
+  // Quality (grasps with it only): the means of epsilon and the wrench-space volume.
+  int with_quality = 0;
+  double mean_epsilon = 0, mean_volume = 0;
 };
-// Summaries per hand; `num_joints` gives each hand's DOF count (q = 9 + DOF values).
+// Summaries per hand (q = kPoseJoints + DOF values).
 std::map<std::string, HandSummary> Summarise(const std::vector<GraspOutcome>& outcomes);
+// The same per method (GraspOutcome::method; "" for grasps without one), then per hand.
+std::map<std::string, std::map<std::string, HandSummary>> SummariseByMethod(const std::vector<GraspOutcome>& outcomes);
+
+// The 95% percentile bootstrap interval of a mean: `resamples` resamples with replacement, from a
+// generator seeded with `seed`. {mean, mean} for fewer than two values.
+inline constexpr int kBootstrapResamples = 1000;
+struct MeanInterval {
+  double mean = 0, low = 0, high = 0;
+};
+MeanInterval BootstrapMean(const std::vector<double>& values, int resamples = kBootstrapResamples, uint64_t seed = 1);
 
 // The Wilson score interval of a success rate: successes of n trials, at z standard normal
 // quantiles (1.96: 95%). Fractions in [0, 1]; {0, 1} for n = 0.

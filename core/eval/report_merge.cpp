@@ -56,6 +56,8 @@ EvalReport MergeReports(const std::vector<std::filesystem::path>& files, const s
     } else if (r.trials.count != merged.trials.count || r.trials.seed != merged.trials.seed ||
                r.trials.translation_m != merged.trials.translation_m || r.trials.rotation_rad != merged.trials.rotation_rad) {
       ThrowFileError(file, "has other --trials settings than " + files.front().string() + ": re-run it with the same ones");
+    } else if (r.settings != merged.settings) {
+      ThrowFileError(file, "was made with other --set values than " + files.front().string());
     }
     for (GraspOutcome& o : r.grasps) {
       if (seen.count(o.index)) ThrowFileError(file, "grasp " + std::to_string(o.index) + " is also in " + seen[o.index]);

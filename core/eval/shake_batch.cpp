@@ -7,6 +7,7 @@
 #include "core/common/hash.h"
 #include "core/common/process_pool.h"
 #include "core/common/rng.h"
+#include "core/eval/grasp_quality.h"
 #include "core/geometry/mesh_io.h"
 #include "core/hand/hand_ref.h"
 #include "core/hand/kinematics.h"
@@ -89,9 +90,66 @@ Eigen::VectorXd PerturbedPose(const Eigen::VectorXd& q, const TrialSettings& s, 
   return out;
 }
 
+namespace {
+
+// The settled contacts, merged: within kQualityMergeDistance on one link, one contact at their
+// mean point with their mean normal (into the object); at most kQualityMaxContacts, the patches
+// of most points first.
+std::vector<QualityContact> MergedContacts(const std::vector<FrameContact>& contacts) {
+  struct Patch {
+    int link;
+    Eigen::Vector3d sum_point = Eigen::Vector3d::Zero(), sum_normal = Eigen::Vector3d::Zero(), first;
+    int count = 0;
+  };
+  std::vector<Patch> patches;
+  for (const FrameContact& c : contacts) {
+    Patch* into = nullptr;
+    for (Patch& p : patches) {
+      if (p.link == c.link && (p.first - c.point).norm() < kQualityMergeDistance) into = &p;
+    }
+    if (!into) {
+      patches.push_back({c.link, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), c.point, 0});
+      into = &patches.back();
+    }
+    into->sum_point += c.point;
+    into->sum_normal -= c.normal;  // the contact normal points at the hand; the push goes into the object
+    ++into->count;
+  }
+  std::stable_sort(patches.begin(), patches.end(), [](const Patch& a, const Patch& b) { return a.count > b.count; });
+  std::vector<QualityContact> out;
+  for (const Patch& p : patches) {
+    if (static_cast<int>(out.size()) == kQualityMaxContacts) break;
+    if (p.sum_normal.norm() < 1e-9) continue;
+    out.push_back({p.sum_point / p.count, p.sum_normal.normalized()});
+  }
+  return out;
+}
+
+}  // namespace
+
+QualitySettings QualityConventions(const SimOptions& sim) {
+  return {kQualityConeEdges, sim.friction, "object radius (farthest vertex from the centre of mass)",
+          "union of the cone edges' wrenches (Ferrari-Canny L1)"};
+}
+
+void AddQuality(const ShakeResult& r, const SimObject& object, const SimOptions& sim, GraspOutcome* o) {
+  const std::vector<QualityContact> contacts = MergedContacts(r.settled_contacts);
+  QualityOptions q;
+  q.friction = sim.friction;
+  q.cone_edges = kQualityConeEdges;
+  q.torque_scale = std::max(object.radius, 1e-3);
+  q.centre = r.settled_object * object.centre_of_mass;
+  const GraspQuality g = ComputeGraspQuality(contacts, q);
+  o->epsilon = g.epsilon;
+  o->volume = g.volume;
+  o->quality_contacts = g.contacts;
+}
+
 GraspOutcome TestGrasp(const SimHand& hand, const SimObject& object, const GraspEntry& g, int index,
                        const BatchOptions& options) {
-  GraspOutcome o = OutcomeOf(RunShakeTest(hand, object, g.q, options.sim), index, g);
+  const ShakeResult result = RunShakeTest(hand, object, g.q, options.sim);
+  GraspOutcome o = OutcomeOf(result, index, g);
+  if (options.quality) AddQuality(result, object, options.sim, &o);
   if (options.trials.count > 0) {
     const std::string key = PoseKey(g);
     o.trials_count = options.trials.count;

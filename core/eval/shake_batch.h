@@ -39,6 +39,15 @@ std::string PoseKey(const GraspEntry& grasp);
 // The report's record of one test.
 GraspOutcome OutcomeOf(const ShakeResult& result, int index, const GraspEntry& grasp);
 
+inline constexpr int kQualityConeEdges = 8;
+// Settled contacts closer than this on one link count as one (m): a patch, not many points.
+inline constexpr double kQualityMergeDistance = 0.005;
+inline constexpr int kQualityMaxContacts = 16;
+// Epsilon and volume of a test's settled contacts, and how many merged contacts they came from.
+void AddQuality(const ShakeResult& result, const SimObject& object, const SimOptions& sim, GraspOutcome* outcome);
+// The conventions AddQuality uses, as the report records them.
+QualitySettings QualityConventions(const SimOptions& sim);
+
 // Get a Grip's pose noise: 5 mm and 5 degrees (core/formats/report_file.h, TrialSettings).
 TrialSettings DefaultTrials(int count, uint64_t seed);
 // Trial k's pose of grasp q: the hand's base moved by a translation uniform in a ball of
@@ -51,6 +60,9 @@ struct BatchOptions {
   SimOptions sim = ProtocolOptions(Protocol::kGenDexGrasp);
   int jobs = 1;
   TrialSettings trials;  // count 0: the verdict alone
+  // The quality measures at the settled contacts (core/eval/grasp_quality.h): the protocol's
+  // friction, kQualityConeEdges edges, the object's radius as torque scale, the union space.
+  bool quality = true;
   // Called in the parent before the tests with how many distinct poses there are, and after each
   // finished one with those done and held so far.
   std::function<void(int distinct)> started;

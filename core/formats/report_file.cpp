@@ -132,6 +132,7 @@ nlohmann::json ToJson(const EvalReport& r) {
                    {"rotation_rad", r.trials.rotation_rad},
                    {"seed", r.trials.seed}};
   }
+  if (!r.settings.empty()) j["settings"] = r.settings;
   if (r.quality) {
     j["quality"] = {{"cone_edges", r.quality->cone_edges},
                     {"friction", r.quality->friction},
@@ -167,6 +168,7 @@ EvalReport ReportFromJson(const nlohmann::json& j, const std::filesystem::path& 
       r.trials = {JsonInteger<int>(t.at("count")), Measure(t, "translation_m"), Measure(t, "rotation_rad"),
                   JsonInteger<uint64_t>(t.at("seed"))};
     }
+    if (j.contains("settings")) r.settings = j["settings"].get<std::vector<std::string>>();
     if (j.contains("quality")) {
       const auto& q = j["quality"];
       r.quality = QualitySettings{JsonInteger<int>(q.at("cone_edges")), Measure(q, "friction"),

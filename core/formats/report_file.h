@@ -92,6 +92,9 @@ struct EvalReport {
   std::string protocol = "gendexgrasp", engine = "ode";
   int engine_revision = 0;
   TrialSettings trials;
+  // Numbers of the test set away from the protocol's table (eval --set key=value), for
+  // sensitivity studies; empty for the protocol as it is.
+  std::vector<std::string> settings;
   std::optional<QualitySettings> quality;
   nlohmann::json summary = nlohmann::json::object();  // "hands": derived, written for readers
   std::vector<GraspOutcome> grasps;

@@ -58,6 +58,18 @@ double SignedVolume(const TriMesh& mesh) {
   return volume;
 }
 
+Eigen::Vector3d VolumeCentroid(const TriMesh& mesh) {
+  double volume = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  for (int f = 0; f < mesh.NumFaces(); ++f) {
+    const Eigen::Vector3d a = Corner(mesh, f, 0), b = Corner(mesh, f, 1), c = Corner(mesh, f, 2);
+    const double v = a.dot(b.cross(c)) / 6.0;  // the tetrahedron with the origin
+    volume += v;
+    first += v * (a + b + c) / 4.0;
+  }
+  return std::abs(volume) > 0 ? Eigen::Vector3d(first / volume) : Bounds(mesh).center();
+}
+
 Eigen::Vector3d FaceNormal(const TriMesh& mesh, int f) {
   const Eigen::Vector3d n =
       (Corner(mesh, f, 1) - Corner(mesh, f, 0)).cross(Corner(mesh, f, 2) - Corner(mesh, f, 0));

@@ -29,6 +29,9 @@ Eigen::AlignedBox3d Bounds(const TriMesh& mesh);
 double SurfaceArea(const TriMesh& mesh);
 // Signed volume by the divergence theorem; positive for a closed outward-oriented mesh.
 double SignedVolume(const TriMesh& mesh);
+// The centre of the enclosed volume (of uniform density), the mesh's frame; the bounds' centre for
+// a mesh that encloses nothing.
+Eigen::Vector3d VolumeCentroid(const TriMesh& mesh);
 // Unit normal of face f (zero vector for a degenerate face).
 Eigen::Vector3d FaceNormal(const TriMesh& mesh, int f);
 

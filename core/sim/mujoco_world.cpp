@@ -15,6 +15,7 @@
 #include <csetjmp>
 #include <functional>
 #include <cstring>
+#include <limits>
 #include <list>
 #include <map>
 #include <mutex>
@@ -99,16 +100,36 @@ std::string VertexList(const Eigen::Matrix<double, Eigen::Dynamic, 3>& v) {
   return s.str();
 }
 
-// The hull vertices of a link's meshes in the link frame (empty when flat or missing).
-Eigen::Matrix<double, Eigen::Dynamic, 3> LinkHull(const Link& link) {
+// The hull vertices of `points` (empty when flat); at most `max_vertices` of them, the farthest
+// from each other (MuJoCo's support function walks every vertex of a mesh hull).
+Eigen::Matrix<double, Eigen::Dynamic, 3> HullVertices(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points, int max_vertices) {
+  if (points.rows() < 4) return {};
+  const ConvexHull hull = ComputeConvexHull(points);
+  if (!hull.ok) return {};
+  std::vector<int> keep = hull.vertices;
+  if (max_vertices >= 4 && static_cast<int>(keep.size()) > max_vertices) {
+    std::vector<int> chosen = {keep[0]};
+    std::vector<double> nearest(keep.size(), std::numeric_limits<double>::infinity());
+    while (static_cast<int>(chosen.size()) < max_vertices) {
+      size_t next = 0;
+      for (size_t i = 0; i < keep.size(); ++i) {
+        nearest[i] = std::min(nearest[i], (points.row(keep[i]) - points.row(chosen.back())).squaredNorm());
+        if (nearest[i] > nearest[next]) next = i;
+      }
+      chosen.push_back(keep[next]);
+    }
+    keep = chosen;
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, 3> out(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = points.row(keep[i]);
+  return out;
+}
+
+// The hull of a link's meshes in the link frame (empty when flat or missing).
+Eigen::Matrix<double, Eigen::Dynamic, 3> LinkHull(const Link& link, int max_vertices) {
   TriMesh mesh;
   for (const Visual& v : link.visuals) Append(mesh, Transformed(v.mesh, v.T_link_visual));
-  if (mesh.NumVertices() < 4) return {};
-  const ConvexHull hull = ComputeConvexHull(mesh.vertices);
-  if (!hull.ok) return {};
-  Eigen::Matrix<double, Eigen::Dynamic, 3> out(static_cast<Eigen::Index>(hull.vertices.size()), 3);
-  for (size_t i = 0; i < hull.vertices.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = mesh.vertices.row(hull.vertices[i]);
-  return out;
+  return HullVertices(mesh.vertices, max_vertices);
 }
 
 // The model of one hand and object under one set of options, as MJCF; `body_link` gets the link
@@ -122,7 +143,9 @@ std::string ModelXml(const SimHand& sim_hand, const SimObject& object, const Sim
   x << "<mujoco model=\"grasp\">\n<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "<option timestep=\"" << m.timestep << "\" integrator=\"implicit\" cone=\""
     << (m.elliptic_cones ? "elliptic" : "pyramidal") << "\" impratio=\"" << m.impratio << "\" iterations=\""
-    << m.iterations << "\" noslip_iterations=\"" << m.noslip_iterations << "\" gravity=\"0 0 0\">\n"
+    << m.iterations << "\" noslip_iterations=\"" << m.noslip_iterations << "\" tolerance=\"" << m.tolerance
+    << "\" solver=\"" << (m.solver == 0 ? "PGS" : m.solver == 1 ? "CG" : "Newton") << "\" jacobian=\""
+    << (m.jacobian == 0 ? "dense" : m.jacobian == 1 ? "sparse" : "auto") << "\" gravity=\"0 0 0\">\n"
     << "<flag multiccd=\"" << (m.multi_ccd ? "enable" : "disable") << "\"/>\n</option>\n"
     << "<size njmax=\"1000\" nconmax=\"300\"/>\n"
     << "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\" friction=\"" << o.friction << " 0.005 0.0001\" "
@@ -130,14 +153,14 @@ std::string ModelXml(const SimHand& sim_hand, const SimObject& object, const Sim
     << m.solimp_dmax << " " << m.solimp_width << "\" margin=\"" << m.margin << "\"/></default>\n<asset>\n";
   const ConvexDecomposition& pieces = ObjectPieces(object);
   for (size_t k = 0; k < pieces.pieces.size(); ++k) {
-    x << "<mesh name=\"object" << k << "\" vertex=\"" << VertexList(pieces.pieces[k].vertices.rowwise() - mass->com.transpose())
-      << "\"/>\n";
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> v = HullVertices(pieces.pieces[k].vertices, m.max_hull_vertices);
+    x << "<mesh name=\"object" << k << "\" vertex=\"" << VertexList(v.rowwise() - mass->com.transpose()) << "\"/>\n";
   }
   const int links = static_cast<int>(hand.links().size());
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> hulls(links);
   if (m.hand_geometry == HandGeometry::kLinkHulls) {
     for (int l = 0; l < links; ++l) {
-      hulls[l] = LinkHull(hand.links()[l]);
+      hulls[l] = LinkHull(hand.links()[l], m.max_hull_vertices);
       if (hulls[l].rows() > 0) x << "<mesh name=\"link" << l << "\" vertex=\"" << VertexList(hulls[l]) << "\"/>\n";
     }
   }
@@ -170,7 +193,8 @@ std::string ModelXml(const SimHand& sim_hand, const SimObject& object, const Sim
       x << "<body name=\"b" << b << "\" " << Pose(T) << ">\n<inertial pos=\"0 0 0\" mass=\"" << o.link_mass
         << "\" diaginertia=\"" << inertia << " " << inertia << " " << inertia << "\"/>\n"
         << "<joint name=\"j" << b << "\" type=\"" << (j.type == JointType::kPrismatic ? "slide" : "hinge") << "\" axis=\""
-        << Vec(j.axis) << "\" damping=\"" << std::max(o.damping, m.min_drive_damping) << "\"";
+        << Vec(j.axis) << "\" damping=\"" << std::max(o.damping, m.min_drive_damping) << "\" armature=\"" << m.armature
+        << "\"";
       if (j.type != JointType::kContinuous) x << " limited=\"true\" range=\"" << j.lower << " " << j.upper << "\"";
       x << "/>\n";
     }
@@ -265,7 +289,8 @@ std::shared_ptr<const CompiledModel> ModelFor(const SimHand& hand, const SimObje
       << m.timestep << ' ' << m.iterations << ' ' << m.noslip_iterations << ' ' << m.impratio << ' '
       << m.elliptic_cones << m.multi_ccd << ' ' << m.solref_timeconst << ' ' << m.solref_dampratio << ' '
       << m.solimp_dmin << ' ' << m.solimp_dmax << ' ' << m.solimp_width << ' ' << m.margin << ' '
-      << static_cast<int>(m.hand_geometry) << ' ' << m.coupling_timeconst << ' ' << m.min_drive_damping;
+      << static_cast<int>(m.hand_geometry) << ' ' << m.coupling_timeconst << ' ' << m.min_drive_damping << ' '
+      << m.armature << ' ' << m.max_hull_vertices << ' ' << m.solver << ' ' << m.jacobian << ' ' << m.tolerance;
   std::lock_guard<std::mutex> guard(lock);
   for (auto it = cache.begin(); it != cache.end(); ++it) {
     if (it->first == key.str()) {
@@ -335,6 +360,32 @@ class MujocoWorld : public SimWorld {
   }
   double ObjectMass() const override { return compiled_->mass.mass; }
   int contacts() const override { return d_->ncon; }
+  Eigen::Isometry3d ObjectPose() const override {
+    return BodyPose(d_, compiled_->object_body) * Eigen::Translation3d(-compiled_->mass.com);
+  }
+  std::vector<FrameContact> ContactsNow() const override {
+    std::vector<FrameContact> out;
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      mjtNum local[6];
+      mj_contactForce(m_, d_, i, local);
+      const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> frame(c.frame);
+      // The frame's first row is the normal, from geom1 to geom2; the force acts on geom2.
+      const Eigen::Vector3d normal = frame.row(0).transpose();
+      const Eigen::Vector3d on_second = frame.transpose() * Eigen::Vector3d(local[0], local[1], local[2]);
+      const bool object_first = m_->geom_bodyid[c.geom1] == compiled_->object_body;
+      FrameContact fc;
+      fc.point = Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]);
+      fc.normal = object_first ? normal : Eigen::Vector3d(-normal);
+      fc.force = object_first ? Eigen::Vector3d(-on_second) : on_second;
+      const int hand_body = m_->geom_bodyid[object_first ? c.geom2 : c.geom1];
+      for (size_t l = 0; l < compiled_->link_body.size() && fc.link < 0; ++l) {
+        if (compiled_->link_body[l] == hand_body) fc.link = static_cast<int>(l);
+      }
+      out.push_back(fc);
+    }
+    return out;
+  }
 
  private:
   // One mj_step; false when MuJoCo raised an error or found a bad acceleration (and reset).
@@ -364,24 +415,7 @@ class MujocoWorld : public SimWorld {
     for (size_t l = 0; l < f.links.size(); ++l) f.links[l] = BodyPose(d_, compiled_->link_body[l]) * compiled_->T_body_link[l];
     // The frame holds the mesh frame's pose: the body sits at the centre of mass.
     f.object = BodyPose(d_, compiled_->object_body) * Eigen::Translation3d(-compiled_->mass.com);
-    for (int i = 0; i < d_->ncon; ++i) {
-      const mjContact& c = d_->contact[i];
-      mjtNum local[6];
-      mj_contactForce(m_, d_, i, local);
-      const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> frame(c.frame);
-      // The frame's first row is the normal, from geom1 to geom2; the force acts on geom2.
-      Eigen::Vector3d normal = frame.row(0).transpose(), on_second = frame.transpose() * Eigen::Vector3d(local[0], local[1], local[2]);
-      const bool object_first = m_->geom_bodyid[c.geom1] == compiled_->object_body;
-      FrameContact fc;
-      fc.point = Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]);
-      fc.normal = object_first ? normal : Eigen::Vector3d(-normal);
-      fc.force = object_first ? Eigen::Vector3d(-on_second) : on_second;
-      const int hand_body = m_->geom_bodyid[object_first ? c.geom2 : c.geom1];
-      for (size_t l = 0; l < compiled_->link_body.size() && fc.link < 0; ++l) {
-        if (compiled_->link_body[l] == hand_body) fc.link = static_cast<int>(l);
-      }
-      f.contacts.push_back(fc);
-    }
+    f.contacts = ContactsNow();
     frames_->push_back(std::move(f));
   }
 

@@ -115,6 +115,8 @@ class OdeWorld : public SimWorld {
   }
   double ObjectMass() const override { return mass; }
   int contacts() const override { return w.contact_count; }
+  std::vector<FrameContact> ContactsNow() const override;
+  Eigen::Isometry3d ObjectPose() const override { return BodyPose(w.object_body) * Eigen::Translation3d(-com); }
 
  private:
   bool StepOrThrow(const Eigen::Vector3d& force);
@@ -415,17 +417,25 @@ void OdeWorld::Snapshot() {
   f.object = BodyPose(w.object_body) * Eigen::Translation3d(-com);
   f.links.resize(num_links);
   for (int l = 0; l < num_links; ++l) f.links[l] = BodyPose(bodies[body_link[l]]) * T_body_link[l];
-  for (size_t i = 0; i < w.found.size() && i < w.feedback.size(); ++i) {
+  f.contacts = ContactsNow();
+  frames->push_back(std::move(f));
+}
+
+std::vector<FrameContact> OdeWorld::ContactsNow() const {
+  std::vector<FrameContact> out;
+  for (size_t i = 0; i < w.found.size(); ++i) {
     const dContactGeom& g = w.found[i].contact.geom;
     FrameContact c;
     c.point = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]);
     c.normal = -Eigen::Vector3d(g.normal[0], g.normal[1], g.normal[2]);  // ODE's points into the object
-    const dReal* force = w.feedback[i].f1;  // on body 1, the object
-    c.force = Eigen::Vector3d(force[0], force[1], force[2]);
+    if (i < w.feedback.size()) {
+      const dReal* force = w.feedback[i].f1;  // on body 1, the object
+      c.force = Eigen::Vector3d(force[0], force[1], force[2]);
+    }
     for (int l = 0; l < num_links && c.link < 0; ++l) c.link = bodies[l] == w.found[i].hand ? l : -1;
-    f.contacts.push_back(c);
+    out.push_back(c);
   }
-  frames->push_back(std::move(f));
+  return out;
 }
 
 OdeWorld::OdeWorld(const WorldInputs& in)

@@ -52,17 +52,33 @@ double ProtocolDuration(const SimOptions& o) {
   return (o.settle_steps + 6 * o.push_steps) * o.step;
 }
 
-Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
-                            const Eigen::VectorXd& q, const SimOptions& options) {
-  const auto T = LinkTransforms(hand, q);
+namespace {
+
+// The hand cloud in the world at link transforms T, and each point's signed distance to the
+// object: what the gate and the refinement both read (computed once per test).
+struct CloudDistances {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> signed_distance;
+};
+CloudDistances MeasureCloud(const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T, const SurfaceDistance& object) {
+  CloudDistances c;
+  c.points.resize(cloud.Size());
+  c.signed_distance.resize(cloud.Size());
+  for (int i = 0; i < cloud.Size(); ++i) {
+    c.points[i] = T[cloud.link[i]] * cloud.p_link.row(i).transpose();
+    c.signed_distance[i] = object.Signed(c.points[i]);
+  }
+  return c;
+}
+
+Eigen::VectorXd Refine(const HandModel& hand, const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T,
+                       const CloudDistances& d, const Eigen::VectorXd& q, const SimOptions& options) {
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(hand.NumDof());
   Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, hand.NumDof());
   for (int i = 0; i < cloud.Size(); ++i) {
-    const Eigen::Isometry3d& Tl = T[cloud.link[i]];
-    const Eigen::Vector3d p = Tl * cloud.p_link.row(i).transpose();
-    if (std::abs(object.Signed(p)) >= options.refine_distance) continue;
-    const Eigen::Vector3d n = Tl.linear() * cloud.n_link.row(i).transpose();
-    JointJacobian(hand, T, cloud.link[i], p, J);
+    if (std::abs(d.signed_distance[i]) >= options.refine_distance) continue;
+    const Eigen::Vector3d n = T[cloud.link[i]].linear() * cloud.n_link.row(i).transpose();
+    JointJacobian(hand, T, cloud.link[i], d.points[i], J);
     gradient += J.transpose() * n;  // d/dq of sum n . p: moving p along n lowers the objective
   }
   // Adam's first step is lr * g / (|g| + eps) per coordinate: a full lr step wherever g != 0.
@@ -71,12 +87,21 @@ Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const
   Eigen::VectorXd refined = q;
   const Eigen::VectorXd lo = hand.LowerLimits(), hi = hand.UpperLimits();
   const std::vector<bool> wrist = hand.WristDofs();
-  for (int d = 0; d < hand.NumDof(); ++d) {
-    const double g = gradient[d];
-    if (wrist[d] || std::abs(g) < 1e-9) continue;
-    refined[kPoseJoints + d] = std::clamp(q[kPoseJoints + d] + options.refine_step * g / (std::abs(g) + 1e-8), lo[d], hi[d]);
+  for (int dof = 0; dof < hand.NumDof(); ++dof) {
+    const double g = gradient[dof];
+    if (wrist[dof] || std::abs(g) < 1e-9) continue;
+    refined[kPoseJoints + dof] =
+        std::clamp(q[kPoseJoints + dof] + options.refine_step * g / (std::abs(g) + 1e-8), lo[dof], hi[dof]);
   }
   return refined;
+}
+
+}  // namespace
+
+Eigen::VectorXd RefineGrasp(const HandModel& hand, const HandCloud& cloud, const SurfaceDistance& object,
+                            const Eigen::VectorXd& q, const SimOptions& options) {
+  const auto T = LinkTransforms(hand, q);
+  return Refine(hand, cloud, T, MeasureCloud(cloud, T, object), q, options);
 }
 
 std::pair<size_t, size_t> PhaseFrames(const ShakeResult& result, const SimOptions& o, int k) {
@@ -104,16 +129,13 @@ std::vector<PenetratingPoint> PenetratingPoints(const SimHand& hand, const Surfa
 
 namespace {
 
-// The deepest point of the hand cloud inside the object at link transforms T (m; 0 if none).
-double DeepestPenetration(const HandCloud& cloud, const std::vector<Eigen::Isometry3d>& T, const SurfaceDistance& object,
-                          Eigen::Vector3d* where) {
+// The deepest point of the hand cloud inside the object (m; 0 if none), and where it is.
+double DeepestPenetration(const CloudDistances& d, Eigen::Vector3d* where) {
   double deepest = 0;
-  for (int i = 0; i < cloud.Size(); ++i) {
-    const Eigen::Vector3d p = T[cloud.link[i]] * cloud.p_link.row(i).transpose();
-    const double depth = -object.Signed(p);
-    if (depth > deepest) {
-      deepest = depth;
-      *where = p;
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    if (-d.signed_distance[i] > deepest) {
+      deepest = -d.signed_distance[i];
+      *where = d.points[i];
     }
   }
   return deepest;
@@ -159,7 +181,11 @@ bool GravityTrials(const sim_detail::WorldInputs& base, ShakeResult* result, boo
     result->trial_contacts[k] = ok && !gone ? world->contacts() : 0;
     result->displacement[k] = ok ? (world->ObjectPosition() - world->StartPosition()).norm()
                                  : std::numeric_limits<double>::infinity();
-    if (k == 0) result->contacts_after_settle = result->trial_contacts[0];
+    if (k == 0) {
+      result->contacts_after_settle = result->trial_contacts[0];
+      if (ok && !gone) result->settled_contacts = world->ContactsNow();
+      result->settled_object = world->ObjectPose();
+    }
     const double offset = k * o.trial_steps * o.step;
     for (ShakeFrame& f : frames) {
       if (k > 0 && f.time == 0) continue;  // each trial's start is the grasp: shown once
@@ -221,8 +247,10 @@ ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eig
   ShakeResult result;
   result.engine = EngineName(o.engine);
   result.engine_revision = EngineRevision(o.engine);
-  result.initial_penetration = DeepestPenetration(hand.cloud, T0, *object.distance, &result.deepest_point);
-  result.refined_q = o.refine ? RefineGrasp(model, hand.cloud, *object.distance, q, o) : q;
+  // One distance query per cloud point serves the gate and the refinement.
+  const CloudDistances distances = MeasureCloud(hand.cloud, T0, *object.distance);
+  result.initial_penetration = DeepestPenetration(distances, &result.deepest_point);
+  result.refined_q = o.refine ? Refine(model, hand.cloud, T0, distances, q, o) : q;
   const sim_detail::WorldInputs in{hand, object, T0, q, result.refined_q, o, record ? &result.frames : nullptr};
   if (o.protocol == Protocol::kGravity) {
     result.blew_up = !GravityTrials(in, &result, record);
@@ -231,6 +259,8 @@ ShakeResult RunShakeTest(const SimHand& hand, const SimObject& object, const Eig
     bool ok = true;
     for (int i = 0; i < o.settle_steps && ok; ++i) ok = world->Step(Eigen::Vector3d::Zero());
     result.contacts_after_settle = world->contacts();
+    if (ok) result.settled_contacts = world->ContactsNow();
+    result.settled_object = world->ObjectPose();
     result.settle_displacement = (world->ObjectPosition() - world->StartPosition()).norm();
     result.settle_rotation = world->ObjectTurn();
     ok = ok && Push(*world, o, &result.displacement);

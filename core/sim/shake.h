@@ -61,6 +61,11 @@ struct ShakeResult {
   double initial_penetration = 0;           // m, deepest hand cloud point inside the object
   Eigen::Vector3d deepest_point = Eigen::Vector3d::Zero();  // world: where that point is
   int contacts_after_settle = 0;
+  // The grasp once settled (the paper's test: after the settle; gravity: at the end of the
+  // first trial): its contacts and the object's pose then, world frame. What the quality
+  // measures (core/eval/grasp_quality.h) are computed from.
+  std::vector<FrameContact> settled_contacts;
+  Eigen::Isometry3d settled_object = Eigen::Isometry3d::Identity();
   Eigen::VectorXd refined_q;                // the drive targets (MultiDex layout)
   double seconds = 0;                       // wall time of the simulation
   std::string engine;                       // "ode", "mujoco"

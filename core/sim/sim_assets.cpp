@@ -48,6 +48,8 @@ SimObject MakeSimObject(const std::string& name, TriMesh mesh) {
     throw Error("object '" + name + "' has no enclosed volume (" + std::to_string(o.volume) +
                 " m^3): the physics test needs a closed, outward-facing mesh");
   }
+  o.centre_of_mass = VolumeCentroid(mesh);
+  o.radius = (mesh.vertices.rowwise() - o.centre_of_mass.transpose()).rowwise().norm().maxCoeff();
   o.distance = std::make_shared<SurfaceDistance>(mesh);
   o.mesh = std::move(mesh);
   return o;

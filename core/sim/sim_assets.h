@@ -35,6 +35,8 @@ struct SimObject {
   std::string name;
   TriMesh mesh;
   double volume = 0;  // m^3
+  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();  // mesh frame, uniform density
+  double radius = 0;  // m: the farthest vertex from the centre of mass (the quality's torque scale)
   std::shared_ptr<const SurfaceDistance> distance;
   // MuJoCo's collision geometry (convex pieces of the mesh, mesh frame); made on first use by
   // ObjectPieces (core/sim/convex_decomposition.h), or before a batch forks its workers.

@@ -24,6 +24,11 @@ constexpr MujocoSettings kMujoco{
     .hand_geometry = HandGeometry::kLinkHulls,
     .coupling_timeconst = 0.01,
     .min_drive_damping = 100,
+    .armature = 0,
+    .max_hull_vertices = 0,
+    .solver = 2,
+    .jacobian = 2,
+    .tolerance = 1e-8,
 };
 
 // The paper's test (GenDexGrasp's Isaac Gym test as coded; docs/PROTOCOL.md, "Evaluation
@@ -167,6 +172,79 @@ void CheckOptions(const SimOptions& o) {
       throw Error("physics options: MuJoCo's timestep must divide the protocol step");
     }
   }
+}
+
+namespace {
+
+// Every number SetOption can set, by name.
+struct OptionField {
+  const char* key;
+  double* (*d)(SimOptions&);
+  int* (*i)(SimOptions&);
+  bool* (*b)(SimOptions&);
+};
+#define GM_D(name, member) {name, [](SimOptions& o) { return &o.member; }, nullptr, nullptr}
+#define GM_I(name, member) {name, nullptr, [](SimOptions& o) { return &o.member; }, nullptr}
+#define GM_B(name, member) {name, nullptr, nullptr, [](SimOptions& o) { return &o.member; }}
+const OptionField kFields[] = {
+    GM_D("step", step), GM_I("settle_steps", settle_steps), GM_I("push_steps", push_steps),
+    GM_D("push_acceleration", push_acceleration), GM_D("success_displacement", success_displacement),
+    GM_D("gravity", gravity), GM_I("trial_steps", trial_steps), GM_D("density", density),
+    GM_D("linear_damping", linear_damping), GM_D("angular_damping", angular_damping), GM_D("friction", friction),
+    GM_D("stiffness", stiffness), GM_D("damping", damping), GM_D("max_speed", max_speed),
+    GM_D("max_drive_effort", max_drive_effort), GM_D("link_mass", link_mass),
+    GM_D("link_inertia_radius", link_inertia_radius), GM_D("max_initial_penetration", max_initial_penetration),
+    GM_B("refine", refine), GM_D("refine_distance", refine_distance), GM_D("refine_step", refine_step),
+    GM_I("substeps", substeps), GM_I("solver_iterations", solver_iterations),
+    GM_I("contacts_per_sphere", contacts_per_sphere), GM_I("contacts_per_body", contacts_per_body),
+    GM_D("erp", erp), GM_D("cfm", cfm), GM_D("contact_erp", contact_erp), GM_D("contact_cfm", contact_cfm),
+    GM_D("mujoco.timestep", mujoco.timestep), GM_I("mujoco.iterations", mujoco.iterations),
+    GM_I("mujoco.noslip_iterations", mujoco.noslip_iterations), GM_D("mujoco.impratio", mujoco.impratio),
+    GM_B("mujoco.elliptic_cones", mujoco.elliptic_cones), GM_B("mujoco.multi_ccd", mujoco.multi_ccd),
+    GM_D("mujoco.solref_timeconst", mujoco.solref_timeconst), GM_D("mujoco.solref_dampratio", mujoco.solref_dampratio),
+    GM_D("mujoco.solimp_dmin", mujoco.solimp_dmin), GM_D("mujoco.solimp_dmax", mujoco.solimp_dmax),
+    GM_D("mujoco.solimp_width", mujoco.solimp_width), GM_D("mujoco.margin", mujoco.margin),
+    GM_D("mujoco.coupling_timeconst", mujoco.coupling_timeconst),
+    GM_D("mujoco.min_drive_damping", mujoco.min_drive_damping), GM_D("mujoco.armature", mujoco.armature),
+    GM_I("mujoco.max_hull_vertices", mujoco.max_hull_vertices), GM_I("mujoco.solver", mujoco.solver), GM_I("mujoco.jacobian", mujoco.jacobian),
+    GM_D("mujoco.tolerance", mujoco.tolerance),
+};
+#undef GM_D
+#undef GM_I
+#undef GM_B
+
+}  // namespace
+
+std::vector<std::string> OptionKeys() {
+  std::vector<std::string> keys;
+  for (const OptionField& f : kFields) keys.push_back(f.key);
+  keys.push_back("mujoco.hand_geometry");
+  return keys;
+}
+
+void SetOption(SimOptions& o, const std::string& key, const std::string& value) {
+  double v = 0;
+  size_t used = 0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != value.size() || !std::isfinite(v)) throw Error("physics option " + key + ": '" + value + "' is not a number");
+  if (key == "mujoco.hand_geometry") {
+    o.mujoco.hand_geometry = v != 0 ? HandGeometry::kSpheres : HandGeometry::kLinkHulls;
+    return;
+  }
+  for (const OptionField& f : kFields) {
+    if (key != f.key) continue;
+    if (f.d) *f.d(o) = v;
+    if (f.i) *f.i(o) = static_cast<int>(std::lround(v));
+    if (f.b) *f.b(o) = v != 0;
+    return;
+  }
+  std::string known;
+  for (const std::string& k : OptionKeys()) known += (known.empty() ? "" : ", ") + k;
+  throw Error("unknown physics option '" + key + "' (known: " + known + ")");
 }
 
 SimOptions Finer(const SimOptions& options, int factor) {

@@ -5,6 +5,7 @@
 // (docs/PROTOCOL.md, "Evaluation protocol", "Gravity protocol" and "The MuJoCo engine").
 // Units are SI: seconds, metres, kilograms, newtons (newton metres for hinges).
 #include <string>
+#include <vector>
 
 namespace geomatch {
 
@@ -55,6 +56,13 @@ struct MujocoSettings {
   // N m s/rad (N s/m): the least joint damping of a drive (MuJoCo has no speed cap, and an
   // undamped drive, the gravity protocol's, rings for ever).
   double min_drive_damping{};
+  double armature{};  // kg m^2 (kg for sliders) added to every hand joint's inertia
+  // At most this many vertices per convex hull (the link hulls' and the object pieces'): the
+  // farthest-apart hull vertices (0: all).
+  int max_hull_vertices{};
+  int solver{};       // mjtSolver: 0 PGS, 1 CG, 2 Newton
+  int jacobian{};     // mjtJacobian: 0 dense, 1 sparse, 2 auto
+  double tolerance{};  // the solver's early-exit tolerance
 };
 
 struct SimOptions {
@@ -115,6 +123,13 @@ struct SimOptions {
 SimOptions ProtocolOptions(Protocol protocol, Engine engine = Engine::kOde);
 // Throws geomatch::Error when a number cannot be simulated (a step, count or mass not positive).
 void CheckOptions(const SimOptions& options);
+
+// Sets one number by its name, e.g. "friction", "substeps", "mujoco.impratio",
+// "mujoco.hand_geometry" (0 hulls, 1 spheres), for sensitivity studies (shake-bench --set).
+// Throws geomatch::Error naming the known keys for an unknown one, or for a value that is not a
+// number.
+void SetOption(SimOptions& options, const std::string& key, const std::string& value);
+std::vector<std::string> OptionKeys();
 
 // The same physics at a step `factor` times finer (a step study's reference): the engine's step
 // divided by `factor`, everything the protocol measures in its own steps unchanged.

@@ -24,6 +24,9 @@ class SimWorld {
   virtual double ObjectTurn() const = 0;               // rad: its rotation since the start
   virtual double ObjectMass() const = 0;               // kg
   virtual int contacts() const = 0;                    // hand-object contact points now
+  // Those contacts, world frame (forces only when the world records frames).
+  virtual std::vector<FrameContact> ContactsNow() const = 0;
+  virtual Eigen::Isometry3d ObjectPose() const = 0;    // of the mesh frame, world
 };
 
 // What an engine builds a world from. T0: the hand's link transforms at q; the drives aim at
