@@ -55,7 +55,8 @@ geomatch_add_test(test_data LABEL unit SOURCES
 geomatch_add_test(test_eval LABEL unit SOURCES core/eval/test_grasp_eval.cpp core/eval/test_shake_batch.cpp
   core/eval/test_grasp_quality.cpp LIBS geomatch_eval)
 geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/test_pose_step.cpp LIBS geomatch_ik)
-geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake.cpp core/sim/test_ode_verdicts.cpp LIBS geomatch_sim)
+geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake.cpp core/sim/test_ode_verdicts.cpp
+  core/sim/test_mujoco_world.cpp core/sim/test_convex_decomposition.cpp LIBS geomatch_sim)
 target_compile_definitions(test_sim PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp LIBS geomatch_synth)
 geomatch_add_test(test_baselines LABEL unit SOURCES core/baselines/test_baselines.cpp LIBS geomatch_baselines geomatch_sim)

@@ -22,6 +22,7 @@
 namespace geomatch {
 namespace {
 
+constexpr int kMeasureSamples = 20000;
 
 // The mesh with at most `triangles` faces and a surface error of at most `error` metres.
 TriMesh Simplified(const TriMesh& mesh, int triangles, double error) {
@@ -93,7 +94,7 @@ bool InsideAny(const std::vector<ConvexPiece>& pieces, const Eigen::Vector3d& p,
 nlohmann::json SettingsJson(const DecompositionSettings& s) {
   return {{"simplify_triangles", s.simplify_triangles}, {"simplify_error_m", s.simplify_error},
           {"concavity_m", s.concavity}, {"min_pieces", s.min_pieces},
-          {"max_vertices_per_piece", s.max_vertices_per_piece}, {"convex_tolerance_m", s.convex_tolerance},
+          {"max_vertices_per_piece", s.max_vertices_per_piece}, {"convex_volume_excess", s.convex_volume_excess},
           {"version", s.version}};
 }
 
@@ -138,8 +139,12 @@ ConvexPiece HullPiece(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points) {
   const ConvexHull hull = ComputeConvexHull(points);
   if (!hull.ok) throw Error("a convex piece is flat: " + hull.message);
   ConvexPiece piece;
-  piece.vertices.resize(static_cast<Eigen::Index>(hull.vertices.size()), 3);
-  for (size_t i = 0; i < hull.vertices.size(); ++i) piece.vertices.row(static_cast<Eigen::Index>(i)) = points.row(hull.vertices[i]);
+  // In the input's order, so that a piece read back from the cache is the piece written.
+  std::vector<int> ids = hull.vertices;
+  std::sort(ids.begin(), ids.end());
+  piece.vertices.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  for (size_t i = 0; i < ids.size(); ++i) piece.vertices.row(static_cast<Eigen::Index>(i)) = points.row(ids[i]);
+  piece.volume = hull.volume;
   for (size_t f = 0; f < hull.normals.size(); ++f) {
     piece.planes.push_back(Eigen::Vector4d(hull.normals[f][0], hull.normals[f][1], hull.normals[f][2], hull.offsets[f]));
   }
@@ -148,7 +153,14 @@ ConvexPiece HullPiece(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points) {
 
 DecompositionQuality MeasureDecomposition(const TriMesh& mesh, const std::vector<ConvexPiece>& pieces, int samples,
                                           uint64_t seed) {
-  const SurfaceDistance distance(mesh);
+  const SurfaceDistance distance(mesh, 5 * samples, seed + 5);
+  // How far a point outside the mesh is from it: along the nearest surface sample's normal, so
+  // the samples' spacing does not count as distance on a flat face.
+  const auto outside_by = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d at, n;
+    distance.Closest(p, &at, &n);
+    return distance.Signed(p) > 0 ? std::max(0.0, (p - at).dot(n)) : 0.0;
+  };
   Eigen::AlignedBox3d box = Bounds(mesh);
   for (const ConvexPiece& p : pieces) {
     for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) box.extend(Eigen::Vector3d(p.vertices.row(i).transpose()));
@@ -179,13 +191,13 @@ DecompositionQuality MeasureDecomposition(const TriMesh& mesh, const std::vector
     h.vertices = pieces[k].vertices;
     h.faces.resize(static_cast<Eigen::Index>(hull.facets.size()), 3);
     for (size_t f = 0; f < hull.facets.size(); ++f) h.faces.row(static_cast<Eigen::Index>(f)) << hull.facets[f][0], hull.facets[f][1], hull.facets[f][2];
-    const int n = std::max(64, samples / static_cast<int>(pieces.size()));
+    const int n = std::max(256, 5 * samples / static_cast<int>(pieces.size()));
     const PointCloud s = SampleSurface(h, n, seed + 1 + k).cloud;
     for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
       const Eigen::Vector3d p = s.points.row(i).transpose();
       if (InsideAny(pieces, p, static_cast<int>(k))) continue;
       union_surface.push_back(p);
-      q.pieces_to_mesh = std::max(q.pieces_to_mesh, distance.Signed(p));
+      q.pieces_to_mesh = std::max(q.pieces_to_mesh, outside_by(p));
     }
   }
   if (union_surface.empty()) return q;
@@ -205,12 +217,12 @@ ConvexDecomposition DecomposeMesh(const TriMesh& mesh, const DecompositionSettin
   const auto start = std::chrono::steady_clock::now();
   ConvexDecomposition d;
   d.settings = settings;
-  // A mesh (nearly) convex already is its own hull: one piece, no HACD.
+  // A mesh (nearly) convex already is its own hull: one piece, no HACD. Both volumes are exact
+  // (the divergence theorem, qhull).
   const ConvexPiece hull = HullPiece(mesh.vertices);
-  const DecompositionQuality as_hull = MeasureDecomposition(mesh, {hull}, 20000, 7);
-  if (as_hull.pieces_to_mesh <= settings.convex_tolerance) {
+  if (hull.volume <= (1 + settings.convex_volume_excess) * SignedVolume(mesh)) {
     d.pieces = {hull};
-    d.quality = as_hull;
+    d.quality = MeasureDecomposition(mesh, d.pieces, kMeasureSamples, 7);
   } else {
     const TriMesh simple = Simplified(mesh, settings.simplify_triangles, settings.simplify_error);
     for (const Eigen::Matrix<double, Eigen::Dynamic, 3>& cluster : HacdClusters(simple, settings)) {
@@ -221,7 +233,7 @@ ConvexDecomposition DecomposeMesh(const TriMesh& mesh, const DecompositionSettin
       }
     }
     if (d.pieces.empty()) throw Error("HACD made no solid piece");
-    d.quality = MeasureDecomposition(mesh, d.pieces, 20000, 7);
+    d.quality = MeasureDecomposition(mesh, d.pieces, kMeasureSamples, 7);
   }
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;

@@ -21,13 +21,15 @@ struct DecompositionSettings {
   // HACD's concavity threshold (m) and its bounds on the pieces.
   double concavity = 0.002;
   int min_pieces = 1, max_vertices_per_piece = 64;
-  // A mesh whose convex hull is within this of its surface everywhere is one piece (m).
-  double convex_tolerance = 0.001;
+  // A mesh whose convex hull's volume exceeds its own by at most this share is one piece.
+  double convex_volume_excess = 0.02;
   int version = 1;  // of this algorithm: a cache made by another is recomputed
 };
 
-// How well the pieces stand for the mesh: volumes by the same Monte Carlo samples, and the
-// largest distances between the two surfaces (from surface samples).
+// How well the pieces stand for the mesh: volumes by the same Monte Carlo samples (20000 in the
+// bounds), and the largest distances between the two surfaces from surface samples (five times as
+// many; a distance is measured along the nearest sample's normal, so their spacing is not counted
+// on flat faces).
 struct DecompositionQuality {
   double mesh_volume = 0, pieces_volume = 0;  // m^3: the mesh, the union of the pieces
   double missing_volume = 0, extra_volume = 0;  // m^3: mesh not covered, pieces outside the mesh
@@ -38,6 +40,7 @@ struct DecompositionQuality {
 
 struct ConvexPiece {
   Eigen::Matrix<double, Eigen::Dynamic, 3> vertices;  // of its hull
+  double volume = 0;                    // m^3
   std::vector<Eigen::Vector4d> planes;  // outward n, offset d: inside when n.p + d <= 0
 };
 

@@ -226,7 +226,7 @@ std::string ModelXml(const SimHand& sim_hand, const SimObject& object, const Sim
   }
   x << "</equality>\n<actuator>\n";
   for (int d = 0; d < hand.NumDof(); ++d) {
-    x << "<general joint=\"j" << hand.joints()[hand.DofJoint(d)].child_link << "\" gainprm=\"" << o.stiffness
+    x << "<general joint=\"j" << hand.joints()[hand.DofJoint(d)].child_link << "\" biastype=\"affine\" gainprm=\"" << o.stiffness
       << "\" biasprm=\"0 " << -o.stiffness << " 0\" forcelimited=\"true\" forcerange=\"" << -o.max_drive_effort << " "
       << o.max_drive_effort << "\"/>\n";
   }
@@ -239,6 +239,12 @@ struct CompiledModel {
   MassProperties mass;
   int object_body = -1, object_qpos = -1, object_dof = -1;
   std::vector<int> joint_qpos;  // per hand joint (HandModel order): its qpos address, or -1
+  std::vector<int> joint_dof;   // and its dof address
+  struct Coupling {
+    int qpos, dof, actuated_qpos, actuated_dof;
+    double multiplier, offset;
+  };
+  std::vector<Coupling> couplings;
   std::vector<int> link_body;   // per link: the MuJoCo body that carries it
   std::vector<Eigen::Isometry3d> T_body_link;
   ~CompiledModel() { mj_deleteModel(model); }
@@ -272,6 +278,14 @@ std::shared_ptr<const CompiledModel> Compile(const SimHand& hand, const SimObjec
   for (const Joint& j : model.joints()) {
     const int id = j.Moves() ? mj_name2id(c->model, mjOBJ_JOINT, ("j" + std::to_string(j.child_link)).c_str()) : -1;
     c->joint_qpos.push_back(id >= 0 ? c->model->jnt_qposadr[id] : -1);
+    c->joint_dof.push_back(id >= 0 ? c->model->jnt_dofadr[id] : -1);
+  }
+  for (size_t k = 0; k < model.joints().size(); ++k) {
+    const Joint& j = model.joints()[k];
+    if (!j.Coupled()) continue;
+    const int a = model.DofJoint(j.coupling.dof);
+    c->couplings.push_back({c->joint_qpos[k], c->joint_dof[k], c->joint_qpos[a], c->joint_dof[a], j.coupling.multiplier,
+                            j.coupling.offset});
   }
   return c;
 }
@@ -284,7 +298,7 @@ std::shared_ptr<const CompiledModel> ModelFor(const SimHand& hand, const SimObje
   key.precision(17);
   const MujocoSettings& m = o.mujoco;
   // Every number the model is made of (the protocol's steps and forces are not in it).
-  key << &hand << ' ' << &object << ' ' << object.name << ' ' << o.density << ' ' << o.friction << ' ' << o.stiffness
+  key << hand.id << ' ' << object.id << ' ' << o.density << ' ' << o.friction << ' ' << o.stiffness
       << ' ' << o.damping << ' ' << o.max_drive_effort << ' ' << o.link_mass << ' ' << o.link_inertia_radius << ' '
       << m.timestep << ' ' << m.iterations << ' ' << m.noslip_iterations << ' ' << m.impratio << ' '
       << m.elliptic_cones << m.multi_ccd << ' ' << m.solref_timeconst << ' ' << m.solref_dampratio << ' '
@@ -347,16 +361,26 @@ class MujocoWorld : public SimWorld {
       if (!StepOnce()) return false;
       mjtNum* v = d_->qvel + compiled_->object_dof;
       for (int k = 0; k < 3; ++k) v[k] *= lin_keep, v[3 + k] *= ang_keep;
+      ProjectCouplings();
     }
     time_ += o_.step;
+    // mj_step leaves the poses of the state before its integration: bring them up to date.
+    mj_kinematics(m_, d_);
     Snapshot();
     return Healthy();
   }
   void SetGravity(const Eigen::Vector3d& g) override { gravity_ = g; }
-  Eigen::Vector3d ObjectPosition() const override { return BodyPose(d_, compiled_->object_body).translation(); }
+  // From the free joint's state (the body sits at the centre of mass), which mj_step has brought
+  // to the step's end.
+  Eigen::Vector3d ObjectPosition() const override {
+    const mjtNum* p = d_->qpos + compiled_->object_qpos;
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  }
   Eigen::Vector3d StartPosition() const override { return start_; }
   double ObjectTurn() const override {
-    return Eigen::AngleAxisd(start_rotation_.transpose() * BodyPose(d_, compiled_->object_body).linear()).angle();
+    const mjtNum* q = d_->qpos + compiled_->object_qpos + 3;
+    const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+    return Eigen::AngleAxisd(start_rotation_.transpose() * R).angle();
   }
   double ObjectMass() const override { return compiled_->mass.mass; }
   int contacts() const override { return d_->ncon; }
@@ -388,6 +412,15 @@ class MujocoWorld : public SimWorld {
   }
 
  private:
+  // Each coupled joint put exactly on its coupling after a step, as the ODE engine does: the
+  // equality constraint carries the linkage's forces, but it is soft (its time constant cannot
+  // go below two steps) and would let the linkage stretch by a few milliradians under load.
+  void ProjectCouplings() {
+    for (const CompiledModel::Coupling& c : compiled_->couplings) {
+      d_->qpos[c.qpos] = c.multiplier * d_->qpos[c.actuated_qpos] + c.offset;
+      d_->qvel[c.dof] = c.multiplier * d_->qvel[c.actuated_dof];
+    }
+  }
   // One mj_step; false when MuJoCo raised an error or found a bad acceleration (and reset).
   bool StepOnce() {
     std::jmp_buf jump;

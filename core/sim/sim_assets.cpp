@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/hash.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/hand/kinematics.h"
 
@@ -51,12 +53,39 @@ SimObject MakeSimObject(const std::string& name, TriMesh mesh) {
   o.centre_of_mass = VolumeCentroid(mesh);
   o.radius = (mesh.vertices.rowwise() - o.centre_of_mass.transpose()).rowwise().norm().maxCoeff();
   o.distance = std::make_shared<SurfaceDistance>(mesh);
+  o.id = HashText(std::string_view(reinterpret_cast<const char*>(mesh.vertices.data()), sizeof(double) * mesh.vertices.size())) +
+         HashText(std::string_view(reinterpret_cast<const char*>(mesh.faces.data()), sizeof(int) * mesh.faces.size()));
   o.mesh = std::move(mesh);
   return o;
 }
 
+namespace {
+
+// Everything of a hand that a physics model is built from, hashed.
+std::string ModelId(const HandModel& hand) {
+  std::ostringstream s;
+  s.precision(17);
+  s << hand.name() << '\n';
+  for (const Joint& j : hand.joints()) {
+    s << j.name << ' ' << static_cast<int>(j.type) << ' ' << j.parent_link << ' ' << j.child_link << ' '
+      << j.axis.transpose() << ' ' << j.lower << ' ' << j.upper << ' ' << j.coupling.dof << ' ' << j.coupling.multiplier
+      << ' ' << j.coupling.offset << ' ' << j.T_parent_joint.matrix().reshaped().transpose() << '\n';
+  }
+  for (const Link& l : hand.links()) {
+    s << l.name;
+    for (const Visual& v : l.visuals) {
+      s << ' ' << v.mesh.NumVertices() << ' ' << v.mesh.vertices.sum() << ' ' << v.T_link_visual.matrix().sum();
+    }
+    s << '\n';
+  }
+  return HashText(s.str());
+}
+
+}  // namespace
+
 SimHand PrepareSimHand(const HandModel& hand) {
-  return {&hand, MakeHandCollision(hand), SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed)};
+  return {&hand, MakeHandCollision(hand), SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed),
+          ModelId(hand)};
 }
 
 }  // namespace geomatch

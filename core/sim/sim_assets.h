@@ -42,6 +42,7 @@ struct SimObject {
   // ObjectPieces (core/sim/convex_decomposition.h), or before a batch forks its workers.
   mutable std::shared_ptr<const ConvexDecomposition> pieces;
   mutable std::shared_ptr<std::mutex> pieces_lock = std::make_shared<std::mutex>();
+  std::string id;  // a hash of the mesh: engines cache what they build from it by this
 };
 // Throws geomatch::Error if the mesh is not closed enough to have a positive volume.
 SimObject MakeSimObject(const std::string& name, TriMesh mesh);
@@ -53,6 +54,7 @@ struct SimHand {
   const HandModel* hand = nullptr;
   HandCollision collision;
   HandCloud cloud;
+  std::string id;  // a hash of the model (links, joints, limits, couplings, meshes)
 };
 SimHand PrepareSimHand(const HandModel& hand);
 

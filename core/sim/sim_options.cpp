@@ -7,15 +7,18 @@
 namespace geomatch {
 namespace {
 
-// MuJoCo's numbers for both protocols (docs/PROTOCOL.md, "The MuJoCo engine"). 
+// MuJoCo's numbers for both protocols (docs/PROTOCOL.md, "The MuJoCo engine", gives the step
+// study and the sensitivity of each).
 constexpr MujocoSettings kMujoco{
-    .timestep = 1.0 / 240,  // the ODE engine's step; the step study shows it converged
+    .timestep = 1.0 / 240,  // the ODE engine's step
     .iterations = 50,
     .noslip_iterations = 0,
     .impratio = 1,
     .elliptic_cones = true,  // friction 10 makes pyramidal cones' rows ill-conditioned
     .multi_ccd = true,       // a flat pad on a flat face is a patch, not one point
-    .solref_timeconst = 0.01,
+    // Contacts as springs of 20 ms time constant, critically damped: at 10 ms (2.4 steps) the
+    // verdicts moved with the step.
+    .solref_timeconst = 0.02,
     .solref_dampratio = 1,
     .solimp_dmin = 0.95,
     .solimp_dmax = 0.99,
@@ -24,7 +27,9 @@ constexpr MujocoSettings kMujoco{
     .hand_geometry = HandGeometry::kLinkHulls,
     .coupling_timeconst = 0.01,
     .min_drive_damping = 100,
-    .armature = 0,
+    // Rotor inertia on every hand joint: without it a 0.5 kg link's drive (400 N m/rad) rings at
+    // about one step's period, and a quarter of the paper's verdicts moved with the step.
+    .armature = 0.01,
     .max_hull_vertices = 0,
     .solver = 2,
     .jacobian = 2,
