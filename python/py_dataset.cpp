@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "core/common/error.h"
+#include "core/hand/kinematics.h"
 #include "core/data/grasp_dataset.h"
 #include "python/py_arrays.h"
 
@@ -65,7 +66,7 @@ void BindDataset(py::module_& m) {
           [](const GraspDataset& d, const std::string& hand, const std::string& object) {
             if (hand.empty()) throw Error("arrays() needs hand= (poses of different hands differ in size)");
             const auto records = Select(d, hand, object, true);
-            const int size = 9 + d.manifest().hands.at(hand).dof;
+            const int size = kPoseJoints + d.manifest().hands.at(hand).dof;
             py::array_t<double> q({static_cast<py::ssize_t>(records.size()), static_cast<py::ssize_t>(size)});
             auto a = q.mutable_unchecked<2>();
             std::vector<std::string> objects;

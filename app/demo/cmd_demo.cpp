@@ -162,7 +162,7 @@ void DemoJob::SynthesiseTruth() {
 
 void DemoJob::TrainModels() {
   const std::string hands = JoinList(plan_.hands);
-  Train("train the cpu preset for " + std::to_string(plan_.epochs) + " epochs", "train", hands, out_ / "model");
+  Train("train the cpu preset for " + std::to_string(plan_.epochs) + " epochs", "train", hands, ex_.main_model.parent_path());
   // The comparison's other training seeds (the main model is its first).
   for (size_t i = 1; i < curve_.seeds.size(); ++i) {
     const std::string seed = std::to_string(curve_.seeds[i]);
@@ -209,7 +209,8 @@ void DemoJob::PredictHeldOut(const std::string& h, const std::string& o) {
     args.insert(args.end(), extra.begin(), extra.end());
     return WithData(args);
   };
-  run_->RunOnce("", "predict-" + stem, predict(ex_.main_model, {"--maps", maps.string()}, pred), pred);
+  // The model is an input: a retrained model in the same folder redoes its predictions.
+  run_->RunOnce("", "predict-" + stem, predict(ex_.main_model, {"--maps", maps.string()}, pred), pred, {ex_.main_model});
   files_["geomatch"].push_back(pred);
   for (const Variant& v : ex_.variants) {
     if (!v.only_hand.empty() && v.only_hand != h) continue;
@@ -249,7 +250,9 @@ void DemoJob::CurvePredictions(const std::string& h, const std::string& o, const
         args = {"baseline", "--method", m.key, "--count", std::to_string(plan_.grasps)};
       }
       args.insert(args.end(), {"--hand", h, "--object", o, "--tries", curve_.TriesList(), "--seed", seed, "-o", grasps.string()});
-      run_->RunOnce("", "tries-" + m.key + "-" + stem + "-s" + seed, WithData(args), grasps);
+      std::vector<fs::path> inputs;
+      if (m.key == "geomatch") inputs.push_back(curve_.ModelDir(out_, i) / "best.pt");
+      run_->RunOnce("", "tries-" + m.key + "-" + stem + "-s" + seed, WithData(args), grasps, inputs);
       curve_files_[m.key].emplace_back(grasps, curve_.seeds[i]);
     }
   }

@@ -145,7 +145,7 @@ Experiments MakeExperiments(const DemoArgs& a, const Plan& plan, const fs::path&
   Experiments e;
   // The experiments' GeoMatch columns (Tables 2 and 3, the new hand), each trained model's folder.
   e.single = a.single && plan.hands.size() > 1;
-  e.main_model = out / "model" / "best.pt";
+  e.main_model = out / ("model" + ModelTag(a)) / "best.pt";
   e.variants = ExperimentVariants(a, e.single, e.main_model);
   e.new_hand_base = out / ("model-without-" + a.new_hand);
   if (a.new_hand.empty()) return e;

@@ -15,7 +15,7 @@
 namespace geomatch::app {
 
 fs::path TriesCurve::ModelDir(const fs::path& out, size_t i) const {
-  return i == 0 ? out / "model" : out / ("model-seed" + std::to_string(seeds.at(i)));
+  return i == 0 ? out / ("model" + model_tag) : out / ("model" + model_tag + "-seed" + std::to_string(seeds.at(i)));
 }
 
 std::string TriesCurve::TriesList() const {
@@ -24,8 +24,13 @@ std::string TriesCurve::TriesList() const {
   return list;
 }
 
+std::string ModelTag(const DemoArgs& a) {
+  return a.train_per_object > 0 ? "-n" + std::to_string(a.train_per_object) : std::string();
+}
+
 TriesCurve MakeTriesCurve(const DemoArgs& a) {
   TriesCurve c;
+  c.model_tag = ModelTag(a);
   if (a.ceiling < 0 || a.ceiling > 20) throw Error("--ceiling must be within 0..20");
   if (a.ceiling > 0 && a.tries.empty()) throw Error("--ceiling is part of the comparison: it needs --tries");
   if (a.tries.empty()) return c;

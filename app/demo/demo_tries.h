@@ -27,12 +27,17 @@ struct TriesCurve {
   // each protocol (synth --protocol P into <out>/truth-P/), their own contacts through the pose
   // step (baseline --method true-contacts) and shake-tested under P: a perfect predictor's one try.
   int ceiling = 0;
+  // Appended to the model folders' names: "-n<N>" when trained on N grasps per object (a
+  // learning curve's sizes share one output folder, each with its own models).
+  std::string model_tag;
   bool enabled() const { return !tries.empty(); }
   fs::path TruthDir(const fs::path& out, const std::string& protocol) const { return out / ("truth-" + protocol); }
-  // The model of seeds[i]: the main model for i = 0, else <out>/model-seed<S>/.
+  // The model of seeds[i]: the main model for i = 0 (<out>/model<tag>/), else <out>/model<tag>-seed<S>/.
   fs::path ModelDir(const fs::path& out, size_t i) const;
   std::string TriesList() const;  // "1,2,4"
 };
+// "-n<N>" with --train-per-object N, else "".
+std::string ModelTag(const DemoArgs& a);
 // From --tries, --seeds and --protocols; throws geomatch::Error for bad values.
 TriesCurve MakeTriesCurve(const DemoArgs& a);
 

@@ -68,12 +68,12 @@ BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoin
   for (int d = 0; d < dof; ++d) {
     const Joint& joint = hand.joints()[hand.DofJoint(d)];
     Eigen::VectorXd plus = q, minus = q;
-    plus[9 + d] = std::min(joint.upper, q[9 + d] + kJointStep);
-    minus[9 + d] = std::max(joint.lower, q[9 + d] - kJointStep);
+    plus[kPoseJoints + d] = std::min(joint.upper, q[kPoseJoints + d] + kJointStep);
+    minus[kPoseJoints + d] = std::max(joint.lower, q[kPoseJoints + d] - kJointStep);
     const double f_plus = KeypointSpread(hand, keypoints, plus, object.centre);
     const double f_minus = KeypointSpread(hand, keypoints, minus, object.centre);
     direction[d] = f_plus < f_minus ? 1 : -1;
-    effect[d] = std::abs(f_plus - f_minus) / std::max(1e-9, plus[9 + d] - minus[9 + d]);
+    effect[d] = std::abs(f_plus - f_minus) / std::max(1e-9, plus[kPoseJoints + d] - minus[kPoseJoints + d]);
   }
   const double strongest = dof ? *std::max_element(effect.begin(), effect.end()) : 0;
   for (int d = 0; d < dof; ++d) {
@@ -85,7 +85,7 @@ BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoin
   // no hand point is inside the object: the palm comes as close as the open fingers allow.
   for (int d = 0; d < dof; ++d) {
     const Joint& joint = hand.joints()[hand.DofJoint(d)];
-    if (direction[d] != 0) q[9 + d] = direction[d] > 0 ? joint.lower : joint.upper;
+    if (direction[d] != 0) q[kPoseJoints + d] = direction[d] > 0 ? joint.lower : joint.upper;
   }
   for (int s = 0; s < 200 && Clearance(hand, cloud, surface, q, {}) < 0; ++s) q.head<3>() += kBackoffStep * side;
   // The links each joint moves.
@@ -93,7 +93,7 @@ BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoin
   const auto T0 = LinkTransforms(hand, q);
   for (int d = 0; d < dof; ++d) {
     Eigen::VectorXd turned = q;
-    turned[9 + d] += direction[d] * kJointStep;
+    turned[kPoseJoints + d] += direction[d] * kJointStep;
     const auto T = LinkTransforms(hand, turned);
     moved[d].assign(T.size(), false);
     for (size_t l = 0; l < T.size(); ++l) moved[d][l] = !T[l].isApprox(T0[l], 1e-12);
@@ -106,8 +106,8 @@ BaselineGrasp ApproachAndClose(const HandModel& hand, const KeypointSet& keypoin
       if (done[d] || direction[d] == 0) continue;
       const Joint& joint = hand.joints()[hand.DofJoint(d)];
       Eigen::VectorXd next = q;
-      next[9 + d] = std::clamp(q[9 + d] + direction[d] * kJointStep, joint.lower, joint.upper);
-      if (next[9 + d] == q[9 + d] || Clearance(hand, cloud, surface, q, moved[d]) < kTouch) {
+      next[kPoseJoints + d] = std::clamp(q[kPoseJoints + d] + direction[d] * kJointStep, joint.lower, joint.upper);
+      if (next[kPoseJoints + d] == q[kPoseJoints + d] || Clearance(hand, cloud, surface, q, moved[d]) < kTouch) {
         done[d] = true;
         continue;
       }

@@ -1,4 +1,5 @@
 #include "core/data/dataset_from_grasps.h"
+#include "core/hand/kinematics.h"
 
 #include <set>
 #include <sstream>
@@ -42,9 +43,9 @@ std::map<std::string, FromGraspsCount> WriteDatasetFromGrasps(const GraspDataset
     if (!from.objects.count(keys[i].object)) {
       ThrowFileError(grasps_file, where + "object '" + keys[i].object + "' is not in the data set " + like.dir().string());
     }
-    if (grasps[i].q.size() != 9 + hand->second.dof) {
+    if (grasps[i].q.size() != kPoseJoints + hand->second.dof) {
       ThrowFileError(grasps_file, where + "pose has " + std::to_string(grasps[i].q.size()) + " values, hand '" +
-                                      keys[i].hand + "' needs " + std::to_string(9 + hand->second.dof));
+                                      keys[i].hand + "' needs " + std::to_string(kPoseJoints + hand->second.dof));
     }
     manifest.hands[keys[i].hand] = hand->second;
     manifest.objects[keys[i].object] = from.objects.at(keys[i].object);

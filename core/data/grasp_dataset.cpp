@@ -1,4 +1,5 @@
 #include "core/data/grasp_dataset.h"
+#include "core/hand/kinematics.h"
 #include "core/common/input_file.h"
 
 #include <fcntl.h>
@@ -295,9 +296,9 @@ GraspDataset GraspDataset::Open(const fs::path& dir) {
       const auto hand = d.manifest_.hands.find(r.hand);
       if (hand == d.manifest_.hands.end()) throw Error(where + ": hand '" + r.hand + "' is not in the manifest");
       if (!d.manifest_.objects.count(r.object)) throw Error(where + ": object '" + r.object + "' is not in the manifest");
-      if (r.q.size() != 9 + hand->second.dof) {
+      if (r.q.size() != kPoseJoints + hand->second.dof) {
         throw Error(where + ": q has " + std::to_string(r.q.size()) + " values, hand '" + r.hand + "' needs " +
-                    std::to_string(9 + hand->second.dof));
+                    std::to_string(kPoseJoints + hand->second.dof));
       }
       const auto key = std::make_tuple(r.hand, r.object, r.attempt);
       const auto [it, fresh] = seen.emplace(key, where);

@@ -1,4 +1,5 @@
 #include "core/data/multidex.h"
+#include "core/hand/kinematics.h"
 
 #include <algorithm>
 #include <set>
@@ -74,7 +75,7 @@ void FillFolder(const MultiDexSet& set, const std::string& source, const std::st
       mh.keypoints_hash = HashText(mh.keypoints.dump());
       manifest.hands[g.robot] = mh;
     }
-    const int need = 9 + hands.at(g.robot).NumDof();
+    const int need = kPoseJoints + hands.at(g.robot).NumDof();
     if (g.q.size() != need) {
       throw Error(where + ": q has " + std::to_string(g.q.size()) + " values, hand '" + g.robot + "' needs " +
                   std::to_string(need) + " (translation 3 + rotation 6 + joints)");

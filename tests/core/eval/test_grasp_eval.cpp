@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/hand/kinematics.h"
 #include "core/eval/grasp_eval.h"
 #include "tests/test_util.h"
 
@@ -22,8 +23,8 @@ GraspOutcome Outcome(int index, const std::string& object, bool success, std::ve
   o.failure = success ? "" : "object moved 3.0 cm during the +x push";
   o.initial_penetration = 0.001 * (index + 1);
   o.displacement = {0.001, 0.002, 0.003, 0.004, 0.005, success ? 0.006 : std::numeric_limits<double>::infinity()};
-  o.q = Eigen::VectorXd::Zero(9 + static_cast<int>(joints.size()));
-  for (size_t j = 0; j < joints.size(); ++j) o.q[9 + j] = joints[j];
+  o.q = Eigen::VectorXd::Zero(kPoseJoints + static_cast<int>(joints.size()));
+  for (size_t j = 0; j < joints.size(); ++j) o.q[kPoseJoints + j] = joints[j];
   return o;
 }
 
