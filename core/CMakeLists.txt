@@ -65,7 +65,9 @@ add_library(geomatch_formats
   formats/likelihood_maps_file.cpp
   formats/pose_file.cpp
   formats/contacts_file.cpp
-  formats/report_file.cpp)
+  formats/report_file.cpp
+  formats/joint_grasps_file.cpp
+  formats/dexgraspnet_qpos.cpp)
 target_link_libraries(geomatch_formats PUBLIC geomatch_hand)
 
 add_library(geomatch_data

@@ -48,7 +48,8 @@ geomatch_add_test(test_hand LABEL unit SOURCES
   core/hand/test_mimic.cpp)
 geomatch_add_test(test_formats LABEL unit SOURCES
   core/formats/test_grasps_file.cpp core/formats/test_likelihood_maps_file.cpp core/formats/test_pose_file.cpp
-  core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp LIBS geomatch_formats)
+  core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp core/formats/test_joint_grasps_file.cpp
+  LIBS geomatch_formats)
 geomatch_add_test(test_data LABEL unit SOURCES
   core/data/test_catalog.cpp core/data/test_grasp_dataset.cpp core/data/test_multidex.cpp
   core/data/test_dataset_from_grasps.cpp)
