@@ -41,7 +41,7 @@ Eigen::Vector4f LinkColor(int link) {
 HandDrawable::HandDrawable(const HandModel& hand) {
   for (size_t l = 0; l < hand.links().size(); ++l) {
     for (const Visual& v : hand.links()[l].visuals) {
-      parts_.push_back({static_cast<int>(l), v.T_link_visual, ToGeometry(v.mesh)});
+      parts_.push_back({static_cast<int>(l), hand.links()[l].name, v.T_link_visual, ToGeometry(v.mesh)});
     }
   }
 }
@@ -54,6 +54,7 @@ void HandDrawable::Draw(render::Scene& scene, const std::vector<Eigen::Isometry3
     draw.model = (T_world_links[part.link] * part.T_link_visual).matrix().cast<float>();
     draw.color = LinkColor(part.link);
     draw.color[3] = opacity;
+    draw.name = part.name;
     scene.meshes.push_back(draw);
   }
 }
@@ -63,6 +64,7 @@ void AddObject(render::Scene& scene, const std::shared_ptr<const render::MeshGeo
   render::MeshDraw draw;
   draw.geometry = object;
   draw.color = Eigen::Vector4f(0.86f, 0.74f, 0.56f, opacity);
+  draw.name = "object";
   scene.meshes.push_back(draw);
 }
 

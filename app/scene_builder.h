@@ -23,6 +23,7 @@ class HandDrawable {
  private:
   struct Part {
     int link;
+    std::string name;  // the link's
     Eigen::Isometry3d T_link_visual;
     std::shared_ptr<const render::MeshGeometry> geometry;
   };

@@ -29,8 +29,9 @@ add_library(geomatch_render
   text.cpp
   plot.cpp
   renderer.cpp
+  gltf_export.cpp
   ${embedded})
 target_include_directories(geomatch_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(geomatch_render
   PUBLIC Eigen3::Eigen
-  PRIVATE geomatch_common PkgConfig::OSMESA PkgConfig::GLFW ${STB_LIBRARY} ZLIB::ZLIB)
+  PRIVATE geomatch_common assimp::assimp PkgConfig::OSMESA PkgConfig::GLFW ${STB_LIBRARY} ZLIB::ZLIB)

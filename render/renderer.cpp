@@ -373,6 +373,9 @@ void Renderer::DrawOverlay(const Scene& scene, const Eigen::Matrix4f& view_proj,
     label(0.5f * (bar.min + bar.max), 0.5f * (y0 + y1));
     if (!bar.title.empty()) AppendText(v, bar.title, std::min(x1 - TextWidth(bar.title, 2), x0), y0 - 28, 2, ink);
   }
+  for (const RectDraw& r : scene.rects) {
+    AppendRect(v, r.min.x(), r.min.y(), r.max.x(), r.max.y(), r.color, r.color, r.color, r.color);
+  }
   for (const TextDraw& t : scene.texts) AppendText(v, t.text, t.pixel.x(), t.pixel.y(), t.scale, t.color);
   if (v.empty()) return;
   gl_.Disable(GL_DEPTH_TEST);

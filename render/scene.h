@@ -34,6 +34,7 @@ struct MeshDraw {
   std::shared_ptr<const MeshGeometry> geometry;
   Eigen::Matrix4f model = Eigen::Matrix4f::Identity();  // geometry frame -> world
   Eigen::Vector4f color{0.7f, 0.7f, 0.72f, 1.0f};       // rgba, a < 1 is drawn transparent
+  std::string name;  // what it is ("object", a link's name), for exported scenes; not drawn
 };
 
 // Points drawn as lit spheres; coloured by a scalar through a colormap, or by one colour.
@@ -72,6 +73,12 @@ struct TextDraw {
   float scale = 2;
 };
 
+// A filled rectangle on top of the picture, under the texts (badges behind captions).
+struct RectDraw {
+  Eigen::Vector2f min{0, 0}, max{10, 10};  // pixels from the image's top-left
+  Eigen::Vector4f color{1, 1, 1, 1};
+};
+
 struct Scene {
   Camera camera;
   Eigen::Vector4f background{0.96f, 0.96f, 0.97f, 1.0f};
@@ -79,6 +86,7 @@ struct Scene {
   std::vector<PointSetDraw> points;
   std::vector<MarkerDraw> markers;
   std::vector<LineSetDraw> lines;
+  std::vector<RectDraw> rects;
   std::vector<TextDraw> texts;
   std::optional<ColorBarDraw> colorbar;
   bool grid = true;  // ground grid under the scene's lowest point
