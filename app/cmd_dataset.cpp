@@ -7,6 +7,7 @@
 #include "app/cli_util.h"
 #include "app/command_table.h"
 #include "app/commands.h"
+#include "app/contact_sheet.h"
 #include "core/eval/report_merge.h"
 #include "app/scene_builder.h"
 #include "core/common/atomic_file.h"
@@ -54,13 +55,7 @@ render::Image Tile(render::Renderer& renderer, const HandModel& hand, const Keyp
   render::Bounds3f frame = object_bounds;
   const auto points = KeypointPositions(hand, keypoints, T);
   for (int i = 0; i < points.rows(); ++i) frame.Extend(Eigen::Vector3d(points.row(i).transpose()).cast<float>());
-  const Eigen::Vector3f pad = 0.15f * (frame.max - frame.min);
-  frame.min -= pad;
-  frame.max += pad;
-  render::OrbitCamera camera;
-  camera.SetView(view);
-  camera.Fit(frame, float(w) / float(h));
-  scene.camera = camera.ToCamera();
+  scene.camera = FramingCamera(frame, view, float(w) / float(h));
   scene.grid = false;
   scene.texts.push_back({r.object + " #" + std::to_string(r.attempt), {8, 6}});
   return renderer.Render(scene, w, h);
@@ -89,12 +84,10 @@ void Sheet(const std::string& dir, const std::string& hand_name, int count, cons
     }
     if (!any) break;
   }
-  const int w = 320, h = 280, cols = std::min<int>(4, chosen.size());
-  const int rows = (static_cast<int>(chosen.size()) + cols - 1) / cols;
+  const int w = 320, h = 280;
+  SheetCanvas canvas(static_cast<int>(chosen.size()), 4, w, h);
   auto context = render::CreateContext("osmesa", {w, h});
   render::Renderer renderer(*context);
-  render::Image canvas{w * cols, h * rows, {}};
-  canvas.rgba.assign(static_cast<size_t>(canvas.width) * canvas.height * 4, 255);
   std::map<std::string, std::pair<std::shared_ptr<const render::MeshGeometry>, render::Bounds3f>> meshes;
   for (size_t i = 0; i < chosen.size(); ++i) {
     const GraspRecord& r = *chosen[i];
@@ -106,10 +99,9 @@ void Sheet(const std::string& dir, const std::string& hand_name, int count, cons
       meshes[r.object] = {ToGeometry(mesh), b};
     }
     const auto& [geometry, bounds] = meshes[r.object];
-    render::Blit(canvas, Tile(renderer, hand, keypoints, geometry, bounds, r, view, w, h), int(i % cols) * w,
-                 int(i / cols) * h);
+    canvas.Place(static_cast<int>(i), Tile(renderer, hand, keypoints, geometry, bounds, r, view, w, h));
   }
-  render::WritePng(out, canvas);
+  render::WritePng(out, canvas.image());
   std::cout << "contact sheet of " << chosen.size() << " " << hand_name << " grasps on " << by_object.size()
             << " object(s) -> " << out << "\n";
 }
