@@ -1,6 +1,6 @@
 # The headless CLI. It links no LibTorch, so every subcommand here starts instantly.
-add_library(geomatch_app_scene scene_builder.cpp)
-target_link_libraries(geomatch_app_scene PUBLIC geomatch_hand geomatch_render)
+add_library(geomatch_app_scene scene_builder.cpp contact_sheet.cpp grasp_sheet.cpp)
+target_link_libraries(geomatch_app_scene PUBLIC geomatch_hand geomatch_formats geomatch_render)
 
 add_executable(geomatch
   main.cpp
@@ -17,6 +17,7 @@ add_executable(geomatch
   demo/cmd_onboard.cpp
   cmd_make_object.cpp
   cmd_render.cpp
+  render_sheet.cpp
   cmd_keypoints.cpp
   cmd_ik.cpp
   cmd_eval.cpp

@@ -1,5 +1,6 @@
 // geomatch render: headless snapshots (OSMesa by default) of a hand, an object, a heatmap cloud
-// and keypoints, from one or several named views tiled into one PNG.
+// and keypoints, from one or several named views tiled into one PNG; the same scene as glTF
+// (--gltf); and a sheet of many grasps with their verdicts (--sheet, app/render_sheet.cpp).
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,6 +10,8 @@
 #include "app/cli_range.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/contact_sheet.h"
+#include "app/render_sheet.h"
 #include "app/scene_builder.h"
 #include "core/common/atomic_file.h"
 #include "core/common/input_file.h"
@@ -18,9 +21,11 @@
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "core/hand/hand_cloud.h"
+#include "core/formats/contacts_file.h"
 #include "core/formats/pose_file.h"
 #include "core/sim/shake.h"
 #include "render/camera.h"
+#include "render/gltf_export.h"
 #include "render/renderer.h"
 #include "render/text.h"
 
@@ -39,8 +44,13 @@ struct RenderOptions {
   std::string hand, pose, object, cloud, scalar, keypoints, out;
   std::string views = "iso", size = "1280x960", backend = "osmesa", colormap = "viridis";
   std::string scalar_title = "likelihood", protocol = "gendexgrasp", engine = "ode", heatmap = "surface";
+  std::string contacts, gltf;
   bool rest = false, no_grid = false;
   double shake_time = -1;  // >= 0: draw the shake test's recorded state at this time (s)
+  struct {
+    bool sheet = false;
+    SheetRequest request;
+  } sheet;
 };
 
 std::pair<int, int> ParseSize(const std::string& text) {
@@ -89,26 +99,59 @@ std::vector<float> ReadScalars(const std::filesystem::path& path, int expected) 
   return values;
 }
 
-void Run(const RenderOptions& o, const std::string& data_flag) {
-  // Everything cheap is validated before anything heavy is loaded.
-  const auto [width, height] = ParseSize(o.size);
-  const std::vector<std::string> views = SplitViews(o.views);
-  const render::Colormap colormap = render::ColormapFromName(o.colormap);
-  if (o.hand.empty() && o.object.empty() && o.cloud.empty()) {
-    throw Error("nothing to render: give --hand, --object and/or --cloud");
+// Contacts as small spheres: a contacts file's targets (world) or a shake frame's contacts.
+void AddContactMarkers(render::Scene& scene, const std::vector<Eigen::Vector3d>& points) {
+  const render::Bounds3f b = render::SceneBounds(scene);
+  const float radius = b.Empty() ? 0.003f : std::clamp(0.008f * (b.max - b.min).norm(), 0.001f, 0.006f);
+  for (const Eigen::Vector3d& p : points) {
+    render::MarkerDraw m;
+    m.position = p.cast<float>();
+    m.radius = radius;
+    m.color = Eigen::Vector4f(0.98f, 0.55f, 0.05f, 1);
+    scene.markers.push_back(m);
   }
-  if (!o.scalar.empty() && o.cloud.empty()) throw Error("--scalar needs --cloud");
-  if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty()) throw Error("--q and --keypoints need --hand");
-  const std::filesystem::path out(o.out);
-  if (out.extension() != ".png") ThrowFileError(out, "output must be a .png file");
-  PrepareOutput(out);
-  const bool shake = o.shake_time >= 0;
-  if (shake && (o.hand.empty() || o.object.empty())) throw Error("--shake-time needs --hand and --object");
-  const DataRoot data = ResolveDataRoot(data_flag);
+}
 
+// The hand at its pose, or at a time of its shake test (then the object moves too, the frame's
+// contacts are added, and `shake_caption` says what happened).
+void AddHand(const RenderOptions& o, const DataRoot& data, const std::optional<TriMesh>& object_mesh, size_t views,
+             render::Scene& scene, std::string* shake_caption) {
+  const HandModel hand = LoadHand(o.hand, data);
+  const Eigen::VectorXd q = o.pose.empty() ? RestPose(hand) : ReadPose(o.pose, hand);
+  std::vector<Eigen::Isometry3d> T = LinkTransforms(hand, q);
+  std::vector<Eigen::Vector3d> contacts;
+  if (o.shake_time >= 0) {
+    // The grasp's state at that time of its shake test: hand links and object as recorded.
+    const SimOptions sim = ProtocolOptions(ParseProtocol(o.protocol), ParseEngine(o.engine));
+    const ShakeResult r =
+        RunShakeTest(PrepareSimHand(hand), MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
+    const ShakeFrame& frame = FrameAt(r, o.shake_time);
+    T = frame.links;
+    scene.meshes.front().model = frame.object.matrix().cast<float>();
+    for (const FrameContact& c : frame.contacts) contacts.push_back(c.point);
+    const double moved = (frame.object.translation() - r.frames.front().object.translation()).norm();
+    char text[200];
+    // One view has room for the verdict too; stdout always has it.
+    std::snprintf(text, sizeof text, "t = %.2f s (%s), object moved %.1f mm%s", frame.time,
+                  PhaseAt(sim, frame.time).c_str(), 1000 * moved,
+                  views > 1 ? "" : (r.success ? "; test held" : "; test failed: " + r.failure).c_str());
+    *shake_caption = text;
+    std::cout << "shake test: " << (r.success ? "held" : "failed: " + r.failure) << "; showing t = " << frame.time
+              << " s of " << r.frames.back().time << " s (" << frame.contacts.size() << " contacts)\n";
+  }
+  HandDrawable(hand).Draw(scene, T, o.cloud.empty() ? 1.0f : 0.85f);
+  if (!o.keypoints.empty()) {
+    const KeypointSet set = LoadKeypoints(o.keypoints, hand);
+    const render::Bounds3f b = render::SceneBounds(scene);
+    AddKeypointMarkers(scene, KeypointPositions(hand, set, T), 0.012f * (b.max - b.min).norm());
+  }
+  if (!contacts.empty()) AddContactMarkers(scene, contacts);
+}
+
+render::Scene BuildScene(const RenderOptions& o, const DataRoot& data, size_t views, std::string* shake_caption) {
   render::Scene scene;
   scene.grid = !o.no_grid;
-  std::string shake_caption;
+  const render::Colormap colormap = render::ColormapFromName(o.colormap);
   std::optional<PointCloud> cloud;
   std::vector<float> scalars;
   if (!o.cloud.empty()) {
@@ -128,49 +171,30 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
       AddObject(scene, ToGeometry(*object_mesh));
     }
   }
-  std::optional<HandModel> hand;
-  if (!o.hand.empty()) {
-    hand = LoadHand(o.hand, data);
-    const Eigen::VectorXd q = o.pose.empty() ? RestPose(*hand) : ReadPose(o.pose, *hand);
-    std::vector<Eigen::Isometry3d> T = LinkTransforms(*hand, q);
-    if (shake) {
-      // The grasp's state at that time of its shake test: hand links and object as recorded.
-      const SimOptions sim = ProtocolOptions(ParseProtocol(o.protocol), ParseEngine(o.engine));
-      const ShakeResult r =
-          RunShakeTest(PrepareSimHand(*hand), MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
-      const ShakeFrame& frame = FrameAt(r, o.shake_time);
-      T = frame.links;
-      scene.meshes.front().model = frame.object.matrix().cast<float>();
-      const double moved = (frame.object.translation() - r.frames.front().object.translation()).norm();
-      char text[200];
-      // One view has room for the verdict too; stdout always has it.
-      std::snprintf(text, sizeof text, "t = %.2f s (%s), object moved %.1f mm%s", frame.time,
-                    PhaseAt(sim, frame.time).c_str(), 1000 * moved,
-                    views.size() > 1 ? "" : (r.success ? "; test held" : "; test failed: " + r.failure).c_str());
-      shake_caption = text;
-      std::cout << "shake test: " << (r.success ? "held" : "failed: " + r.failure) << "; showing t = " << frame.time
-                << " s of " << r.frames.back().time << " s\n";
-    }
-    HandDrawable(*hand).Draw(scene, T, o.cloud.empty() ? 1.0f : 0.85f);
-    if (!o.keypoints.empty()) {
-      const KeypointSet set = LoadKeypoints(o.keypoints, *hand);
-      const render::Bounds3f b = render::SceneBounds(scene);
-      AddKeypointMarkers(scene, KeypointPositions(*hand, set, T), 0.012f * (b.max - b.min).norm());
-    }
-  }
+  if (!o.hand.empty()) AddHand(o, data, object_mesh, views, scene, shake_caption);
   if (cloud && dots) {
     const Eigen::Vector3d extent = cloud->points.colwise().maxCoeff() - cloud->points.colwise().minCoeff();
     AddHeatmap(scene, cloud->points, scalars, colormap, o.scalar_title,
                static_cast<float>(std::max(extent.norm(), 1e-3) * (paint ? 0.004 : 0.007)));
   }
+  if (!o.contacts.empty()) {
+    const ContactSet set = ReadContacts(o.contacts);
+    std::vector<Eigen::Vector3d> points;
+    for (int k = 0; k < set.points.rows(); ++k) points.push_back(set.points.row(k).transpose());
+    AddContactMarkers(scene, points);
+  }
+  return scene;
+}
 
+void WritePicture(const RenderOptions& o, render::Scene scene, const std::vector<std::string>& views,
+                  const std::string& shake_caption) {
+  const auto [width, height] = ParseSize(o.size);
   auto context = render::CreateContext(o.backend, {width, height});
   render::Renderer renderer(*context);
   const int columns = views.size() <= 3 ? static_cast<int>(views.size()) : 2;
   const int rows = static_cast<int>((views.size() + columns - 1) / columns);
   const int tile_w = width / columns, tile_h = height / rows;
-  render::Image canvas{tile_w * columns, tile_h * rows, {}};
-  canvas.rgba.assign(static_cast<size_t>(canvas.width) * canvas.height * 4, 255);
+  SheetCanvas canvas(static_cast<int>(views.size()), columns, tile_w, tile_h);
   const render::Bounds3f bounds = render::SceneBounds(scene);
   for (size_t i = 0; i < views.size(); ++i) {
     render::OrbitCamera camera;
@@ -180,12 +204,58 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     scene.texts.clear();
     if (views.size() > 1) scene.texts.push_back({views[i], {12, 10}});
     if (!shake_caption.empty()) scene.texts.push_back(FittedCaption(shake_caption, views.size() > 1 ? 34.0f : 10.0f, tile_w));
-    render::Blit(canvas, renderer.Render(scene, tile_w, tile_h), int(i % columns) * tile_w,
-                 int(i / columns) * tile_h);
+    canvas.Place(static_cast<int>(i), renderer.Render(scene, tile_w, tile_h));
   }
-  render::WritePng(out, canvas);
-  std::cout << "rendered " << views.size() << " view(s) " << canvas.width << "x" << canvas.height
-            << " with " << context->Name() << " (" << renderer.DriverInfo() << ") -> " << out.string() << "\n";
+  render::WritePng(o.out, canvas.image());
+  std::cout << "rendered " << views.size() << " view(s) " << canvas.image().width << "x" << canvas.image().height
+            << " with " << context->Name() << " (" << renderer.DriverInfo() << ") -> " << o.out << "\n";
+}
+
+void Run(const RenderOptions& o, const std::string& data_flag) {
+  if (o.sheet.sheet) {
+    if (!o.hand.empty() || !o.object.empty() || !o.cloud.empty() || !o.pose.empty() || !o.gltf.empty()) {
+      throw Error("--sheet draws the grasps of --grasps: it takes no --hand, --object, --q, --cloud or --gltf");
+    }
+    if (o.sheet.request.grasps.empty()) throw Error("--sheet needs --grasps");
+    if (o.out.empty()) throw Error("--sheet needs -o sheet.png");
+    SheetRequest request = o.sheet.request;
+    request.out = o.out;
+    request.backend = o.backend;
+    RenderSheet(request, ResolveDataRoot(data_flag));
+    return;
+  }
+  if (!o.sheet.request.grasps.empty() || !o.sheet.request.report.empty()) {
+    throw Error("--grasps and --report are for --sheet");
+  }
+  // Everything cheap is validated before anything heavy is loaded.
+  ParseSize(o.size);
+  const std::vector<std::string> views = SplitViews(o.views);
+  render::ColormapFromName(o.colormap);
+  if (o.hand.empty() && o.object.empty() && o.cloud.empty()) {
+    throw Error("nothing to render: give --hand, --object and/or --cloud");
+  }
+  if (!o.scalar.empty() && o.cloud.empty()) throw Error("--scalar needs --cloud");
+  if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty()) throw Error("--q and --keypoints need --hand");
+  if (o.out.empty() && o.gltf.empty()) throw Error("give -o picture.png, --gltf scene.gltf, or both");
+  if (!o.out.empty()) {
+    if (std::filesystem::path(o.out).extension() != ".png") ThrowFileError(o.out, "output must be a .png file");
+    PrepareOutput(o.out);
+  }
+  if (!o.gltf.empty()) {
+    const std::string ext = std::filesystem::path(o.gltf).extension().string();
+    if (ext != ".gltf" && ext != ".glb") ThrowFileError(o.gltf, "--gltf must end in .gltf or .glb");
+    PrepareOutput(o.gltf);
+  }
+  if (o.shake_time >= 0 && (o.hand.empty() || o.object.empty())) throw Error("--shake-time needs --hand and --object");
+  const DataRoot data = ResolveDataRoot(data_flag);
+  std::string shake_caption;
+  const render::Scene scene = BuildScene(o, data, views.size(), &shake_caption);
+  if (!o.gltf.empty()) {
+    const render::GltfSummary s = render::ExportGltf(scene, o.gltf);
+    std::cout << "exported " << s.nodes << " meshes (" << s.triangles << " triangles, " << s.materials
+              << " materials) -> " << o.gltf << "\n";
+  }
+  if (!o.out.empty()) WritePicture(o, scene, views, shake_caption);
 }
 
 }  // namespace
@@ -217,7 +287,18 @@ void AddRenderCommand(CLI::App& app) {
                   "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)")
       ->check(FiniteRange(0.0, 8.34));
   cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");
-  cmd->add_option("-o,--out", o.out, "output PNG")->required();
+  cmd->add_option("--contacts", o.contacts, "contacts file (geomatch contacts): its points drawn as small spheres");
+  cmd->add_option("--gltf", o.gltf,
+                  "also (or instead of -o) write the scene as glTF 2.0: .gltf (+ .bin) or .glb; one node per mesh, "
+                  "contacts (--contacts, or the shake test's at --shake-time) as spheres");
+  cmd->add_flag("--sheet", o.sheet.sheet, "one PNG of many grasps of --grasps, a thumbnail each, verdicts from --report");
+  cmd->add_option("--grasps", o.sheet.request.grasps, "with --sheet: the grasps file");
+  cmd->add_option("--report", o.sheet.request.report, "with --sheet: the eval report of that grasps file (badges, causes)");
+  cmd->add_option("--count", o.sheet.request.count, "with --sheet: grasps on the sheet, in file order (1..200)")
+      ->capture_default_str();
+  cmd->add_option("--columns", o.sheet.request.columns, "with --sheet: thumbnails per row")->capture_default_str();
+  cmd->add_flag("--failures", o.sheet.request.failures, "with --sheet: only the grasps the report says failed");
+  cmd->add_option("-o,--out", o.out, "output PNG");
   std::string* data = AddDataOption(cmd);
   cmd->callback([data] { Run(o, *data); });
 }
