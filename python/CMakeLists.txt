@@ -9,7 +9,7 @@ find_package(Python3 COMPONENTS Interpreter Development REQUIRED)
 set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})  # what pybind11 looks for
 set(GEOMATCH_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter the module is for (tests/)")
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(geomatch_python MODULE geomatch_module.cpp py_arrays.cpp py_dataset.cpp py_predict.cpp)
+pybind11_add_module(geomatch_python MODULE geomatch_module.cpp py_arrays.cpp py_dataset.cpp py_predict.cpp py_interchange.cpp)
 set_target_properties(geomatch_python PROPERTIES OUTPUT_NAME geomatch
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(geomatch_python PRIVATE geomatch_data geomatch_ik geomatch_sim geomatch_eval geomatch_app_scene ${CMAKE_DL_LIBS})

@@ -303,6 +303,7 @@ void BindObject(py::module_& m) {
 
 void BindDataset(py::module_& m);  // py_dataset.cpp
 void BindPredict(py::module_& m);  // py_predict.cpp
+void BindInterchange(py::module_& m);  // py_interchange.cpp
 
 }  // namespace geomatch::python
 
@@ -339,4 +340,5 @@ PYBIND11_MODULE(geomatch, m) {
         "an RGB image (height, width, 3) of the hand at q and the object, rendered offscreen (OSMesa)");
   BindDataset(m);
   BindPredict(m);
+  BindInterchange(m);
 }
