@@ -8,7 +8,6 @@
 #include "app/command_table.h"
 #include "app/commands.h"
 #include "app/contact_sheet.h"
-#include "core/eval/report_merge.h"
 #include "app/scene_builder.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
@@ -16,8 +15,9 @@
 #include "core/data/dataset_from_grasps.h"
 #include "core/data/grasp_dataset.h"
 #include "core/eval/grasp_eval.h"
-#include "core/hand/hand_ref.h"
+#include "core/eval/report_merge.h"
 #include "core/geometry/mesh_io.h"
+#include "core/hand/hand_ref.h"
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "render/camera.h"
@@ -99,7 +99,8 @@ void Sheet(const std::string& dir, const std::string& hand_name, int count, cons
       meshes[r.object] = {ToGeometry(mesh), b};
     }
     const auto& [geometry, bounds] = meshes[r.object];
-    canvas.Place(static_cast<int>(i), Tile(renderer, hand, keypoints, geometry, bounds, r, view, w, h));
+    canvas.Place(static_cast<int>(i),
+                 Tile(renderer, hand, keypoints, geometry, bounds, r, view, w, h));
   }
   render::WritePng(out, canvas.image());
   std::cout << "contact sheet of " << chosen.size() << " " << hand_name << " grasps on " << by_object.size()

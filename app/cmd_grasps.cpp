@@ -27,7 +27,8 @@ void Join(const std::vector<std::string>& inputs, const std::string& out) {
   }
   const GraspsFile all = JoinGraspsFiles(files, out);
   WriteGraspsFile(out, all, -1);
-  std::cout << "joined " << all.grasps.size() << " grasps from " << files.size() << " file(s) -> " << out << "\n";
+  std::cout << "joined " << all.grasps.size() << " grasps from " << files.size() << " file(s) -> "
+            << out << "\n";
 }
 
 void Import(const fs::path& joints_file, const fs::path& out, const DataRoot& data) {
@@ -38,12 +39,12 @@ void Import(const fs::path& joints_file, const fs::path& out, const DataRoot& da
   GraspsFile grasps;
   grasps.method = "import";
   for (size_t i = 0; i < file.grasps.size(); ++i) {
-    grasps.grasps.push_back(
-        JointGraspToEntry(hand, ref, file.grasps[i], joints_file.string() + ": grasp " + std::to_string(i)));
+    grasps.grasps.push_back(JointGraspToEntry(
+        hand, ref, file.grasps[i], joints_file.string() + ": grasp " + std::to_string(i)));
   }
   WriteGraspsFile(out, grasps);
-  std::cout << "imported " << grasps.grasps.size() << " " << hand.name() << " grasps from " << joints_file.string()
-            << " -> " << out.string() << "\n";
+  std::cout << "imported " << grasps.grasps.size() << " " << hand.name() << " grasps from "
+            << joints_file.string() << " -> " << out.string() << "\n";
 }
 
 void Export(const fs::path& grasps_file, const fs::path& out, const DataRoot& data) {
@@ -52,8 +53,9 @@ void Export(const fs::path& grasps_file, const fs::path& out, const DataRoot& da
   const std::string hand_ref = ResolveHandRef(grasps.grasps.front().hand, grasps_file);
   for (size_t i = 0; i < grasps.grasps.size(); ++i) {
     if (ResolveHandRef(grasps.grasps[i].hand, grasps_file) != hand_ref) {
-      ThrowFileError(grasps_file, "grasp " + std::to_string(i) + " is of hand '" + grasps.grasps[i].hand +
-                                      "', grasp 0 of '" + grasps.grasps.front().hand +
+      ThrowFileError(grasps_file, "grasp " + std::to_string(i) + " is of hand '" +
+                                      grasps.grasps[i].hand + "', grasp 0 of '" +
+                                      grasps.grasps.front().hand +
                                       "': a joint-name file holds one hand's grasps");
     }
   }
@@ -67,8 +69,8 @@ void Export(const fs::path& grasps_file, const fs::path& out, const DataRoot& da
     }
   }
   WriteJointGraspsFile(out, file);
-  std::cout << "exported " << file.grasps.size() << " " << hand.name() << " grasps by joint name -> " << out.string()
-            << "\n";
+  std::cout << "exported " << file.grasps.size() << " " << hand.name()
+            << " grasps by joint name -> " << out.string() << "\n";
 }
 
 }  // namespace
@@ -84,21 +86,28 @@ void AddGraspsCommand(CLI::App& app) {
   join->callback([] { Join(inputs, out); });
 
   static std::string joints_in, import_out;
-  auto* import = grasps->add_subcommand("import", "A grasps file from grasps of another tool, keyed by joint name");
-  import->add_option("--joints", joints_in, "joint-name grasps file (docs/FORMATS.md, \"Joint-name grasps\")")
+  auto* import = grasps->add_subcommand(
+      "import", "A grasps file from grasps of another tool, keyed by joint name");
+  import
+      ->add_option("--joints", joints_in,
+                   "joint-name grasps file (docs/FORMATS.md, \"Joint-name grasps\")")
       ->required();
   import->add_option("-o,--out", import_out, "the grasps file to write")->required();
   std::string* import_data = AddDataOption(import);
-  import->callback([import_data] { Import(joints_in, import_out, ResolveDataRoot(*import_data)); });
+  import->callback([import_data] { Import(joints_in, import_out, ResolveDataRoot(*import_data));
+});
 
-  static std::string export_in, export_out;
-  static bool joints_format = false;
-  auto* exp = grasps->add_subcommand("export", "A grasps file's poses for other tools, keyed by joint name");
-  exp->add_flag("--joints", joints_format, "write the joint-name grasps file (the one format, for now)")->required();
-  exp->add_option("--grasps", export_in, "grasps file of one hand")->required();
-  exp->add_option("-o,--out", export_out, "the joint-name file to write")->required();
-  std::string* export_data = AddDataOption(exp);
-  exp->callback([export_data] { Export(export_in, export_out, ResolveDataRoot(*export_data)); });
+static std::string export_in, export_out;
+static bool joints_format = false;
+auto* exp =
+    grasps->add_subcommand("export", "A grasps file's poses for other tools, keyed by joint name");
+exp->add_flag("--joints", joints_format,
+              "write the joint-name grasps file (the one format, for now)")
+    ->required();
+exp->add_option("--grasps", export_in, "grasps file of one hand")->required();
+exp->add_option("-o,--out", export_out, "the joint-name file to write")->required();
+std::string* export_data = AddDataOption(exp);
+exp->callback([export_data] { Export(export_in, export_out, ResolveDataRoot(*export_data)); });
 }
 
 }  // namespace geomatch::app

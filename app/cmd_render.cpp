@@ -14,15 +14,15 @@
 #include "app/render_sheet.h"
 #include "app/scene_builder.h"
 #include "core/common/atomic_file.h"
-#include "core/common/input_file.h"
 #include "core/common/error.h"
-#include "core/geometry/mesh_io.h"
-#include "core/geometry/point_cloud_io.h"
-#include "core/hand/keypoints.h"
-#include "core/hand/kinematics.h"
-#include "core/hand/hand_cloud.h"
+#include "core/common/input_file.h"
 #include "core/formats/contacts_file.h"
 #include "core/formats/pose_file.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/point_cloud_io.h"
+#include "core/hand/hand_cloud.h"
+#include "core/hand/keypoints.h"
+#include "core/hand/kinematics.h"
 #include "core/sim/shake.h"
 #include "render/camera.h"
 #include "render/gltf_export.h"
@@ -102,7 +102,8 @@ std::vector<float> ReadScalars(const std::filesystem::path& path, int expected) 
 // Contacts as small spheres: a contacts file's targets (world) or a shake frame's contacts.
 void AddContactMarkers(render::Scene& scene, const std::vector<Eigen::Vector3d>& points) {
   const render::Bounds3f b = render::SceneBounds(scene);
-  const float radius = b.Empty() ? 0.003f : std::clamp(0.008f * (b.max - b.min).norm(), 0.001f, 0.006f);
+  const float radius =
+      b.Empty() ? 0.003f : std::clamp(0.008f * (b.max - b.min).norm(), 0.001f, 0.006f);
   for (const Eigen::Vector3d& p : points) {
     render::MarkerDraw m;
     m.position = p.cast<float>();
@@ -114,8 +115,9 @@ void AddContactMarkers(render::Scene& scene, const std::vector<Eigen::Vector3d>&
 
 // The hand at its pose, or at a time of its shake test (then the object moves too, the frame's
 // contacts are added, and `shake_caption` says what happened).
-void AddHand(const RenderOptions& o, const DataRoot& data, const std::optional<TriMesh>& object_mesh, size_t views,
-             render::Scene& scene, std::string* shake_caption) {
+void AddHand(const RenderOptions& o, const DataRoot& data,
+             const std::optional<TriMesh>& object_mesh, size_t views, render::Scene& scene,
+             std::string* shake_caption) {
   const HandModel hand = LoadHand(o.hand, data);
   const Eigen::VectorXd q = o.pose.empty() ? RestPose(hand) : ReadPose(o.pose, hand);
   std::vector<Eigen::Isometry3d> T = LinkTransforms(hand, q);
@@ -123,21 +125,24 @@ void AddHand(const RenderOptions& o, const DataRoot& data, const std::optional<T
   if (o.shake_time >= 0) {
     // The grasp's state at that time of its shake test: hand links and object as recorded.
     const SimOptions sim = ProtocolOptions(ParseProtocol(o.protocol), ParseEngine(o.engine));
-    const ShakeResult r =
-        RunShakeTest(PrepareSimHand(hand), MakeSimObject(o.object, *object_mesh), q, sim, /*record=*/true);
+    const ShakeResult r = RunShakeTest(PrepareSimHand(hand), MakeSimObject(o.object, *object_mesh),
+                                       q, sim, /*record=*/true);
     const ShakeFrame& frame = FrameAt(r, o.shake_time);
     T = frame.links;
     scene.meshes.front().model = frame.object.matrix().cast<float>();
     for (const FrameContact& c : frame.contacts) contacts.push_back(c.point);
-    const double moved = (frame.object.translation() - r.frames.front().object.translation()).norm();
+    const double moved =
+        (frame.object.translation() - r.frames.front().object.translation()).norm();
     char text[200];
     // One view has room for the verdict too; stdout always has it.
-    std::snprintf(text, sizeof text, "t = %.2f s (%s), object moved %.1f mm%s", frame.time,
-                  PhaseAt(sim, frame.time).c_str(), 1000 * moved,
-                  views > 1 ? "" : (r.success ? "; test held" : "; test failed: " + r.failure).c_str());
+    std::snprintf(
+        text, sizeof text, "t = %.2f s (%s), object moved %.1f mm%s", frame.time,
+        PhaseAt(sim, frame.time).c_str(), 1000 * moved,
+        views > 1 ? "" : (r.success ? "; test held" : "; test failed: " + r.failure).c_str());
     *shake_caption = text;
-    std::cout << "shake test: " << (r.success ? "held" : "failed: " + r.failure) << "; showing t = " << frame.time
-              << " s of " << r.frames.back().time << " s (" << frame.contacts.size() << " contacts)\n";
+    std::cout << "shake test: " << (r.success ? "held" : "failed: " + r.failure)
+              << "; showing t = " << frame.time << " s of " << r.frames.back().time << " s ("
+              << frame.contacts.size() << " contacts)\n";
   }
   HandDrawable(hand).Draw(scene, T, o.cloud.empty() ? 1.0f : 0.85f);
   if (!o.keypoints.empty()) {
@@ -148,7 +153,8 @@ void AddHand(const RenderOptions& o, const DataRoot& data, const std::optional<T
   if (!contacts.empty()) AddContactMarkers(scene, contacts);
 }
 
-render::Scene BuildScene(const RenderOptions& o, const DataRoot& data, size_t views, std::string* shake_caption) {
+render::Scene BuildScene(const RenderOptions& o, const DataRoot& data, size_t views,
+                         std::string* shake_caption) {
   render::Scene scene;
   scene.grid = !o.no_grid;
   const render::Colormap colormap = render::ColormapFromName(o.colormap);
@@ -186,8 +192,8 @@ render::Scene BuildScene(const RenderOptions& o, const DataRoot& data, size_t vi
   return scene;
 }
 
-void WritePicture(const RenderOptions& o, render::Scene scene, const std::vector<std::string>& views,
-                  const std::string& shake_caption) {
+void WritePicture(const RenderOptions& o, render::Scene scene,
+                  const std::vector<std::string>& views, const std::string& shake_caption) {
   const auto [width, height] = ParseSize(o.size);
   auto context = render::CreateContext(o.backend, {width, height});
   render::Renderer renderer(*context);
@@ -207,14 +213,18 @@ void WritePicture(const RenderOptions& o, render::Scene scene, const std::vector
     canvas.Place(static_cast<int>(i), renderer.Render(scene, tile_w, tile_h));
   }
   render::WritePng(o.out, canvas.image());
-  std::cout << "rendered " << views.size() << " view(s) " << canvas.image().width << "x" << canvas.image().height
-            << " with " << context->Name() << " (" << renderer.DriverInfo() << ") -> " << o.out << "\n";
+  std::cout << "rendered " << views.size() << " view(s) " << canvas.image().width << "x"
+            << canvas.image().height << " with " << context->Name() << " (" << renderer.DriverInfo()
+            << ") -> " << o.out << "\n";
 }
 
 void Run(const RenderOptions& o, const std::string& data_flag) {
   if (o.sheet.sheet) {
-    if (!o.hand.empty() || !o.object.empty() || !o.cloud.empty() || !o.pose.empty() || !o.gltf.empty()) {
-      throw Error("--sheet draws the grasps of --grasps: it takes no --hand, --object, --q, --cloud or --gltf");
+    if (!o.hand.empty() || !o.object.empty() || !o.cloud.empty() || !o.pose.empty() ||
+        !o.gltf.empty()) {
+      throw Error(
+          "--sheet draws the grasps of --grasps: it takes no --hand, --object, --q, --cloud or "
+          "--gltf");
     }
     if (o.sheet.request.grasps.empty()) throw Error("--sheet needs --grasps");
     if (o.out.empty()) throw Error("--sheet needs -o sheet.png");
@@ -235,10 +245,13 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     throw Error("nothing to render: give --hand, --object and/or --cloud");
   }
   if (!o.scalar.empty() && o.cloud.empty()) throw Error("--scalar needs --cloud");
-  if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty()) throw Error("--q and --keypoints need --hand");
-  if (o.out.empty() && o.gltf.empty()) throw Error("give -o picture.png, --gltf scene.gltf, or both");
+  if ((!o.pose.empty() || !o.keypoints.empty()) && o.hand.empty())
+    throw Error("--q and --keypoints need --hand");
+  if (o.out.empty() && o.gltf.empty())
+    throw Error("give -o picture.png, --gltf scene.gltf, or both");
   if (!o.out.empty()) {
-    if (std::filesystem::path(o.out).extension() != ".png") ThrowFileError(o.out, "output must be a .png file");
+    if (std::filesystem::path(o.out).extension() != ".png")
+      ThrowFileError(o.out, "output must be a .png file");
     PrepareOutput(o.out);
   }
   if (!o.gltf.empty()) {
@@ -246,14 +259,15 @@ void Run(const RenderOptions& o, const std::string& data_flag) {
     if (ext != ".gltf" && ext != ".glb") ThrowFileError(o.gltf, "--gltf must end in .gltf or .glb");
     PrepareOutput(o.gltf);
   }
-  if (o.shake_time >= 0 && (o.hand.empty() || o.object.empty())) throw Error("--shake-time needs --hand and --object");
+  if (o.shake_time >= 0 && (o.hand.empty() || o.object.empty()))
+    throw Error("--shake-time needs --hand and --object");
   const DataRoot data = ResolveDataRoot(data_flag);
   std::string shake_caption;
   const render::Scene scene = BuildScene(o, data, views.size(), &shake_caption);
   if (!o.gltf.empty()) {
     const render::GltfSummary s = render::ExportGltf(scene, o.gltf);
-    std::cout << "exported " << s.nodes << " meshes (" << s.triangles << " triangles, " << s.materials
-              << " materials) -> " << o.gltf << "\n";
+    std::cout << "exported " << s.nodes << " meshes (" << s.triangles << " triangles, "
+              << s.materials << " materials) -> " << o.gltf << "\n";
   }
   if (!o.out.empty()) WritePicture(o, scene, views, shake_caption);
 }
@@ -287,17 +301,24 @@ void AddRenderCommand(CLI::App& app) {
                   "run the shake test on --q with --object and draw its state at this time (s, 0..8.33)")
       ->check(FiniteRange(0.0, 8.34));
   cmd->add_flag("--no-grid", o.no_grid, "hide the ground grid");
-  cmd->add_option("--contacts", o.contacts, "contacts file (geomatch contacts): its points drawn as small spheres");
+  cmd->add_option("--contacts", o.contacts,
+                  "contacts file (geomatch contacts): its points drawn as small spheres");
   cmd->add_option("--gltf", o.gltf,
-                  "also (or instead of -o) write the scene as glTF 2.0: .gltf (+ .bin) or .glb; one node per mesh, "
+                  "also (or instead of -o) write the scene as glTF 2.0: .gltf (+ .bin) or .glb; "
+                  "one node per mesh, "
                   "contacts (--contacts, or the shake test's at --shake-time) as spheres");
-  cmd->add_flag("--sheet", o.sheet.sheet, "one PNG of many grasps of --grasps, a thumbnail each, verdicts from --report");
+  cmd->add_flag("--sheet", o.sheet.sheet,
+                "one PNG of many grasps of --grasps, a thumbnail each, verdicts from --report");
   cmd->add_option("--grasps", o.sheet.request.grasps, "with --sheet: the grasps file");
-  cmd->add_option("--report", o.sheet.request.report, "with --sheet: the eval report of that grasps file (badges, causes)");
-  cmd->add_option("--count", o.sheet.request.count, "with --sheet: grasps on the sheet, in file order (1..200)")
+  cmd->add_option("--report", o.sheet.request.report,
+                  "with --sheet: the eval report of that grasps file (badges, causes)");
+  cmd->add_option("--count", o.sheet.request.count,
+                  "with --sheet: grasps on the sheet, in file order (1..200)")
       ->capture_default_str();
-  cmd->add_option("--columns", o.sheet.request.columns, "with --sheet: thumbnails per row")->capture_default_str();
-  cmd->add_flag("--failures", o.sheet.request.failures, "with --sheet: only the grasps the report says failed");
+  cmd->add_option("--columns", o.sheet.request.columns, "with --sheet: thumbnails per row")
+      ->capture_default_str();
+  cmd->add_flag("--failures", o.sheet.request.failures,
+                "with --sheet: only the grasps the report says failed");
   cmd->add_option("-o,--out", o.out, "output PNG");
   std::string* data = AddDataOption(cmd);
   cmd->callback([data] { Run(o, *data); });

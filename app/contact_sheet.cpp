@@ -9,7 +9,8 @@ namespace geomatch::app {
 
 SheetCanvas::SheetCanvas(int count, int columns, int tile_width, int tile_height)
     : tile_width_(tile_width), tile_height_(tile_height) {
-  if (count < 1 || columns < 1) throw Error("a contact sheet needs at least one tile and one column");
+  if (count < 1 || columns < 1)
+    throw Error("a contact sheet needs at least one tile and one column");
   columns_ = std::min(columns, count);
   rows_ = (count + columns_ - 1) / columns_;
   canvas_.width = tile_width * columns_;

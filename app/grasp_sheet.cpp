@@ -39,7 +39,8 @@ render::Bounds3f GraspFrame(const render::Scene& scene, const render::Bounds3f& 
     const render::MeshDraw& draw = scene.meshes[m];
     const std::vector<float>& p = draw.geometry->positions;
     for (size_t v = 0; v + 2 < p.size(); v += 3) {
-      const Eigen::Vector3f w = (draw.model * Eigen::Vector4f(p[v], p[v + 1], p[v + 2], 1)).head<3>();
+      const Eigen::Vector3f w =
+          (draw.model * Eigen::Vector4f(p[v], p[v + 1], p[v + 2], 1)).head<3>();
       if ((w.array() >= lo.array()).all() && (w.array() <= hi.array()).all()) frame.Extend(w);
     }
   }
@@ -74,8 +75,10 @@ void AddLabels(render::Scene& scene, const SheetGrasp& g, int w, int h) {
     scene.texts.push_back(Fitted(OutcomeCaption(*g.outcome), 8, y, w - 16.0f, kCaptionScale,
                                  g.outcome->success ? kHeld : kFailed));
   }
-  scene.texts.push_back(Fitted("#" + std::to_string(g.index) + " " + g.hand_name, 8, 8, title_room, kTitleScale, kInk));
-  scene.texts.push_back(Fitted(g.object_name, 8, 10 + 7 * kTitleScale + 4, title_room, kTitleScale, kInk));
+  scene.texts.push_back(Fitted("#" + std::to_string(g.index) + " " + g.hand_name, 8, 8, title_room,
+                               kTitleScale, kInk));
+  scene.texts.push_back(
+      Fitted(g.object_name, 8, 10 + 7 * kTitleScale + 4, title_room, kTitleScale, kInk));
 }
 
 render::Image Tile(render::Renderer& renderer, const SheetGrasp& g, const SheetStyle& style) {
@@ -84,12 +87,15 @@ render::Image Tile(render::Renderer& renderer, const SheetGrasp& g, const SheetS
   AddObject(scene, g.object);
   const render::Bounds3f object = BoundsOf(scene.meshes.front());
   g.hand->Draw(scene, g.links, 0.9f);
-  scene.camera = FramingCamera(GraspFrame(scene, object), style.view, float(style.tile_width) / style.tile_height);
+  scene.camera = FramingCamera(GraspFrame(scene, object), style.view,
+                               float(style.tile_width) / style.tile_height);
   AddLabels(scene, g, style.tile_width, style.tile_height);
   // A hairline between tiles.
   const Eigen::Vector4f line(0.82f, 0.82f, 0.85f, 1);
-  scene.rects.push_back({{0, style.tile_height - 1.0f}, {float(style.tile_width), float(style.tile_height)}, line});
-  scene.rects.push_back({{style.tile_width - 1.0f, 0}, {float(style.tile_width), float(style.tile_height)}, line});
+  scene.rects.push_back(
+      {{0, style.tile_height - 1.0f}, {float(style.tile_width), float(style.tile_height)}, line});
+  scene.rects.push_back(
+      {{style.tile_width - 1.0f, 0}, {float(style.tile_width), float(style.tile_height)}, line});
   return renderer.Render(scene, style.tile_width, style.tile_height);
 }
 
@@ -100,7 +106,8 @@ std::string OutcomeCaption(const GraspOutcome& o) {
   const bool direction = o.lost_at >= 0 && o.lost_at < 6;
   const std::string where = direction ? std::string(" ") + kDirections[o.lost_at] : "";
   const double moved = direction ? o.displacement[o.lost_at] : 0;
-  const std::string distance = direction && std::isfinite(moved) ? Format(" %.1f cm", 100 * moved) : "";
+  const std::string distance =
+      direction && std::isfinite(moved) ? Format(" %.1f cm", 100 * moved) : "";
   if (o.cause == "push") return "push" + where + distance;
   if (o.cause == "trial") return "gravity" + where + distance;
   if (o.cause == "penetration") {
@@ -116,16 +123,18 @@ std::string OutcomeMeasures(const GraspOutcome& o) {
   std::string out;
   if (o.epsilon) out = "eps " + Format("%.3f", *o.epsilon);
   if (o.trials_count > 0) {
-    out += (out.empty() ? "" : "  ") + Format("p %.2f", double(o.trials_held) / o.trials_count) + " (" +
-           std::to_string(o.trials_held) + "/" + std::to_string(o.trials_count) + ")";
+    out += (out.empty() ? "" : "  ") + Format("p %.2f", double(o.trials_held) / o.trials_count) +
+           " (" + std::to_string(o.trials_held) + "/" + std::to_string(o.trials_count) + ")";
   }
   return out;
 }
 
 render::Image RenderGraspSheet(render::Renderer& renderer, const std::vector<SheetGrasp>& grasps,
                                const SheetStyle& style) {
-  SheetCanvas canvas(static_cast<int>(grasps.size()), style.columns, style.tile_width, style.tile_height);
-  for (size_t i = 0; i < grasps.size(); ++i) canvas.Place(static_cast<int>(i), Tile(renderer, grasps[i], style));
+  SheetCanvas canvas(static_cast<int>(grasps.size()), style.columns, style.tile_width,
+                     style.tile_height);
+  for (size_t i = 0; i < grasps.size(); ++i)
+    canvas.Place(static_cast<int>(i), Tile(renderer, grasps[i], style));
   return canvas.image();
 }
 

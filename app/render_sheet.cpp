@@ -22,13 +22,16 @@ struct LoadedHand {
 };
 
 // The grasps to draw, in file order: every one, or the failed ones; at most `count`.
-std::vector<int> Chosen(const GraspsFile& file, const std::vector<std::optional<GraspOutcome>>& outcomes,
+std::vector<int> Chosen(const GraspsFile& file,
+                        const std::vector<std::optional<GraspOutcome>>& outcomes,
                         const SheetRequest& r) {
   std::vector<int> chosen;
-  for (int i = 0; i < static_cast<int>(file.grasps.size()) && static_cast<int>(chosen.size()) < r.count; ++i) {
+  for (int i = 0;
+       i < static_cast<int>(file.grasps.size()) && static_cast<int>(chosen.size()) < r.count; ++i) {
     if (!r.failures || !outcomes[i]->success) chosen.push_back(i);
   }
-  if (chosen.empty()) ThrowFileError(r.report, "no grasp failed: --failures leaves nothing to draw");
+  if (chosen.empty())
+    ThrowFileError(r.report, "no grasp failed: --failures leaves nothing to draw");
   return chosen;
 }
 
@@ -42,7 +45,8 @@ std::string ShortObjectName(const std::string& object) {
 void RenderSheet(const SheetRequest& r, const DataRoot& data) {
   if (r.count < 1 || r.count > 200) throw Error("--count must be within 1..200");
   if (r.columns < 1 || r.columns > 16) throw Error("--columns must be within 1..16");
-  if (r.failures && r.report.empty()) throw Error("--failures needs --report: which grasps failed is in the report");
+  if (r.failures && r.report.empty())
+    throw Error("--failures needs --report: which grasps failed is in the report");
   const fs::path out(r.out);
   if (out.extension() != ".png") ThrowFileError(out, "output must be a .png file");
   PrepareOutput(out);
@@ -67,7 +71,8 @@ void RenderSheet(const SheetRequest& r, const DataRoot& data) {
       hand.model = std::make_unique<HandModel>(LoadHand(ref, data));
       hand.drawable = std::make_unique<HandDrawable>(*hand.model);
     }
-    if (!objects.count(g.object)) objects[g.object] = ToGeometry(LoadMesh(ResolveObject(g.object, data)));
+    if (!objects.count(g.object))
+      objects[g.object] = ToGeometry(LoadMesh(ResolveObject(g.object, data)));
     SheetGrasp s;
     s.index = i;
     s.hand_name = hand.model->name();

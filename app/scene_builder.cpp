@@ -41,7 +41,8 @@ Eigen::Vector4f LinkColor(int link) {
 HandDrawable::HandDrawable(const HandModel& hand) {
   for (size_t l = 0; l < hand.links().size(); ++l) {
     for (const Visual& v : hand.links()[l].visuals) {
-      parts_.push_back({static_cast<int>(l), hand.links()[l].name, v.T_link_visual, ToGeometry(v.mesh)});
+      parts_.push_back(
+          {static_cast<int>(l), hand.links()[l].name, v.T_link_visual, ToGeometry(v.mesh)});
     }
   }
 }

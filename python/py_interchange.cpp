@@ -34,7 +34,8 @@ py::list Entries(const fs::path& npy) {
   CheckInputFile(npy);
   py::object loaded;
   try {
-    loaded = py::module_::import("numpy").attr("load")(npy.string(), py::arg("allow_pickle") = true);
+    loaded =
+        py::module_::import("numpy").attr("load")(npy.string(), py::arg("allow_pickle") = true);
   } catch (const py::error_already_set& e) {
     ThrowFileError(npy, "is not a NumPy file of grasps: " + FirstLine(e.what()));
   }
@@ -60,19 +61,23 @@ struct DexGrasp {
 };
 
 DexGrasp ReadEntry(const py::handle& entry, const std::string& object, const std::string& where) {
-  if (!py::isinstance<py::dict>(entry)) throw Error(where + ": is not a dict with 'qpos' and 'scale'");
+  if (!py::isinstance<py::dict>(entry))
+    throw Error(where + ": is not a dict with 'qpos' and 'scale'");
   const py::dict d = entry.cast<py::dict>();
-  if (!d.contains("qpos") || !py::isinstance<py::dict>(d["qpos"])) throw Error(where + ": has no 'qpos' dict");
+  if (!d.contains("qpos") || !py::isinstance<py::dict>(d["qpos"]))
+    throw Error(where + ": has no 'qpos' dict");
   std::map<std::string, double> qpos;
   for (const auto& [key, value] : d["qpos"].cast<py::dict>()) {
-    if (!py::isinstance<py::str>(key)) throw Error(where + ": qpos has a key that is not a joint name");
+    if (!py::isinstance<py::str>(key))
+      throw Error(where + ": qpos has a key that is not a joint name");
     const std::string name = key.cast<std::string>();
     qpos[name] = Number(value, where, "qpos '" + name + "'");
   }
   DexGrasp g;
   g.joints = DexGraspNetToJointGrasp(qpos, object, where);
   if (d.contains("scale")) g.scale = Number(d["scale"], where, "'scale'");
-  if (!std::isfinite(g.scale) || g.scale <= 0) throw Error(where + ": 'scale' must be a finite number above 0");
+  if (!std::isfinite(g.scale) || g.scale <= 0)
+    throw Error(where + ": 'scale' must be a finite number above 0");
   return g;
 }
 
@@ -80,16 +85,21 @@ DexGrasp ReadEntry(const py::handle& entry, const std::string& object, const std
 fs::path ScaledMeshPath(const fs::path& out, const fs::path& mesh, double scale) {
   char text[32];
   std::snprintf(text, sizeof text, "%.9g", scale);
-  return fs::absolute(out).parent_path() / (out.stem().string() + "." + mesh.stem().string() + ".scale" + text + ".obj");
+  return fs::absolute(out).parent_path() /
+         (out.stem().string() + "." + mesh.stem().string() + ".scale" + text + ".obj");
 }
 
-py::dict ImportDexGraspNet(const std::string& npy, const std::string& object, const std::string& out,
-                           const std::string& hand_name, const std::optional<std::string>& data) {
+py::dict ImportDexGraspNet(const std::string& npy, const std::string& object,
+                           const std::string& out, const std::string& hand_name,
+                           const std::optional<std::string>& data) {
   const fs::path out_path(out);
   PrepareOutput(out_path);
   if (hand_name != "shadowhand") {
-    throw Error("import_dexgraspnet: DexGraspNet's grasps are of the Shadow hand: hand must be the data set's "
-                "'shadowhand', not '" + hand_name + "'");
+    throw Error(
+        "import_dexgraspnet: DexGraspNet's grasps are of the Shadow hand: hand must be the data "
+        "set's "
+        "'shadowhand', not '" +
+        hand_name + "'");
   }
   const DataRoot root = DataDir(data.value_or(""));
   const HandModel hand = LoadHand(hand_name, root);
@@ -130,11 +140,14 @@ py::dict ImportDexGraspNet(const std::string& npy, const std::string& object, co
 }  // namespace
 
 void BindInterchange(py::module_& m) {
-  m.def("import_dexgraspnet", &ImportDexGraspNet, py::arg("npy_path"), py::arg("object"), py::arg("out_path"),
-        py::arg("hand") = "shadowhand", py::arg("data") = py::none(),
-        "DexGraspNet's grasps of one object (its .npy: a pickled list of dicts with 'qpos' and 'scale') as a grasps "
-        "file of the data set's shadowhand; `object` is the mesh they were made on (name or file), scaled copies of "
-        "it are written beside out_path for scales other than 1. Returns {'grasps', 'meshes', 'out'}. The joint "
+  m.def("import_dexgraspnet", &ImportDexGraspNet, py::arg("npy_path"), py::arg("object"),
+        py::arg("out_path"), py::arg("hand") = "shadowhand", py::arg("data") = py::none(),
+        "DexGraspNet's grasps of one object (its .npy: a pickled list of dicts with 'qpos' and "
+        "'scale') as a grasps "
+        "file of the data set's shadowhand; `object` is the mesh they were made on (name or file), "
+        "scaled copies of "
+        "it are written beside out_path for scales other than 1. Returns {'grasps', 'meshes', "
+        "'out'}. The joint "
         "mapping: docs/FORMATS.md, \"DexGraspNet grasps\"");
 }
 

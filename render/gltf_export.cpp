@@ -2,11 +2,11 @@
 
 #include <unistd.h>
 
+#include <assimp/material.h>
+#include <assimp/scene.h>
 #include <algorithm>
 #include <array>
 #include <assimp/Exporter.hpp>
-#include <assimp/material.h>
-#include <assimp/scene.h>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -22,12 +22,13 @@ namespace fs = std::filesystem;
 const MeshGeometry& UnitSphere() {
   static const MeshGeometry sphere = [] {
     const float t = (1 + std::sqrt(5.0f)) / 2;
-    std::vector<Eigen::Vector3f> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                      {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<Eigen::Vector3f> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                      {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                      {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
     const std::vector<std::array<uint32_t, 3>> faces = {
-        {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6},
-        {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10},
-        {8, 6, 7}, {9, 8, 1}};
+        {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     MeshGeometry g;
     std::map<std::pair<uint32_t, uint32_t>, uint32_t> middle;
     auto mid = [&](uint32_t a, uint32_t b) {
@@ -38,8 +39,8 @@ const MeshGeometry& UnitSphere() {
     };
     for (const auto& f : faces) {
       const uint32_t ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
-      for (const auto& tri : {std::array{f[0], ab, ca}, std::array{f[1], bc, ab}, std::array{f[2], ca, bc},
-                              std::array{ab, bc, ca}}) {
+      for (const auto& tri : {std::array{f[0], ab, ca}, std::array{f[1], bc, ab},
+                              std::array{f[2], ca, bc}, std::array{ab, bc, ca}}) {
         g.indices.insert(g.indices.end(), tri.begin(), tri.end());
       }
     }
@@ -58,7 +59,8 @@ std::vector<MeshDraw> ExportedMeshes(const Scene& scene) {
   for (const MeshDraw& m : scene.meshes) {
     if (m.geometry && !m.geometry->indices.empty()) draws.push_back(m);
   }
-  const auto sphere = std::shared_ptr<const MeshGeometry>(&UnitSphere(), [](const MeshGeometry*) {});
+  const auto sphere =
+      std::shared_ptr<const MeshGeometry>(&UnitSphere(), [](const MeshGeometry*) {});
   for (size_t i = 0; i < scene.markers.size(); ++i) {
     const MarkerDraw& marker = scene.markers[i];
     MeshDraw m;
@@ -92,7 +94,8 @@ aiMesh* ToAiMesh(const MeshDraw& draw, unsigned material) {
   mesh->mNumVertices = static_cast<unsigned>(g.positions.size() / 3);
   mesh->mVertices = new aiVector3D[mesh->mNumVertices];
   for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-    mesh->mVertices[v] = aiVector3D(g.positions[3 * v], g.positions[3 * v + 1], g.positions[3 * v + 2]);
+    mesh->mVertices[v] =
+        aiVector3D(g.positions[3 * v], g.positions[3 * v + 1], g.positions[3 * v + 2]);
   }
   if (g.colors.size() == g.positions.size()) {  // a painted field
     mesh->mColors[0] = new aiColor4D[mesh->mNumVertices];
@@ -104,7 +107,8 @@ aiMesh* ToAiMesh(const MeshDraw& draw, unsigned material) {
   mesh->mFaces = new aiFace[mesh->mNumFaces];
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
     mesh->mFaces[f].mNumIndices = 3;
-    mesh->mFaces[f].mIndices = new unsigned[3]{g.indices[3 * f], g.indices[3 * f + 1], g.indices[3 * f + 2]};
+    mesh->mFaces[f].mIndices =
+        new unsigned[3]{g.indices[3 * f], g.indices[3 * f + 1], g.indices[3 * f + 2]};
   }
   return mesh;
 }
@@ -132,7 +136,8 @@ std::unique_ptr<aiScene> ToAiScene(const std::vector<MeshDraw>& draws) {
     scene->mNumMaterials = 1;
     scene->mMaterials[0] = ToAiMaterial({0.7f, 0.7f, 0.7f, 1}, 0);
   }
-  for (const auto& [color, index] : materials) scene->mMaterials[index] = ToAiMaterial(color, index);
+  for (const auto& [color, index] : materials)
+    scene->mMaterials[index] = ToAiMaterial(color, index);
   scene->mNumMeshes = static_cast<unsigned>(draws.size());
   scene->mMeshes = new aiMesh*[draws.size()];
   scene->mRootNode = new aiNode("geomatch scene");
@@ -145,8 +150,9 @@ std::unique_ptr<aiScene> ToAiScene(const std::vector<MeshDraw>& draws) {
     node->mNumMeshes = 1;
     node->mMeshes = new unsigned[1]{static_cast<unsigned>(i)};
     const Eigen::Matrix4f& M = draws[i].model;
-    node->mTransformation = aiMatrix4x4(M(0, 0), M(0, 1), M(0, 2), M(0, 3), M(1, 0), M(1, 1), M(1, 2), M(1, 3),
-                                        M(2, 0), M(2, 1), M(2, 2), M(2, 3), M(3, 0), M(3, 1), M(3, 2), M(3, 3));
+    node->mTransformation =
+        aiMatrix4x4(M(0, 0), M(0, 1), M(0, 2), M(0, 3), M(1, 0), M(1, 1), M(1, 2), M(1, 3), M(2, 0),
+                    M(2, 1), M(2, 2), M(2, 3), M(3, 0), M(3, 1), M(3, 2), M(3, 3));
     scene->mRootNode->mChildren[i] = node;
   }
   return scene;
@@ -156,7 +162,8 @@ std::unique_ptr<aiScene> ToAiScene(const std::vector<MeshDraw>& draws) {
 // before anything refers to them), and removes the folder.
 void MoveInto(const fs::path& folder, const fs::path& main_file, const fs::path& destination) {
   for (const auto& entry : fs::directory_iterator(folder)) {
-    if (entry.path().filename() != main_file.filename()) fs::rename(entry.path(), destination / entry.path().filename());
+    if (entry.path().filename() != main_file.filename())
+      fs::rename(entry.path(), destination / entry.path().filename());
   }
   fs::rename(folder / main_file.filename(), destination / main_file.filename());
   fs::remove(folder);
@@ -175,19 +182,24 @@ GltfSummary SummarizeGltf(const Scene& scene) {
 
 GltfSummary ExportGltf(const Scene& scene, const fs::path& path) {
   const std::string ext = path.extension().string();
-  if (ext != ".gltf" && ext != ".glb") ThrowFileError(path, "a glTF file must end in .gltf or .glb");
+  if (ext != ".gltf" && ext != ".glb")
+    ThrowFileError(path, "a glTF file must end in .gltf or .glb");
   const std::vector<MeshDraw> draws = ExportedMeshes(scene);
   if (draws.empty()) ThrowFileError(path, "the scene has no meshes to export");
   const std::unique_ptr<aiScene> ai = ToAiScene(draws);
   const fs::path folder = fs::absolute(path).parent_path();
-  const fs::path tmp = folder / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp =
+      folder / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
-  if (!fs::create_directories(tmp, ec) || ec) ThrowFileError(path, "cannot write here: " + ec.message());
+  if (!fs::create_directories(tmp, ec) || ec)
+    ThrowFileError(path, "cannot write here: " + ec.message());
   Assimp::Exporter exporter;
-  const aiReturn done = exporter.Export(ai.get(), ext == ".glb" ? "glb2" : "gltf2", (tmp / path.filename()).string());
+  const aiReturn done =
+      exporter.Export(ai.get(), ext == ".glb" ? "glb2" : "gltf2", (tmp / path.filename()).string());
   try {
-    if (done != aiReturn_SUCCESS) ThrowFileError(path, std::string("glTF export failed: ") + exporter.GetErrorString());
+    if (done != aiReturn_SUCCESS)
+      ThrowFileError(path, std::string("glTF export failed: ") + exporter.GetErrorString());
     MoveInto(tmp, path.filename(), folder);
   } catch (const fs::filesystem_error& e) {
     fs::remove_all(tmp, ec);

@@ -13,14 +13,16 @@ namespace geomatch {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kRotationTolerance = 1e-6;  // orthonormality and determinant of a given matrix
+constexpr double kRotationTolerance = 1e-6;    // orthonormality and determinant of a given matrix
 constexpr double kQuaternionTolerance = 1e-3;  // |q| - 1: a rounded quaternion still reads
-constexpr double kCouplingTolerance = 1e-6;  // rad (m): a coupled joint given beside its actuated one
+constexpr double kCouplingTolerance =
+    1e-6;  // rad (m): a coupled joint given beside its actuated one
 
 // Reads one grasp with errors that name the file and the grasp.
 class GraspReader {
  public:
-  GraspReader(const fs::path& path, size_t i) : path_(path), where_("grasp " + std::to_string(i) + ": ") {}
+  GraspReader(const fs::path& path, size_t i)
+      : path_(path), where_("grasp " + std::to_string(i) + ": ") {}
   [[noreturn]] void Fail(const std::string& what) const { ThrowFileError(path_, where_ + what); }
 
   double Number(const nlohmann::json& v, const std::string& name) const {
@@ -38,17 +40,21 @@ class GraspReader {
   }
   Eigen::Matrix3d Rotation(const nlohmann::json& base) const {
     const bool matrix = base.contains("rotation"), quaternion = base.contains("quaternion");
-    if (matrix == quaternion) Fail("base needs one of \"rotation\" (3x3) and \"quaternion\" ([w, x, y, z])");
+    if (matrix == quaternion)
+      Fail("base needs one of \"rotation\" (3x3) and \"quaternion\" ([w, x, y, z])");
     if (quaternion) {
       const Eigen::Vector4d q = Vector<4>(base["quaternion"], "base.quaternion");
-      if (std::abs(q.norm() - 1) > kQuaternionTolerance) Fail("base.quaternion is not of unit length");
+      if (std::abs(q.norm() - 1) > kQuaternionTolerance)
+        Fail("base.quaternion is not of unit length");
       return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
     }
     const nlohmann::json& rows = base["rotation"];
     if (!rows.is_array() || rows.size() != 3) Fail("base.rotation must be 3 rows of 3 numbers");
     Eigen::Matrix3d R;
-    for (int r = 0; r < 3; ++r) R.row(r) = Vector<3>(rows[r], "base.rotation[" + std::to_string(r) + "]").transpose();
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > kRotationTolerance ||
+    for (int r = 0; r < 3; ++r)
+      R.row(r) = Vector<3>(rows[r], "base.rotation[" + std::to_string(r) + "]").transpose();
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() >
+            kRotationTolerance ||
         std::abs(R.determinant() - 1) > kRotationTolerance) {
       Fail("base.rotation is not a rotation (orthonormal, determinant 1)");
     }
@@ -60,7 +66,8 @@ class GraspReader {
     JointGrasp g;
     if (!j.contains("object") || !j["object"].is_string()) Fail("needs an \"object\" name");
     g.object = j["object"].get<std::string>();
-    if (!j.contains("base") || !j["base"].is_object()) Fail("needs a \"base\" with translation and rotation");
+    if (!j.contains("base") || !j["base"].is_object())
+      Fail("needs a \"base\" with translation and rotation");
     const nlohmann::json& base = j["base"];
     if (base.contains("link")) {
       if (!base["link"].is_string()) Fail("base.link is not a link name");
@@ -69,7 +76,8 @@ class GraspReader {
     if (!base.contains("translation")) Fail("base needs a \"translation\" [x, y, z]");
     g.T_world_base.translation() = Vector<3>(base["translation"], "base.translation");
     g.T_world_base.linear() = Rotation(base);
-    if (!j.contains("joints") || !j["joints"].is_object()) Fail("needs \"joints\": {\"<name>\": value, ...}");
+    if (!j.contains("joints") || !j["joints"].is_object())
+      Fail("needs \"joints\": {\"<name>\": value, ...}");
     for (const auto& [name, value] : j["joints"].items()) {
       g.joints.emplace_back(name, Number(value, "joint '" + name + "'"));
     }
@@ -89,19 +97,24 @@ std::string JointList(const HandModel& hand) {
   return names;
 }
 
-[[noreturn]] void Fail(const std::string& where, const std::string& what) { throw Error(where + ": " + what); }
+[[noreturn]] void Fail(const std::string& where, const std::string& what) {
+  throw Error(where + ": " + what);
+}
 
 }  // namespace
 
 JointGraspsFile ReadJointGraspsFile(const fs::path& path) {
   const nlohmann::json j = ReadJsonFile(path);
   if (!j.is_object()) ThrowFileError(path, "expected {\"hand\": ..., \"grasps\": [...]}");
-  if (!j.contains("hand") || !j["hand"].is_string()) ThrowFileError(path, "needs a \"hand\" name or URDF");
-  if (!j.contains("grasps") || !j["grasps"].is_array()) ThrowFileError(path, "needs a \"grasps\" list");
+  if (!j.contains("hand") || !j["hand"].is_string())
+    ThrowFileError(path, "needs a \"hand\" name or URDF");
+  if (!j.contains("grasps") || !j["grasps"].is_array())
+    ThrowFileError(path, "needs a \"grasps\" list");
   if (j["grasps"].empty()) ThrowFileError(path, "no grasps in the file");
   JointGraspsFile file;
   file.hand = j["hand"].get<std::string>();
-  for (size_t i = 0; i < j["grasps"].size(); ++i) file.grasps.push_back(GraspReader(path, i).Read(j["grasps"][i]));
+  for (size_t i = 0; i < j["grasps"].size(); ++i)
+    file.grasps.push_back(GraspReader(path, i).Read(j["grasps"][i]));
   return file;
 }
 
@@ -131,28 +144,34 @@ void WriteJointGraspsFile(const fs::path& path, const JointGraspsFile& file) {
   WriteTextAtomically(path, j.dump(2) + "\n");
 }
 
-GraspEntry JointGraspToEntry(const HandModel& hand, const std::string& hand_ref, const JointGrasp& grasp,
-                             const std::string& where) {
+GraspEntry JointGraspToEntry(const HandModel& hand, const std::string& hand_ref,
+                             const JointGrasp& grasp, const std::string& where) {
   auto fail = [&](const std::string& what) { Fail(where, what); };
   std::map<std::string, int> index;  // joint name -> joint
-  for (size_t k = 0; k < hand.joints().size(); ++k) index[hand.joints()[k].name] = static_cast<int>(k);
+  for (size_t k = 0; k < hand.joints().size(); ++k)
+    index[hand.joints()[k].name] = static_cast<int>(k);
   std::map<int, double> given;
   for (const auto& [name, value] : grasp.joints) {
     const auto it = index.find(name);
-    if (it == index.end()) Fail(where, "unknown joint '" + name + "' (hand '" + hand.name() + "' has: " + JointList(hand) + ")");
-    if (!hand.joints()[it->second].Moves()) fail("joint '" + name + "' is fixed and takes no value");
+    if (it == index.end())
+      Fail(where, "unknown joint '" + name + "' (hand '" + hand.name() +
+                      "' has: " + JointList(hand) + ")");
+    if (!hand.joints()[it->second].Moves())
+      fail("joint '" + name + "' is fixed and takes no value");
     if (!given.emplace(it->second, value).second) fail("joint '" + name + "' is given twice");
   }
   Eigen::VectorXd joints(hand.NumDof());
   for (int d = 0; d < hand.NumDof(); ++d) {
     const auto it = given.find(hand.DofJoint(d));
-    if (it == given.end()) Fail(where, "missing actuated joint '" + hand.joints()[hand.DofJoint(d)].name + "'");
+    if (it == given.end())
+      Fail(where, "missing actuated joint '" + hand.joints()[hand.DofJoint(d)].name + "'");
     joints[d] = it->second;
   }
   for (const auto& [k, value] : given) {
     const Joint& joint = hand.joints()[k];
     if (!joint.Coupled()) continue;
-    const double expected = joint.coupling.multiplier * joints[joint.coupling.dof] + joint.coupling.offset;
+    const double expected =
+        joint.coupling.multiplier * joints[joint.coupling.dof] + joint.coupling.offset;
     if (std::abs(value - expected) > kCouplingTolerance) {
       char text[96];
       std::snprintf(text, sizeof text, " is %.6g, but its coupling to '%s' makes it %.6g", value,
@@ -165,7 +184,8 @@ GraspEntry JointGraspToEntry(const HandModel& hand, const std::string& hand_ref,
     const int link = hand.LinkIndex(grasp.base_link);
     if (link < 0) fail("unknown base link '" + grasp.base_link + "' of hand '" + hand.name() + "'");
     // Where the base link sits relative to the root at these joint values.
-    const Eigen::Isometry3d T_root_link = LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), joints))[link];
+    const Eigen::Isometry3d T_root_link =
+        LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), joints))[link];
     T_world_root = grasp.T_world_base * T_root_link.inverse();
   }
   GraspEntry entry;

@@ -46,8 +46,8 @@ void WriteJointGraspsFile(const std::filesystem::path& path, const JointGraspsFi
 // The grasp as a grasps-file entry of `hand` (recorded as `hand_ref`). Throws geomatch::Error
 // "<where>: ..." for an unknown joint or link name, a fixed joint, a missing actuated joint, a
 // coupled joint that disagrees with its actuated one, or a pose the hand cannot take.
-GraspEntry JointGraspToEntry(const HandModel& hand, const std::string& hand_ref, const JointGrasp& grasp,
-                             const std::string& where);
+GraspEntry JointGraspToEntry(const HandModel& hand, const std::string& hand_ref,
+                             const JointGrasp& grasp, const std::string& where);
 // The entry's pose by joint name: the root link's placement and every moving joint, coupled ones
 // included (at the value their coupling gives).
 JointGrasp EntryToJointGrasp(const HandModel& hand, const GraspEntry& entry);

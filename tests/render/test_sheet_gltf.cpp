@@ -3,9 +3,9 @@
 // colour, and a clear error for a path that cannot be written.
 #include <gtest/gtest.h>
 
-#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 #include <cstdlib>
 
 #include "app/grasp_sheet.h"
@@ -82,7 +82,8 @@ struct Fixture {
   std::map<std::string, app::HandDrawable> drawables;
   std::vector<app::SheetGrasp> sheet;
   explicit Fixture(bool verdicts) {
-    const GraspsFile file = ReadGraspsFile(SourceDir() / "tests" / "fixtures" / "sheet_grasps.json");
+    const GraspsFile file =
+        ReadGraspsFile(SourceDir() / "tests" / "fixtures" / "sheet_grasps.json");
     const auto outcomes = FixtureOutcomes();
     for (size_t i = 0; i < file.grasps.size(); ++i) {
       const GraspEntry& g = file.grasps[i];
@@ -120,7 +121,8 @@ TEST_F(SheetTest, GoldenSheetOfBundledHandsWithVerdicts) {
   EXPECT_EQ(image.height, 2 * style.tile_height);
   Keep(image, "grasp_sheet");
   const fs::path golden = SourceDir() / "tests" / "golden" / "grasp_sheet.png";
-  if (const char* update = std::getenv("GEOMATCH_UPDATE_GOLDEN"); update && std::string(update) == "1") {
+  if (const char* update = std::getenv("GEOMATCH_UPDATE_GOLDEN");
+      update && std::string(update) == "1") {
     render::WritePng(golden, image);
     GTEST_SKIP() << "golden image rewritten: " << golden;
   }
@@ -133,7 +135,8 @@ TEST_F(SheetTest, GoldenSheetOfBundledHandsWithVerdicts) {
     return image.Pixel(x, y);
   };
   EXPECT_GT(badge(0)[1], badge(0)[0] + 40) << "held badge not green";
-  for (int tile = 1; tile < 4; ++tile) EXPECT_GT(badge(tile)[0], badge(tile)[1] + 60) << "tile " << tile;
+  for (int tile = 1; tile < 4; ++tile)
+    EXPECT_GT(badge(tile)[0], badge(tile)[1] + 60) << "tile " << tile;
 }
 
 TEST_F(SheetTest, WithoutAReportTheThumbnailsHaveNoBadge) {
@@ -150,7 +153,8 @@ render::Scene GraspScene() {
   const GraspsFile file = ReadGraspsFile(SourceDir() / "tests" / "fixtures" / "sheet_grasps.json");
   const HandModel hand = LoadHand(file.grasps[0].hand, std::nullopt);
   render::Scene scene;
-  app::AddObject(scene, app::ToGeometry(LoadMesh(ResolveObject(file.grasps[0].object, std::nullopt))));
+  app::AddObject(scene,
+                 app::ToGeometry(LoadMesh(ResolveObject(file.grasps[0].object, std::nullopt))));
   app::HandDrawable(hand).Draw(scene, LinkTransforms(hand, file.grasps[0].q));
   for (int k = 0; k < 2; ++k) {
     render::MarkerDraw m;
@@ -186,7 +190,8 @@ void ExpectReadsBack(const fs::path& path, const render::Scene& scene) {
   bool orange = false;
   for (unsigned k = 0; k < read->mNumMaterials; ++k) {
     aiColor4D c;
-    if (read->mMaterials[k]->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) orange = orange || (c.r == 1 && c.g == 0.5f);
+    if (read->mMaterials[k]->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS)
+      orange = orange || (c.r == 1 && c.g == 0.5f);
   }
   EXPECT_TRUE(orange) << "the markers' colour is not among the materials";
 }
@@ -210,7 +215,8 @@ TEST(Gltf, ReadsBackWithTheScenesTrianglesNodesAndMaterials) {
 TEST(Gltf, APathThatCannotBeWrittenIsAClearError) {
   testing::TempDir dir;
   const render::Scene scene = GraspScene();
-  const fs::path blocked = dir.Write("file", "x") / "scene.gltf";  // a file where a folder should be
+  const fs::path blocked =
+      dir.Write("file", "x") / "scene.gltf";  // a file where a folder should be
   try {
     render::ExportGltf(scene, blocked);
     FAIL() << "no error";

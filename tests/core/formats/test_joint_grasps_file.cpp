@@ -23,7 +23,8 @@ std::string ErrorOf(const TempDir& dir, const std::string& text, const HandModel
   try {
     const JointGraspsFile file = ReadJointGraspsFile(path);
     for (size_t i = 0; i < file.grasps.size(); ++i) {
-      JointGraspToEntry(hand, file.hand, file.grasps[i], path.string() + ": grasp " + std::to_string(i));
+      JointGraspToEntry(hand, file.hand, file.grasps[i],
+                        path.string() + ": grasp " + std::to_string(i));
     }
   } catch (const Error& e) {
     return e.what();
@@ -99,24 +100,33 @@ TEST(JointGraspsFile, CoupledJointsAreCheckedAgainstTheirActuatedJoint) {
   const std::string head = R"({"hand": "mimic_slider", "grasps": [{"object": "box",
     "base": {"translation": [0, 0, 0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}, "joints": )";
   EXPECT_EQ(ErrorOf(dir, head + R"({"left_finger_joint": 0.01}}]})", hand), "");
-  EXPECT_EQ(ErrorOf(dir, head + R"({"left_finger_joint": 0.01, "right_finger_joint": -0.01}}]})", hand), "");
-  const std::string bad = ErrorOf(dir, head + R"({"left_finger_joint": 0.01, "right_finger_joint": 0.01}}]})", hand);
-  EXPECT_NE(bad.find("joints.json: grasp 0: coupled joint 'right_finger_joint' is 0.01, but its coupling to "
-                     "'left_finger_joint' makes it -0.01"),
-            std::string::npos)
+  EXPECT_EQ(
+      ErrorOf(dir, head + R"({"left_finger_joint": 0.01, "right_finger_joint": -0.01}}]})", hand),
+      "");
+  const std::string bad =
+      ErrorOf(dir, head + R"({"left_finger_joint": 0.01, "right_finger_joint": 0.01}}]})", hand);
+  EXPECT_NE(
+      bad.find(
+          "joints.json: grasp 0: coupled joint 'right_finger_joint' is 0.01, but its coupling to "
+          "'left_finger_joint' makes it -0.01"),
+      std::string::npos)
       << bad;
 }
 
 TEST(JointGraspsFile, BadFilesAreOneLineErrorsNamingTheFileAndTheGrasp) {
   TempDir dir;
   const HandModel hand = Builtin("gripper2");
-  const std::string ok = R"({"object": "box", "base": {"translation": [0, 0, 0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
+  const std::string ok =
+      R"({"object": "box", "base": {"translation": [0, 0, 0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
     "joints": {"left_finger_joint": 0.01, "right_finger_joint": 0.01}})";
-  auto file = [&](const std::string& second) { return R"({"hand": "gripper2", "grasps": [)" + ok + ", " + second + "]}"; };
+  auto file = [&](const std::string& second) {
+    return R"({"hand": "gripper2", "grasps": [)" + ok + ", " + second + "]}";
+  };
   const std::vector<std::pair<std::string, std::string>> cases = {
       {R"({"object": "box", "base": {"translation": [0, 0, 0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
           "joints": {"left_finger_joint": 0.01, "right_finger_joint": 0.01, "thumb": 0.2}})",
-       "grasp 1: unknown joint 'thumb' (hand 'gripper2' has: left_finger_joint, right_finger_joint)"},
+       "grasp 1: unknown joint 'thumb' (hand 'gripper2' has: left_finger_joint, "
+       "right_finger_joint)"},
       {R"({"object": "box", "base": {"translation": [0, 0, 0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
           "joints": {"left_finger_joint": 0.01}})",
        "grasp 1: missing actuated joint 'right_finger_joint'"},
@@ -138,13 +148,17 @@ TEST(JointGraspsFile, BadFilesAreOneLineErrorsNamingTheFileAndTheGrasp) {
   };
   for (const auto& [second, want] : cases) {
     const std::string error = ErrorOf(dir, file(second), hand);
-    EXPECT_NE(error.find("joints.json: " + want), std::string::npos) << "want: " << want << "\n got: " << error;
+    EXPECT_NE(error.find("joints.json: " + want), std::string::npos)
+        << "want: " << want << "\n got: " << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;
   }
-  EXPECT_NE(ErrorOf(dir, R"({"hand": "gripper2", "grasps": []})", hand).find("no grasps"), std::string::npos);
+  EXPECT_NE(ErrorOf(dir, R"({"hand": "gripper2", "grasps": []})", hand).find("no grasps"),
+            std::string::npos);
   // JSON has no non-finite numbers: the parser refuses an overflow, naming the file.
-  const std::string overflow = ErrorOf(dir, file(R"({"object": "box", "base": {"translation": [0, 0, 1e999],
-      "quaternion": [1, 0, 0, 0]}, "joints": {}})"), hand);
+  const std::string overflow =
+      ErrorOf(dir, file(R"({"object": "box", "base": {"translation": [0, 0, 1e999],
+      "quaternion": [1, 0, 0, 0]}, "joints": {}})"),
+              hand);
   EXPECT_NE(overflow.find("joints.json: invalid JSON"), std::string::npos) << overflow;
 }
 
@@ -162,7 +176,8 @@ std::map<std::string, double> ShadowQpos() {
   int k = 0;
   for (const char* finger : {"FF", "MF", "RF", "LF", "TH"}) {
     const int joints = std::string(finger) == "LF" || std::string(finger) == "TH" ? 5 : 4;
-    for (int j = joints - 1; j >= 0; --j) qpos["robot0:" + std::string(finger) + "J" + std::to_string(j)] = 0.01 * ++k;
+    for (int j = joints - 1; j >= 0; --j)
+      qpos["robot0:" + std::string(finger) + "J" + std::to_string(j)] = 0.01 * ++k;
   }
   return qpos;
 }
@@ -192,7 +207,8 @@ TEST(DexGraspNetQpos, MissingUnknownAndNonFiniteKeysAreErrors) {
   };
   auto qpos = ShadowQpos();
   qpos.erase("robot0:MFJ2");
-  EXPECT_NE(error(qpos).find("f.npy: grasp 3: qpos has no 'robot0:MFJ2'"), std::string::npos) << error(qpos);
+  EXPECT_NE(error(qpos).find("f.npy: grasp 3: qpos has no 'robot0:MFJ2'"), std::string::npos)
+      << error(qpos);
   qpos = ShadowQpos();
   qpos["joint_0.0"] = 0;
   EXPECT_NE(error(qpos).find("'joint_0.0', which is no joint"), std::string::npos) << error(qpos);
