@@ -48,7 +48,8 @@ geomatch_add_test(test_hand LABEL unit SOURCES
   core/hand/test_mimic.cpp)
 geomatch_add_test(test_formats LABEL unit SOURCES
   core/formats/test_grasps_file.cpp core/formats/test_likelihood_maps_file.cpp core/formats/test_pose_file.cpp
-  core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp LIBS geomatch_formats)
+  core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp core/formats/test_joint_grasps_file.cpp
+  LIBS geomatch_formats)
 geomatch_add_test(test_data LABEL unit SOURCES
   core/data/test_catalog.cpp core/data/test_grasp_dataset.cpp core/data/test_multidex.cpp
   core/data/test_dataset_from_grasps.cpp)
@@ -76,7 +77,8 @@ if(NOT GEOMATCH_SANITIZE)
   # The real app under a virtual display: start on a bundled hand, run frames, screenshot.
   add_executable(check_png render/check_png.cpp)
   target_link_libraries(check_png PRIVATE geomatch_render)
-  geomatch_add_test(test_render LABEL render SOURCES render/test_render.cpp LIBS geomatch_app_scene)
+  geomatch_add_test(test_render LABEL render SOURCES render/test_render.cpp render/test_sheet_gltf.cpp
+    LIBS geomatch_app_scene assimp::assimp)
   target_compile_definitions(test_render PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
