@@ -46,4 +46,22 @@ void EnsureOde() {
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
 
+double DriveValue(const DofDrive& d) {
+  return d.start + (d.slider ? dJointGetSliderPosition(d.joint) : dJointGetHingeAngle(d.joint));
+}
+
+double DriveRate(const DofDrive& d) {
+  return d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
+}
+
+void SetMotor(const DofDrive& d, double speed, double effort) {
+  if (d.slider) {
+    dJointSetSliderParam(d.joint, dParamVel, speed);
+    dJointSetSliderParam(d.joint, dParamFMax, effort);
+  } else {
+    dJointSetHingeParam(d.joint, dParamVel, speed);
+    dJointSetHingeParam(d.joint, dParamFMax, effort);
+  }
+}
+
 }  // namespace geomatch::sim_detail

@@ -4,11 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
-#include <limits>
-#include <stdexcept>
-#include <mutex>
 
 #include "core/common/error.h"
 #include "core/hand/kinematics.h"
@@ -68,36 +63,6 @@ void NearCallback(void* data, dGeomID a, dGeomID b) {
   for (int i = 0; i < n; ++i) w->found.push_back({contact[i], dGeomGetBody(a), dGeomGetBody(b)});
 }
 
-struct DofDrive {
-  dJointID joint;
-  bool slider;
-  double start;   // joint value at creation (ODE measures from there)
-  double target;  // PD target
-  // A coupled joint follows drive `follows` (an actuated joint's): value = multiplier * that
-  // value + offset. -1 for an actuated joint.
-  int follows = -1;
-  double multiplier = 1, offset = 0;
-  const Joint* model = nullptr;  // the hand's joint
-};
-
-double DriveValue(const DofDrive& d) {
-  return d.start + (d.slider ? dJointGetSliderPosition(d.joint) : dJointGetHingeAngle(d.joint));
-}
-
-double DriveRate(const DofDrive& d) {
-  return d.slider ? dJointGetSliderPositionRate(d.joint) : dJointGetHingeAngleRate(d.joint);
-}
-
-// The joint's motor: run at `speed` with at most `effort` (N m, or N for a slider).
-void SetMotor(const DofDrive& d, double speed, double effort) {
-  if (d.slider) {
-    dJointSetSliderParam(d.joint, dParamVel, speed);
-    dJointSetSliderParam(d.joint, dParamFMax, effort);
-  } else {
-    dJointSetHingeParam(d.joint, dParamVel, speed);
-    dJointSetHingeParam(d.joint, dParamFMax, effort);
-  }
-}
 
 
 class OdeWorld : public SimWorld {
