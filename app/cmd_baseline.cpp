@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "app/shake_report.h"
 #include "core/baselines/baselines.h"
+#include "core/ik/pose_step.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/data/grasp_dataset.h"
@@ -68,14 +69,9 @@ void RunBaseline(const BaselineArgs& a, const DataRoot& root) {
   const KeypointSet keypoints =
       source.keypoints ? *source.keypoints : LoadKeypoints(KeypointFileFor(hand, a.keypoints), hand);
   const TriMesh mesh = LoadMesh(ResolveObject(a.object, root));
-  const SurfaceDistance surface(mesh);
+  const PoseStepScene scene(mesh);
   const PointCloud cloud = true_contacts ? source.cloud : SampleSurface(mesh, 2048, a.seed).cloud;
-  BaselineObject object;
-  object.surface = &surface;
-  const SdfGrid grid(mesh, surface, 0.003, kPenetrationGridMargin);
-  if (a.penetration_field == "grid") object.grid = &grid;
-  object.cloud = &cloud;
-  object.centre = Bounds(mesh).center();
+  const BaselineObject object{&scene.surface, &cloud, scene.centre, a.penetration_field == "grid" ? &scene.grid : nullptr};
   const std::vector<size_t> tries = a.tries.empty() ? std::vector<size_t>{} : ParseTries(a.tries);
   const int candidates = tries.empty() ? a.candidates : static_cast<int>(tries.back());
   const bool by_touch = a.approach_choice == "touch";

@@ -25,6 +25,7 @@
 #include "core/geometry/surface_distance.h"
 #include "core/hand/kinematics.h"
 #include "core/ik/ik_solver.h"
+#include "core/ik/pose_step.h"
 
 namespace geomatch {
 namespace {
@@ -81,11 +82,7 @@ void BM_RoundTrip(benchmark::State& state, HandCase c) {
   state.SetLabel(std::to_string(c.hand->NumDof()) + " DOF");
 }
 
-struct SurfaceCase {
-  std::shared_ptr<SurfaceDistance> sdf;
-  Eigen::Vector3d centre;
-  std::shared_ptr<SdfGrid> grid;  // the same surface on a grid
-};
+using SurfaceCase = std::shared_ptr<const PoseStepScene>;  // the surface, its grid, its centre
 
 // Contacts a hand could plausibly be asked to reach: start poses facing the object from random
 // directions, their keypoints snapped to the nearest surface point and pushed 5 mm out.
@@ -94,14 +91,14 @@ std::vector<IkProblem> SurfaceProblems(const IkSolver& solver, const KeypointSet
   Rng rng(9);
   std::vector<IkProblem> problems;
   for (int k = 0; k < count; ++k) {
-    const SurfaceCase& o = objects[k % objects.size()];
+    const PoseStepScene& o = *objects[k % objects.size()];
     const Eigen::Vector3d d = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
     IkProblem p;
     p.object_centre = o.centre;
-    p.object_surface = o.sdf.get();
-    const Eigen::VectorXd q0 = solver.FacingPose(*o.sdf, o.centre, o.centre + 0.5 * d, 2 * M_PI * rng.Uniform());
+    p.object_surface = &o.surface;
+    const Eigen::VectorXd q0 = solver.FacingPose(o.surface, o.centre, o.centre + 0.5 * d, 2 * M_PI * rng.Uniform());
     Eigen::Matrix<double, kNumKeypoints, 3> points, normals;
-    SnapToSurface(*o.sdf, KeypointPositions(solver.hand(), keypoints, LinkTransforms(solver.hand(), q0)), &points,
+    SnapToSurface(o.surface, KeypointPositions(solver.hand(), keypoints, LinkTransforms(solver.hand(), q0)), &points,
                   &normals);
     p.targets = ContactTargets(points, normals);
     problems.push_back(p);
@@ -114,7 +111,7 @@ void BM_Surface(benchmark::State& state, HandCase c, std::vector<SurfaceCase> ob
   options.penetration = penetration;
   const IkSolver solver(*c.hand, c.keypoints, options);
   auto problems = SurfaceProblems(solver, c.keypoints, objects, 32);
-  for (size_t k = 0; k < problems.size() && grid; ++k) problems[k].object_grid = objects[k % objects.size()].grid.get();
+  for (size_t k = 0; k < problems.size() && grid; ++k) problems[k].object_grid = &objects[k % objects.size()]->grid;
   std::vector<double> ms, err, pen;
   size_t i = 0;
   for (auto _ : state) {
@@ -131,7 +128,7 @@ void BM_Surface(benchmark::State& state, HandCase c, std::vector<SurfaceCase> ob
 
 struct GridCase {
   std::shared_ptr<TriMesh> mesh;
-  std::shared_ptr<SurfaceDistance> sdf;
+  std::shared_ptr<const SurfaceDistance> sdf;
 };
 
 void BM_GridBuild(benchmark::State& state, GridCase c) {
@@ -167,9 +164,8 @@ void RegisterBenchmarks() {
            : std::vector<std::string>{"sphere", "box", "cylinder"};
   for (const std::string& name : names) {
     const TriMesh mesh = LoadMesh(ResolveObject(name, data));
-    auto sdf = std::make_shared<SurfaceDistance>(mesh);
-    objects.push_back({sdf, Bounds(mesh).center(), std::make_shared<SdfGrid>(mesh, *sdf, 0.003, kPenetrationGridMargin)});
-    const GridCase g{std::make_shared<TriMesh>(mesh), objects.back().sdf};
+    objects.push_back(std::make_shared<const PoseStepScene>(mesh));
+    const GridCase g{std::make_shared<TriMesh>(mesh), std::shared_ptr<const SurfaceDistance>(objects.back(), &objects.back()->surface)};
     benchmark::RegisterBenchmark(("SdfGrid/" + name + "/build").c_str(), BM_GridBuild, g)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("SdfGrid/" + name + "/query-grid").c_str(), BM_Query<true>, g);
     benchmark::RegisterBenchmark(("SdfGrid/" + name + "/query-tree").c_str(), BM_Query<false>, g);

@@ -32,6 +32,7 @@
 #include "core/data/catalog.h"
 #include "core/formats/contacts_file.h"
 #include "core/geometry/mesh_io.h"
+#include "core/geometry/inference_cloud.h"
 #include "core/geometry/surface_sampler.h"
 #include "core/model/checkpoint.h"
 #include "core/model/geomatch_net.h"
@@ -78,7 +79,7 @@ void BM_Predict(benchmark::State& state, PredictCase c) {
   GeoMatchNet net = MakeNet(&config);
   net->eval();
   const NetHand net_hand = MakeNetHand(*c.hand, *c.keypoints, "bench", config);
-  const NetObject net_object = MakeNetObject(c.object, SampleSurface(*c.mesh, 2048, 0).cloud, config);
+  const NetObject net_object = MakeNetObject(c.object, InferenceCloud(*c.mesh, {}, config.object_points), config);
   PredictOptions options;
   options.candidates = c.chains;
   IkOptions ik_options;
@@ -88,21 +89,20 @@ void BM_Predict(benchmark::State& state, PredictCase c) {
   for (auto _ : state) {
     const Prediction p = PredictContacts(net, net_hand, net_object, {0, 1, 2, 3}, options);
     auto t = std::chrono::steady_clock::now();
-    const SurfaceDistance surface(*c.mesh);
-    const SdfGrid grid(*c.mesh, surface, 0.003, kPenetrationGridMargin);
-    const TouchMeter touch(*c.hand, surface);
+    const PoseStepScene scene(*c.mesh);
+    const TouchMeter touch(*c.hand, scene.surface);
     setup_s.push_back(Seconds(t));
     t = std::chrono::steady_clock::now();
     double ik = 0;  // summed over the threads
     for (const ChosenPose& pose : SolveAndChooseEach(solver, &touch, PoseStepChains(p, c.chains, kNoContactWeight),
-                                                     {&surface, Bounds(*c.mesh).center(), &grid}, true, c.threads)) {
+                                                     scene.Object(), true, c.threads)) {
       ik += pose.ik_seconds;
     }
     const double pose_step = Seconds(t);
+    nodes.push_back(static_cast<double>(scene.grid.computed_nodes()));
     net_s.push_back(p.seconds);
     ik_s.push_back(ik);
     pose_s.push_back(pose_step);
-    nodes.push_back(static_cast<double>(grid.computed_nodes()));
   }
   state.counters["net_ms"] = 1000 * Median(net_s);
   state.counters["setup_ms"] = 1000 * Median(setup_s);

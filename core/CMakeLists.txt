@@ -28,6 +28,7 @@ endif()
 
 add_library(geomatch_geometry
   geometry/convex_hull.cpp
+  geometry/inference_cloud.cpp
   geometry/tri_mesh.cpp
   geometry/mesh_io.cpp
   geometry/primitives.cpp

@@ -11,6 +11,7 @@
 
 #include "app/cli_range.h"
 #include "app/cli_util.h"
+#include "core/geometry/inference_cloud.h"
 #include "app/command_table.h"
 #include "app/learn/learn_commands.h"
 #include "app/shake_report.h"
@@ -44,45 +45,6 @@ struct PredictArgs {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));  // pose-step threads
   uint64_t seed = 0;
 };
-
-// The object's cloud as the network sees it at inference: 2048 seeded surface samples, then
-// the paper's robustness edits (noise, table-top cut), then the first N points.
-PointCloud InferenceCloud(const TriMesh& mesh, const PredictArgs& a, int points) {
-  PointCloud cloud = SampleSurface(mesh, 2048, a.seed).cloud;
-  if (a.noise > 0) {
-    Rng rng(a.seed + 1);
-    for (int i = 0; i < cloud.Size(); ++i) {
-      for (int k = 0; k < 3; ++k) cloud.points(i, k) += a.noise * std::clamp(rng.Normal(), -1.0, 1.0);
-    }
-  }
-  if (a.partial) {
-    const double zmin = cloud.points.col(2).minCoeff(), zmax = cloud.points.col(2).maxCoeff();
-    const double cut = zmin + (zmax - zmin) / 6;
-    std::vector<int> keep;
-    for (int i = 0; i < cloud.Size(); ++i) {
-      if (cloud.points(i, 2) >= cut) keep.push_back(i);
-    }
-    PointCloud kept;
-    kept.points.resize(static_cast<Eigen::Index>(keep.size()), 3);
-    kept.normals.resize(static_cast<Eigen::Index>(keep.size()), 3);
-    for (size_t j = 0; j < keep.size(); ++j) {
-      kept.points.row(j) = cloud.points.row(keep[j]);
-      kept.normals.row(j) = cloud.normals.row(keep[j]);
-    }
-    // Refill to the size the model needs by repeating the kept points in order.
-    while (kept.Size() < points) {
-      const int extra = std::min(points - kept.Size(), static_cast<int>(keep.size()));
-      PointCloud grown;
-      grown.points.resize(kept.Size() + extra, 3);
-      grown.normals.resize(kept.Size() + extra, 3);
-      grown.points << kept.points, kept.points.topRows(extra);
-      grown.normals << kept.normals, kept.normals.topRows(extra);
-      kept = grown;
-    }
-    cloud = kept;
-  }
-  return cloud;
-}
 
 std::vector<int> ParseRanks(const std::string& topk) {
   std::vector<int> ranks;
@@ -183,7 +145,7 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   LoadCheckpoint(a.model, net);
   net->to(TrainingDevice());
   const NetHand net_hand = MakeNetHand(hand, checked.keypoints, checked.hash, header.config);
-  const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, a, header.config.object_points), header.config);
+  const NetObject net_object = MakeNetObject(a.object, InferenceCloud(mesh, {a.seed, a.noise, a.partial}, header.config.object_points), header.config);
   PredictOptions options;
   const std::optional<KeypointReach> reach =
       a.reach ? std::optional<KeypointReach>(ComputeKeypointReach(hand, checked.keypoints)) : std::nullopt;
@@ -197,14 +159,13 @@ void RunPredict(const PredictArgs& a, const DataRoot& root) {
   const Prediction p = PredictContacts(net, net_hand, net_object, ranks, options);
 
   // The pose step for each rank's chains (core/ik/pose_step.h); flagged contacts weigh 1 in IK.
-  const SurfaceDistance surface(mesh);
   IkOptions ik_options;
   ik_options.penetration = true;
   ik_options.palm_starts = !a.no_palm_starts;
   const IkSolver solver(hand, checked.keypoints, ik_options);
-  const TouchMeter touch_meter(hand, surface);
-  const SdfGrid grid(mesh, surface, 0.003, kPenetrationGridMargin);
-  const PoseStepObject object{&surface, Bounds(mesh).center(), a.penetration_field == "grid" ? &grid : nullptr};
+  const PoseStepScene scene(mesh);
+  const TouchMeter touch_meter(hand, scene.surface);
+  const PoseStepObject object = scene.Object(a.penetration_field == "grid");
   GraspsFile file;
   file.model = a.model;
   std::vector<const PredictedGrasp*> picked;

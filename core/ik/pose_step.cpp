@@ -10,6 +10,9 @@
 
 namespace geomatch {
 
+PoseStepScene::PoseStepScene(const TriMesh& mesh)
+    : surface(mesh), grid(mesh, surface, kPenetrationGridCell, kPenetrationGridMargin), centre(Bounds(mesh).center()) {}
+
 std::vector<ChosenPose> SolveAndChooseFirst(const IkSolver& solver, const TouchMeter* touch,
                                             const std::vector<ContactChain>& chains, const PoseStepObject& object,
                                             bool each_approach, const std::vector<size_t>& tries) {

@@ -8,7 +8,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/geometry/sdf_grid.h"
 #include "core/geometry/surface_distance.h"
+#include "core/geometry/tri_mesh.h"
 #include "core/ik/grasp_touch.h"
 #include "core/ik/ik_solver.h"
 
@@ -24,6 +26,22 @@ struct PoseStepObject {
   const SurfaceDistance* surface = nullptr;  // the penetration term and the touch choice
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the IK starts face it
   const SdfGrid* grid = nullptr;             // optional: that surface on a grid, for the penetration term
+};
+
+// The penetration term's grid cell (m).
+inline constexpr double kPenetrationGridCell = 0.003;
+
+// What the pose step reads of an object, made once per object: its surface distance, that
+// distance on a kPenetrationGridCell grid for IK's penetration term, and its bounds' centre.
+// predict, baseline and their benchmarks all make it here (the touch meter, which also needs
+// the hand, takes `surface`).
+struct PoseStepScene {
+  explicit PoseStepScene(const TriMesh& mesh);
+  SurfaceDistance surface;
+  SdfGrid grid;
+  Eigen::Vector3d centre;
+  // The view IK reads: with the grid, or with the surface's tree search alone.
+  PoseStepObject Object(bool use_grid = true) const { return {&surface, centre, use_grid ? &grid : nullptr}; }
 };
 
 struct ChosenPose {
