@@ -29,6 +29,7 @@ add_library(geomatch_render
   text.cpp
   plot.cpp
   renderer.cpp
+  label_layout.cpp
   ${embedded})
 target_include_directories(geomatch_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(geomatch_render

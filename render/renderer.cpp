@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "render/camera.h"
+#include "render/label_layout.h"
 #include "render/text.h"
 
 namespace geomatch::render {
@@ -268,12 +269,14 @@ void Renderer::DrawMeshes(const Scene& scene, const Eigen::Matrix4f& view, const
   }
 }
 
-void Renderer::DrawSpheres(const Scene& scene, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj) {
+void Renderer::DrawSpheres(const Scene& scene, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj,
+                           bool outlines) {
   std::vector<float> data;
   auto add = [&](const Eigen::Vector3f& p, float r, const Eigen::Vector3f& rgb, float a) {
     data.insert(data.end(), {p.x(), p.y(), p.z(), r, rgb.x(), rgb.y(), rgb.z(), a});
   };
   for (const PointSetDraw& set : scene.points) {
+    if (outlines) break;
     const float span = set.scalar_max - set.scalar_min;
     for (size_t i = 0; i < set.positions.size(); ++i) {
       if (i < set.scalars.size()) {
@@ -284,15 +287,21 @@ void Renderer::DrawSpheres(const Scene& scene, const Eigen::Matrix4f& view, cons
       }
     }
   }
-  for (const MarkerDraw& m : scene.markers) add(m.position, m.radius, m.color.head<3>(), 1);
+  for (const MarkerDraw& m : scene.markers) {
+    if (!outlines || m.outline_hidden) add(m.position, m.radius, m.color.head<3>(), 1);
+  }
   if (data.empty()) return;
   gl_.UseProgram(sphere_program_->id);
   SetMatrix(gl_, sphere_program_->Uniform("u_view"), view);
   SetMatrix(gl_, sphere_program_->Uniform("u_projection"), proj);
+  gl_.Uniform1f(sphere_program_->Uniform("u_ring"), outlines ? 1.0f : 0.0f);
+  // The outline pass goes over everything drawn so far, hidden or not.
+  if (outlines) gl_.Disable(GL_DEPTH_TEST);
   gl_.BindVertexArray(quad_vao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
   gl_.BufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
   gl_.DrawArraysInstanced(GL_TRIANGLES, 0, 6, static_cast<GLsizei>(data.size() / 8));
+  if (outlines) gl_.Enable(GL_DEPTH_TEST);
 }
 
 void Renderer::DrawLines(const Scene& scene, const Eigen::Matrix4f& view_proj) {
@@ -338,16 +347,17 @@ void Renderer::DrawLines(const Scene& scene, const Eigen::Matrix4f& view_proj) {
 
 void Renderer::DrawOverlay(const Scene& scene, const Eigen::Matrix4f& view_proj, int width, int height) {
   std::vector<OverlayVertex> v;
-  const Eigen::Vector4f white(1, 1, 1, 0.85f), ink(0.08f, 0.08f, 0.1f, 1);
-  for (const MarkerDraw& m : scene.markers) {
-    if (m.label.empty()) continue;
-    const Eigen::Vector4f clip = view_proj * m.position.homogeneous();
-    if (clip.w() <= 0) continue;
-    const float px = (clip.x() / clip.w() * 0.5f + 0.5f) * width + 8;
-    const float py = (0.5f - clip.y() / clip.w() * 0.5f) * height - 22;
-    AppendRect(v, px - 3, py - 3, px + TextWidth(m.label, 2) + 3, py + 17, white, white, white, white);
-    AppendText(v, m.label, px, py, 2, ink);
+  const Eigen::Vector4f ink(0.08f, 0.08f, 0.1f, 1);
+  // Labels keep off the colour bar and the texts (legends).
+  std::vector<LabelRect> keep_clear;
+  if (scene.colorbar) {
+    // The bar with its value labels (up to about 7 characters), and its title above.
+    const float title = TextWidth(scene.colorbar->title, 2);
+    keep_clear.push_back({{width - 150.0f, height * 0.2f - 10}, {150.0f, height * 0.6f + 20}});
+    keep_clear.push_back({{width - 36.0f - title, height * 0.2f - 30}, {title + 36.0f, 20.0f}});
   }
+  for (const TextDraw& t : scene.texts) keep_clear.push_back({t.pixel, {TextWidth(t.text, t.scale), 8 * t.scale}});
+  AppendMarkerLabels(v, scene.markers, view_proj, width, height, keep_clear);
   if (scene.colorbar) {
     const ColorBarDraw& bar = *scene.colorbar;
     const float x0 = width - 60.0f, x1 = width - 36.0f;
@@ -411,9 +421,10 @@ void Renderer::Draw(const Scene& scene, int width, int height) {
   const Eigen::Matrix4f view = ViewMatrix(scene.camera);
   const Eigen::Matrix4f proj = ProjectionMatrix(scene.camera, aspect);
   DrawMeshes(scene, view, proj, false);
-  DrawSpheres(scene, view, proj);
+  DrawSpheres(scene, view, proj, false);
   DrawLines(scene, proj * view);
   DrawMeshes(scene, view, proj, true);
+  DrawSpheres(scene, view, proj, true);
   DrawOverlay(scene, proj * view, width, height);
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, targets_->msaa_fbo);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, targets_->resolve_fbo);

@@ -46,7 +46,8 @@ class Renderer {
   void EnsureTargets(int width, int height);
   void Draw(const Scene& scene, int width, int height);
   void DrawMeshes(const Scene& scene, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj, bool transparent);
-  void DrawSpheres(const Scene& scene, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj);
+  // outlines: the outline pass of the markers that ask for one (MarkerDraw::outline_hidden).
+  void DrawSpheres(const Scene& scene, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj, bool outlines);
   void DrawLines(const Scene& scene, const Eigen::Matrix4f& view_proj);
   void DrawOverlay(const Scene& scene, const Eigen::Matrix4f& view_proj, int width, int height);
   GpuMesh& Upload(const std::shared_ptr<const MeshGeometry>& geometry);

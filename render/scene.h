@@ -52,6 +52,9 @@ struct MarkerDraw {
   Eigen::Vector4f color{0.95f, 0.2f, 0.2f, 1.0f};
   float radius = 0.005f;
   std::string label;  // drawn next to the marker, on top
+  // Also drawn as a ring over everything else (a pass without depth test), so a marker behind
+  // a mesh still shows where it is.
+  bool outline_hidden = false;
 };
 
 struct LineSetDraw {

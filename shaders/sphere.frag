@@ -5,6 +5,7 @@ flat in vec3 v_center_view;
 flat in float v_radius;
 flat in vec4 v_color;
 uniform mat4 u_projection;
+uniform float u_ring;  // 1: the outline pass, a ring at the silhouette in the marker's colour
 out vec4 frag_color;
 
 void main() {
@@ -12,6 +13,14 @@ void main() {
   float b = dot(d, v_center_view);
   float disc = b * b - dot(v_center_view, v_center_view) + v_radius * v_radius;
   if (disc < 0.0) discard;
+  if (u_ring > 0.5) {
+    // How far from the centre the ray passes, as a fraction of the radius: 1 at the silhouette.
+    float r = sqrt(max(dot(v_center_view, v_center_view) - b * b, 0.0)) / v_radius;
+    if (r < 0.7) discard;
+    frag_color = r > 0.9 ? vec4(0.05, 0.05, 0.07, 1.0) : vec4(v_color.rgb, 1.0);
+    gl_FragDepth = 0.0;
+    return;
+  }
   vec3 hit = d * (b - sqrt(disc));
   vec3 n = (hit - v_center_view) / v_radius;
   vec4 clip = u_projection * vec4(hit, 1.0);

@@ -14,6 +14,7 @@
 #include "core/hand/keypoints.h"
 #include "core/hand/kinematics.h"
 #include "render/camera.h"
+#include "render/label_layout.h"
 #include "render/plot.h"
 #include "render/renderer.h"
 #include "tests/test_util.h"
@@ -222,6 +223,53 @@ TEST_F(RenderTest, EveryDataHandRendersAtRest) {
     const double coverage = Coverage(image);
     EXPECT_GT(coverage, 0.08) << info.name;
     EXPECT_LT(coverage, 0.9) << info.name;
+  }
+}
+
+// A marker behind an opaque box: hidden, unless it asks for its outline, which shows through.
+TEST_F(RenderTest, HiddenMarkersShowTheirOutlineThroughMeshes) {
+  auto count_blue = [](const Image& image) {
+    int n = 0;
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const uint8_t* p = image.Pixel(x, y);
+        n += p[2] > 200 && p[0] < 60 && p[1] < 90;
+      }
+    }
+    return n;
+  };
+  auto shoot = [&](bool outline) {
+    render::Scene scene;
+    app::AddObject(scene, app::ToGeometry(LoadMesh(ResolveObject("box", std::nullopt))));
+    render::MarkerDraw m;
+    m.position = Eigen::Vector3f(0, 0.06f, 0);  // behind the 5 cm box, seen from the front (-y)
+    m.radius = 0.008f;
+    m.color = Eigen::Vector4f(0.05f, 0.15f, 1, 1);
+    m.outline_hidden = outline;
+    scene.markers.push_back(m);
+    return Shoot(scene, "front");
+  };
+  const Image hidden = shoot(false), outlined = shoot(true);
+  Keep(outlined, "hidden_marker_outline");
+  EXPECT_EQ(count_blue(hidden), 0);
+  EXPECT_GT(count_blue(outlined), 30);
+}
+
+TEST(LabelLayout, OverlappingLabelsAreNudgedApart) {
+  const std::vector<render::LabelBox> boxes = {{{100, 100}, {40, 20}}, {{104, 102}, {40, 20}},
+                                               {{102, 98}, {60, 20}}, {{300, 300}, {40, 20}}};
+  const std::vector<Eigen::Vector2f> at = render::PlaceLabels(boxes);
+  ASSERT_EQ(at.size(), boxes.size());
+  EXPECT_TRUE(at[0].isApprox(Eigen::Vector2f(105, 75)));  // the first keeps its spot
+  EXPECT_TRUE(at[3].isApprox(Eigen::Vector2f(305, 275)));  // far from the others: untouched
+  for (size_t i = 0; i < at.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      const bool apart = at[i].x() >= at[j].x() + boxes[j].size.x() || at[j].x() >= at[i].x() + boxes[i].size.x() ||
+                         at[i].y() >= at[j].y() + boxes[j].size.y() || at[j].y() >= at[i].y() + boxes[i].size.y();
+      EXPECT_TRUE(apart) << "labels " << j << " and " << i << " overlap";
+    }
+    // Nudged, not sent away: within a few label heights of the marker.
+    EXPECT_LT((at[i] - boxes[i].anchor).norm(), 120) << i;
   }
 }
 
