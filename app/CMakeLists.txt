@@ -34,8 +34,15 @@ add_library(geomatch_inspector_state
   inspector/keypoint_editor.cpp
   inspector/inspector_state.cpp
   inspector/inspector_annotation.cpp
+  inspector/inspector_scene.cpp
+  inspector/inspector_grasps.cpp
+  inspector/grasp_table.cpp
+  inspector/grasp_explain.cpp
+  inspector/grasp_overlay.cpp
+  inspector/shake_runner.cpp
   inspector/recent_files.cpp)
-target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik geomatch_sim)
+target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik geomatch_sim
+  geomatch_eval)
 
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)

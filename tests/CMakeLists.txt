@@ -70,7 +70,7 @@ target_compile_options(test_model PRIVATE -g0)
 # Rendering runs on Mesa's llvmpipe JIT, which the sanitizers do not cover: label "render".
 if(NOT GEOMATCH_SANITIZE)
   geomatch_add_test(test_inspector_state LABEL render SOURCES app/test_inspector_state.cpp
-    LIBS geomatch_inspector_state)
+    app/test_inspector_grasps.cpp LIBS geomatch_inspector_state)
   target_compile_definitions(test_inspector_state PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The real app under a virtual display: start on a bundled hand, run frames, screenshot.
   add_executable(check_png render/check_png.cpp)

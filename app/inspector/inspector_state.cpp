@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "app/inspector/inspector_grasp_parts.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/formats/likelihood_maps_file.h"
@@ -16,20 +17,43 @@ namespace fs = std::filesystem;
 
 InspectorState::InspectorState(DataRoot data) : data_(std::move(data)) {}
 
+InspectorState::~InspectorState() = default;
+
+const InspectorState::CachedHand& InspectorState::CacheHand(const std::string& ref, bool reload) {
+  auto it = hand_cache_.find(ref);
+  if (it != hand_cache_.end() && !reload) return it->second;
+  auto hand = std::make_shared<const HandModel>(geomatch::LoadHand(ref, data_));
+  CachedHand cached{hand, SampleHandCloud(*hand, RestPose(*hand), kHandCloudSize, kHandCloudSeed),
+                    std::make_shared<const HandDrawable>(*hand)};
+  return hand_cache_[ref] = std::move(cached);
+}
+
+const InspectorState::CachedObject& InspectorState::CacheObject(const std::string& name, bool reload) {
+  auto it = object_cache_.find(name);
+  if (it != object_cache_.end() && !reload) return it->second;
+  auto mesh = std::make_shared<const TriMesh>(LoadMesh(ResolveObject(name, data_)));
+  CachedObject cached{mesh, ToGeometry(*mesh)};
+  return object_cache_[name] = std::move(cached);
+}
+
 void InspectorState::LoadHand(const std::string& name_or_urdf, bool discard_edits) {
+  UseHand(name_or_urdf, /*reload=*/true, discard_edits);
+  selected_row_ = -1;  // the table's grasp is no longer what is shown
+}
+
+void InspectorState::UseHand(const std::string& ref, bool reload, bool discard_edits) {
   if (hand_ && editor_.Dirty() && !discard_edits) {
     throw Error("unsaved keypoint edits for " + hand_->name() + ": save them first, or discard them");
   }
-  HandModel hand = geomatch::LoadHand(name_or_urdf, data_);
-  HandCloud cloud = SampleHandCloud(hand, RestPose(hand), kHandCloudSize, kHandCloudSeed);
-  hand_ = std::move(hand);
-  cloud_ = std::move(cloud);
-  hand_drawable_ = std::make_unique<HandDrawable>(*hand_);
+  const CachedHand& cached = CacheHand(ref, reload);
+  hand_ = cached.model;
+  cloud_ = cached.cloud;
+  hand_drawable_ = cached.drawable;
+  hand_key_ = ref;
   joints_ = hand_->RestJoints();
   base_ = Eigen::Isometry3d::Identity();
   ClearIk();
   ClearShake();
-  sim_hand_.reset();
   heatmap_.reset();
   labels_.reset();
   dataset_grasp_ = nullptr;
@@ -44,12 +68,16 @@ void InspectorState::LoadHand(const std::string& name_or_urdf, bool discard_edit
 }
 
 void InspectorState::LoadObject(const std::string& name_or_mesh) {
-  auto mesh = std::make_shared<const TriMesh>(LoadMesh(ResolveObject(name_or_mesh, data_)));
-  object_ = ToGeometry(*mesh);
-  object_mesh_ = std::move(mesh);
+  UseObject(name_or_mesh, /*reload=*/true);
+  selected_row_ = -1;
+}
+
+void InspectorState::UseObject(const std::string& name_or_mesh, bool reload) {
+  const CachedObject& cached = CacheObject(name_or_mesh, reload);
+  object_ = cached.geometry;
+  object_mesh_ = cached.mesh;
   object_distance_.reset();
   painted_.reset();
-  sim_object_.reset();
   ClearShake();
   heatmap_.reset();
   labels_.reset();
@@ -81,7 +109,7 @@ void InspectorState::OpenFile(const fs::path& path) {
 
 
 std::vector<Eigen::Isometry3d> InspectorState::Transforms() const {
-  if (ShowingShake()) return FrameAt(*shake_, shake_time).links;
+  if (ShowingShake()) return FrameAt(recording_->result, shake_time).links;
   return LinkTransforms(*hand_, MakePose(*hand_, base_, joints_));
 }
 
@@ -162,12 +190,12 @@ void InspectorState::SetEngine(Engine engine) {
 void InspectorState::RunShake() {
   if (!hand_) throw Error("no hand loaded");
   if (!object_mesh_) throw Error("the shake test needs an object: load one");
-  if (!sim_hand_) sim_hand_ = PrepareSimHand(*hand_);
-  if (!sim_object_) sim_object_ = MakeSimObject(object_name_, *object_mesh_);
-  shake_ = RunShakeTest(*sim_hand_, *sim_object_, MakePose(*hand_, base_, joints_), shake_options_, /*record=*/true);
+  RequestRecording(MakePose(*hand_, base_, joints_), std::max(selected_row_, 0));
+  WaitForRecordings();
+  if (!recording_) throw Error(recording_error_.empty() ? "the shake test did not finish" : recording_error_);
   shake_time = 0;
   shake_view = true;
-  const ShakeResult& r = *shake_;
+  const ShakeResult& r = recording_->result;
   char text[200];
   std::snprintf(text, sizeof text, "shake test: %s%s (%.2f s wall, %zu frames)", r.success ? "held" : "FAILED: ",
                 r.success ? "" : r.failure.c_str(), r.seconds, r.frames.size());
@@ -175,13 +203,16 @@ void InspectorState::RunShake() {
 }
 
 void InspectorState::ClearShake() {
-  shake_.reset();
+  recording_.reset();
+  recording_request_ = 0;  // a test still running is of another pose: its recording is dropped
+  recording_error_.clear();
   shake_time = 0;
 }
 
 double InspectorState::ShakeDisplacementNow() const {
-  if (!shake_ || shake_->frames.empty()) return 0;
-  return (FrameAt(*shake_, shake_time).object.translation() - shake_->frames.front().object.translation()).norm();
+  const ShakeResult* r = shake();
+  if (!r || r->frames.empty()) return 0;
+  return (FrameAt(*r, shake_time).object.translation() - r->frames.front().object.translation()).norm();
 }
 
 void InspectorState::OpenDataset(const fs::path& dir) {
@@ -193,6 +224,7 @@ void InspectorState::OpenDataset(const fs::path& dir) {
   label_source_.reset();
   labels_.reset();
   heatmap_.reset();
+  GraspsFromDataset();
   message_ = "opened data set " + dir.string() + ": " + std::to_string(dataset_->manifest().hands.size()) + " hand(s), " +
              std::to_string(dataset_->manifest().objects.size()) + " object(s), " + std::to_string(kept) + " kept grasps";
 }
@@ -203,12 +235,13 @@ void InspectorState::ShowDatasetGrasp(const std::string& hand, const std::string
   if (kept.empty()) throw Error("the data set has no kept grasps of '" + hand + "' on '" + object + "'");
   index = std::clamp(index, 0, static_cast<int>(kept.size()) - 1);
   const GraspRecord& r = *kept[index];
+  selected_row_ = -1;  // SelectGrasp sets it again when the table chose this grasp
   if (!hand_ || hand_->name() != hand) {
     const std::string& source = dataset_->manifest().hands.at(hand).source;
-    LoadHand(source.empty() ? hand : ResolveHandRef(source, dataset_->dir() / "manifest.json"));
+    UseHand(source.empty() ? hand : ResolveHandRef(source, dataset_->dir() / "manifest.json"), false, false);
   }
   const std::string& source = dataset_->manifest().objects.at(object).source;
-  if (object_name_ != source) LoadObject(source);
+  if (object_name_ != source) UseObject(source, false);
   SetPoseJson(nlohmann::json({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())}}).dump());
   // Labels from the keypoints the data set was made with, on its own object cloud; both are
   // read once per hand and object, not at every step.
@@ -344,130 +377,34 @@ void InspectorState::SetPoseJson(const std::string& text) {
     throw Error("pasted pose is not JSON");
   }
   const nlohmann::json& q = j.is_object() && j.contains("q") ? j["q"] : j;
-  if (!q.is_array() || static_cast<int>(q.size()) != PoseSize(*hand_)) {
-    throw Error("pasted pose needs " + std::to_string(PoseSize(*hand_)) + " numbers for " + hand_->name());
-  }
+  if (!q.is_array()) throw Error("pasted pose needs " + std::to_string(PoseSize(*hand_)) + " numbers for " + hand_->name());
   Eigen::VectorXd values(q.size());
   for (size_t i = 0; i < q.size(); ++i) {
     if (!q[i].is_number()) throw Error("pasted pose has a non-number at " + std::to_string(i));
     values[i] = q[i].get<double>();
   }
-  if (!values.allFinite()) throw Error("pasted pose has non-finite values");
-  if (values.segment<3>(kPoseRotation).norm() < 1e-9 || values.segment<3>(kPoseRotation + 3).norm() < 1e-9) {
-    throw Error("pasted pose has a zero rotation column");
-  }
+  CheckShownPose(values, "pasted pose");
   base_ = BaseTransform(values);
   ClearShake();
   for (int d = 0; d < hand_->NumDof(); ++d) SetJoint(d, values[kPoseJoints + d]);
   message_ = "pose pasted";
 }
 
-void InspectorState::FitView(float aspect) { camera.Fit(render::SceneBounds(BuildScene()), aspect); }
-
-std::shared_ptr<const render::MeshGeometry> InspectorState::PaintedObject() const {
-  if (!painted_ || painted_values_ != heatmap_->values) {
-    painted_ = PaintedGeometry(*object_mesh_, heatmap_->points, heatmap_->values, render::Colormap::kViridis);
-    painted_values_ = heatmap_->values;
+void InspectorState::CheckShownPose(const Eigen::VectorXd& values, const std::string& what) const {
+  if (values.size() != PoseSize(*hand_)) {
+    throw Error(what + " needs " + std::to_string(PoseSize(*hand_)) + " numbers for " + hand_->name());
   }
-  return painted_;
+  if (!values.allFinite()) throw Error(what + " has non-finite values");
+  if (values.segment<3>(kPoseRotation).norm() < 1e-9 || values.segment<3>(kPoseRotation + 3).norm() < 1e-9) {
+    throw Error(what + " has a zero rotation column");
+  }
 }
 
-render::Scene InspectorState::BuildScene() const {
-  render::Scene scene;
-  scene.camera = camera.ToCamera();
-  const bool painted = paint_heatmap && heatmap_ && !heatmap_->values.empty() && object_mesh_ && show_object;
-  if (object_ && show_object) {
-    if (painted) {
-      AddPaintedObject(scene, PaintedObject(), heatmap_->values, render::Colormap::kViridis, heatmap_->title,
-                       hand_ ? 0.9f : 1.0f);
-    } else {
-      AddObject(scene, object_, hand_ ? 0.9f : 1.0f);
-    }
-    if (ShowingShake()) {
-      // The object where the recording has it, and the path its origin took up to now.
-      const ShakeFrame& now = FrameAt(*shake_, shake_time);
-      scene.meshes.back().model = now.object.matrix().cast<float>();
-      render::LineSetDraw path;
-      path.color = Eigen::Vector4f(0.85f, 0.1f, 0.55f, 1);
-      for (size_t i = 1; i < shake_->frames.size() && shake_->frames[i].time <= now.time; ++i) {
-        path.points.push_back(shake_->frames[i - 1].object.translation().cast<float>());
-        path.points.push_back(shake_->frames[i].object.translation().cast<float>());
-      }
-      if (!path.points.empty()) scene.lines.push_back(std::move(path));
-      char text[120];
-      std::snprintf(text, sizeof text, "t = %.2f s  %s  object moved %.1f mm", now.time,
-                    PhaseAt(shake_options_, now.time).c_str(), 1000 * ShakeDisplacementNow());
-      scene.texts.push_back({text, {12, 10}});
-    }
-  }
-  if (heatmap_ && show_object && !painted) {
-    const Eigen::Vector3d extent = heatmap_->points.colwise().maxCoeff() - heatmap_->points.colwise().minCoeff();
-    AddHeatmap(scene, heatmap_->points, heatmap_->values, render::Colormap::kViridis, heatmap_->title,
-               static_cast<float>(std::max(extent.norm(), 1e-3) * 0.007));
-  }
-  if (!prediction_markers_.empty()) {
-    const render::Bounds3f b = render::SceneBounds(scene);
-    for (const auto& [vertex, label] : prediction_markers_) {
-      render::MarkerDraw m;
-      m.position = prediction_points_.row(vertex).transpose().cast<float>();
-      m.label = label;
-      m.color = Eigen::Vector4f(0.95f, 0.45f, 0.1f, 1);
-      m.radius = 0.012f * (b.max - b.min).norm();
-      scene.markers.push_back(m);
-    }
-  }
-  if (!hand_) return scene;
-  const auto T = Transforms();
-  hand_drawable_->Draw(scene, T, show_cloud ? 0.55f : 1.0f);
-  const render::Bounds3f b = render::SceneBounds(scene);
-  const float size = (b.max - b.min).norm();
-  if (show_cloud) {
-    const PointCloud cloud = HandCloudInWorld(cloud_, T);
-    render::PointSetDraw points;
-    for (int i = 0; i < cloud.Size(); ++i) points.positions.push_back(cloud.points.row(i).transpose().cast<float>());
-    points.radius = 0.004f * size;
-    points.color = Eigen::Vector4f(0.15f, 0.3f, 0.55f, 1);
-    scene.points.push_back(std::move(points));
-  }
-  if (show_keypoints) {
-    auto marker = [&](const LinkPoint& p, const std::string& label, const Eigen::Vector4f& color, float r) {
-      render::MarkerDraw m;
-      m.position = (T[hand_->LinkIndex(p.link)] * p.p_link).cast<float>();
-      m.label = label;
-      m.color = color;
-      m.radius = r * size;
-      scene.markers.push_back(m);
-    };
-    const auto& a = editor_.annotation();
-    for (int i = 0; i < kNumKeypoints; ++i) {
-      if (!a.slots[i]) continue;
-      const bool selected = !pick_palm && i == selected_slot;
-      marker(*a.slots[i], std::to_string(i), selected ? Eigen::Vector4f(1, 0.8f, 0.1f, 1) : Eigen::Vector4f(0.92f, 0.18f, 0.15f, 1),
-             selected ? 1.33f * kKeypointMarkerRadius : kKeypointMarkerRadius);
-    }
-    if (a.palm) marker(*a.palm, "palm", Eigen::Vector4f(0.2f, 0.75f, 0.3f, 1), pick_palm ? 0.016f : 0.012f);
-  }
-  if (ik_targets_) {
-    // Targets in blue, each joined to its keypoint by a line: the residuals, seen.
-    const Eigen::VectorXd errors = IkErrors();
-    render::LineSetDraw residuals;
-    residuals.color = Eigen::Vector4f(0.2f, 0.45f, 1.0f, 1);
-    for (int i = 0; i < kNumKeypoints; ++i) {
-      render::MarkerDraw m;
-      m.position = ik_targets_->row(i).transpose().cast<float>();
-      m.label = "T" + std::to_string(i);
-      m.color = Eigen::Vector4f(0.2f, 0.45f, 1.0f, 1);
-      m.radius = 0.008f * size;
-      scene.markers.push_back(m);
-      if (errors.size() == kNumKeypoints && editor_.annotation().slots[i]) {
-        const LinkPoint& p = *editor_.annotation().slots[i];
-        residuals.points.push_back(m.position);
-        residuals.points.push_back((T[hand_->LinkIndex(p.link)] * p.p_link).cast<float>());
-      }
-    }
-    if (!residuals.points.empty()) scene.lines.push_back(std::move(residuals));
-  }
-  return scene;
+void InspectorState::ShowPose(const Eigen::VectorXd& q) {
+  CheckShownPose(q, "the grasp's pose");
+  base_ = BaseTransform(q);
+  joints_ = q.tail(hand_->NumDof());  // as tested, not clamped to the limits
+  ClearShake();
 }
 
 }  // namespace geomatch::app

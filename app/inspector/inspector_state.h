@@ -3,12 +3,16 @@
 // pose, the keypoint annotation, the camera, and the commands the GUI's buttons call. Tests
 // drive this class directly. Commands throw geomatch::Error on bad input; the GUI shows it.
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/inspector/grasp_overlay.h"
+#include "app/inspector/grasp_table.h"
 #include "app/inspector/keypoint_editor.h"
+#include "app/inspector/shake_runner.h"
 #include "app/scene_builder.h"
 #include "core/data/catalog.h"
 #include "core/data/contact_labels.h"
@@ -29,6 +33,7 @@ inline constexpr float kKeypointMarkerRadius = 0.012f;
 class InspectorState {
  public:
   explicit InspectorState(DataRoot data);
+  ~InspectorState();  // waits for a background test still running
 
   // --- loading
   // Throws geomatch::Error, changing nothing, while the keypoint annotation has unsaved edits,
@@ -91,10 +96,12 @@ class InspectorState {
 
   // --- shake test (docs/PROTOCOL.md, "Evaluation protocol") of the current pose on the loaded object,
   // recorded so it can be played back: while shake_view is on, the scene shows the recorded
-  // state at shake_time instead of the current pose.
+  // state at shake_time instead of the current pose. RunShake waits for it; a grasp chosen in
+  // the table is tested in the background (PollRecordings takes the recording when it is ready).
   void RunShake();
   void ClearShake();
-  const std::optional<ShakeResult>& shake() const { return shake_; }
+  const ShakeResult* shake() const { return recording_ ? &recording_->result : nullptr; }
+  const Recording* recording() const { return recording_.get(); }
   const SimOptions& shake_options() const { return shake_options_; }
   // The physics test RunShake runs (clears a recording made with the other).
   void SetProtocol(Protocol protocol);
@@ -103,8 +110,58 @@ class InspectorState {
   bool shake_view = true;
   // Object displacement (m) from its start to the frame at shake_time.
   double ShakeDisplacementNow() const;
-  bool ShowingShake() const { return shake_ && shake_view && !shake_->frames.empty(); }
+  bool ShowingShake() const { return recording_ && shake_view && !recording_->result.frames.empty(); }
 
+  // --- grasps: a grasps file (predict, baseline, `grasps join`) with its eval report when there
+  // is one, or the kept grasps of the open data set, as a table. Choosing a row shows its hand,
+  // object and pose at once (each hand and object loaded once) and re-runs its test in the
+  // background under the report's protocol, engine and settings, for the recording.
+  // Throws geomatch::Error for a report of another batch of grasps.
+  void OpenGrasps(const std::filesystem::path& grasps, const std::filesystem::path& report = {});
+  bool has_grasps() const { return grasp_source_ != nullptr; }
+  bool grasps_from_dataset() const;
+  const GraspTable& grasps() const { return table_; }
+  void SortGrasps(GraspColumn column, bool ascending);
+  void FilterGrasps(const GraspFilter& filter);
+  void SelectGrasp(int row);  // a position in grasps().rows()
+  void StepGrasp(int delta);  // to the next (delta > 0) or previous visible row
+  int selected_grasp() const { return selected_row_; }
+  // The report's record of the selected grasp (nullptr without a report or a selection).
+  const GraspOutcome* SelectedOutcome() const;
+  // Why the selected grasp failed or how it held, in words (grasp_explain.h).
+  std::vector<std::string> Explain() const;
+  const SimOptions& grasp_options() const;  // the test the report was made with
+  bool record_on_select = true;             // off: choosing a row runs no test (benchmarks)
+
+  // The background tests: PollRecordings takes finished ones (call it every frame);
+  // WaitForRecordings blocks until none is queued or running, then polls.
+  void PollRecordings();
+  void WaitForRecordings();
+  enum class RecordingState { kNone, kRunning, kReady, kFailed };
+  RecordingState recording_state() const;
+  static const char* RecordingStateName(RecordingState state);  // "none", "running", ...
+  // Moves the recording's time to where it went wrong: the start of the push or trial that lost
+  // the object (or blew up), the first step for the penetration gate, the settled grasp (after
+  // the settle, or at the first gravity trial's end) when it held.
+  void ShowFailureMoment();
+
+  // --- side by side: a second grasp (or the same one under another engine) in a second view
+  // with the same camera and recording time.
+  void SetCompare(int row, Engine engine);
+  void ClearCompare();
+  bool comparing() const { return compare_ != nullptr; }
+  int compare_row() const;
+  Engine compare_engine() const;
+  RecordingState compare_state() const;
+  const Recording* compare_recording() const;
+  std::vector<std::string> ExplainCompare() const;
+  render::Scene BuildCompareScene() const;
+  PhysicsOverlays overlays;
+  // Newtons per cm of the force arrows, one scale for both views.
+  double NewtonsPerCm() const;
+  // What is shown, as JSON, for scripted tests (--state-file): the table's size and filter, the
+  // chosen grasp and why it failed, the recording's state, the scene's captions and labels.
+  nlohmann::json Summary() const;
   // --- data set browser (a folder from `geomatch synth`): step through the kept grasps of a
   // hand on an object; the hand is posed at the grasp, the object's cloud shows the grasp's
   // contact-map labels (docs/PROTOCOL.md, "Contact labels") as a heatmap.
@@ -159,9 +216,30 @@ class InspectorState {
 
  private:
   std::vector<Eigen::Isometry3d> Transforms() const;
+  // Throws unless `values` is a pose of the loaded hand (size, finite, rotation columns).
+  void CheckShownPose(const Eigen::VectorXd& values, const std::string& what) const;
+  void ShowPose(const Eigen::VectorXd& q);
   DataRoot data_;
-  std::optional<HandModel> hand_;
-  std::unique_ptr<HandDrawable> hand_drawable_;
+  // Hands and objects loaded once each (by the name or path they were loaded with), so that
+  // stepping through grasps only poses them.
+  struct CachedHand {
+    std::shared_ptr<const HandModel> model;
+    HandCloud cloud;
+    std::shared_ptr<const HandDrawable> drawable;
+  };
+  struct CachedObject {
+    std::shared_ptr<const TriMesh> mesh;
+    std::shared_ptr<const render::MeshGeometry> geometry;
+  };
+  const CachedHand& CacheHand(const std::string& ref, bool reload);
+  const CachedObject& CacheObject(const std::string& name, bool reload);
+  void UseHand(const std::string& ref, bool reload, bool discard_edits);
+  void UseObject(const std::string& name, bool reload);
+  std::map<std::string, CachedHand> hand_cache_;
+  std::map<std::string, CachedObject> object_cache_;
+  std::string hand_key_;  // the cache key of the hand shown
+  std::shared_ptr<const HandModel> hand_;
+  std::shared_ptr<const HandDrawable> hand_drawable_;
   HandCloud cloud_;
   Eigen::VectorXd joints_;
   Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();
@@ -173,10 +251,20 @@ class InspectorState {
   std::optional<Eigen::Matrix<double, kNumKeypoints, 3>> ik_normals_;  // from a contacts file: palm starts
   std::optional<IkResult> ik_result_;
   int ik_version_ = 0;
-  std::optional<SimHand> sim_hand_;  // built on the first shake test of a hand
-  std::optional<SimObject> sim_object_;     // built on first shake test with an object
   SimOptions shake_options_ = ProtocolOptions(Protocol::kGenDexGrasp);
-  std::optional<ShakeResult> shake_;
+  ShakeRunner runner_;
+  std::shared_ptr<const Recording> recording_;
+  uint64_t recording_request_ = 0;  // the background test whose recording the main view waits for
+  std::string recording_error_;
+  void RequestRecording(const Eigen::VectorXd& q, int index);
+  // The grasps table's source: the entries (hand refs as LoadHand takes them) and their records.
+  struct GraspSource;
+  std::unique_ptr<GraspSource> grasp_source_;
+  GraspTable table_;
+  int selected_row_ = -1;
+  void SetGraspSource(std::unique_ptr<GraspSource> source);
+  struct CompareView;
+  std::unique_ptr<CompareView> compare_;
   std::optional<GraspDataset> dataset_;
   const GraspRecord* dataset_grasp_ = nullptr;
   struct LabelSource {  // what the labels of one hand on one object of the data set need
@@ -195,6 +283,7 @@ class InspectorState {
   mutable std::shared_ptr<const render::MeshGeometry> painted_;
   mutable std::vector<float> painted_values_;
   void UpdateLabelHeatmap();
+  void GraspsFromDataset();  // the open data set's kept grasps become the grasps table
   struct PredictedSteps {
     int rank = 0;
     std::array<int, kNumKeypoints> vertex{};

@@ -311,6 +311,12 @@ TEST(InspectorState, BrowsesADataSetWithItsContactLabels) {
   EXPECT_THROW(s.ShowDatasetGrasp("gripper2", "box", 0), Error);  // nothing open
   s.OpenDataset(dir.path());
   EXPECT_NE(s.message().find("1 kept grasps"), std::string::npos) << s.message();
+  // The grasps table lists the kept grasps with their stored test results.
+  EXPECT_TRUE(s.grasps_from_dataset());
+  ASSERT_EQ(s.grasps().rows().size(), 1u);
+  ASSERT_TRUE(s.grasps().rows()[0].held);
+  EXPECT_TRUE(*s.grasps().rows()[0].held);
+  EXPECT_EQ(s.grasps().rows()[0].object, "box");
   EXPECT_THROW(s.ShowDatasetGrasp("gripper3", "box", 0), Error);
   s.ShowDatasetGrasp("gripper2", "box", 5);  // clamped to the one grasp
   ASSERT_TRUE(s.dataset_grasp());
@@ -329,6 +335,12 @@ TEST(InspectorState, BrowsesADataSetWithItsContactLabels) {
   const render::Scene scene = s.BuildScene();
   ASSERT_TRUE(scene.colorbar);
   EXPECT_NE(scene.colorbar->title.find("keypoint 0"), std::string::npos);
+  // Choosing the table's row shows the same grasp, with its labels.
+  s.record_on_select = false;
+  s.SelectGrasp(0);
+  EXPECT_EQ(s.selected_grasp(), 0);
+  EXPECT_EQ(s.dataset_grasp(), &s.dataset()->records()[0]);
+  EXPECT_TRUE(s.labels());
 }
 
 TEST(InspectorState, StepsThroughAPredictionKeypointByKeypoint) {
