@@ -47,7 +47,8 @@ target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
 pkg_check_modules(GLFW_APP REQUIRED IMPORTED_TARGET glfw3)
-add_executable(geomatch-inspector inspector/inspector_main.cpp inspector/inspector_gui.cpp inspector/inspector_panels.cpp)
+add_executable(geomatch-inspector inspector/inspector_main.cpp inspector/inspector_gui.cpp inspector/inspector_panels.cpp
+  inspector/inspector_grasp_panel.cpp)
 target_include_directories(geomatch-inspector PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 target_link_libraries(geomatch-inspector PRIVATE geomatch_inspector_state CLI11::CLI11 ${IMGUI_LIBRARY}
   PkgConfig::GLFW_APP ${STB_LIBRARY} ${CMAKE_DL_LIBS})

@@ -89,6 +89,12 @@ if(NOT GEOMATCH_SANITIZE)
                      -DCHECK=$<TARGET_FILE:check_png> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/inspector_shot.png
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_inspector_gui.cmake)
     set_tests_properties(Inspector.StartsRunsFramesAndScreenshots.xvfb PROPERTIES LABELS "e2e;render")
+    # The grasp debugger driven with keys (xdotool) on an eval of 304 bundled-hand grasps.
+    add_test(NAME Inspector.DebugsAFailedGraspWithKeys.xvfb
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/run_inspector_debug_gui.sh $<TARGET_FILE:geomatch>
+                     $<TARGET_FILE:geomatch-inspector> $<TARGET_FILE:check_png> ${CMAKE_CURRENT_BINARY_DIR}/inspector_debug)
+    set_tests_properties(Inspector.DebugsAFailedGraspWithKeys.xvfb PROPERTIES LABELS "e2e;render" SKIP_RETURN_CODE 77
+                         TIMEOUT 600)
   endif()
 
   geomatch_add_test(test_cli LABEL e2e SOURCES app/test_cli.cpp LIBS geomatch_render)

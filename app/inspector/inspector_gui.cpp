@@ -15,6 +15,7 @@
 
 #include "app/inspector/inspector_state.h"
 #include "app/inspector/recent_files.h"
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "render/gl_context.h"
@@ -43,6 +44,12 @@ std::string Signature(const Gui& gui) {
   sig += "ds" + std::to_string(s.dataset_grasp() ? s.dataset_grasp()->attempt : -1) + "/" +
          std::to_string(s.label_keypoint()) + (s.heatmap() ? "h" : "") + ",";
   if (s.shake()) sig += "shake" + std::to_string(s.shake()->seconds) + std::to_string(s.shake_time) + std::to_string(s.shake_view);
+  // A recording that arrives, the overlays' switches and view B change the picture too.
+  const PhysicsOverlays& o = s.overlays;
+  sig += "rec" + std::to_string(reinterpret_cast<uintptr_t>(s.recording())) + std::to_string(o.contacts) +
+         std::to_string(o.forces) + std::to_string(o.cones) + std::to_string(o.trails) + std::to_string(o.penetration) +
+         "cmp" + std::to_string(s.compare_row()) + std::to_string(reinterpret_cast<uintptr_t>(s.compare_recording())) +
+         std::to_string(static_cast<int>(s.compare_state()));
   sig += std::to_string(s.editor().version()) + "|" + std::to_string(s.selected_slot) + s.object_name() +
          std::to_string(s.pick_palm) + std::to_string(s.show_cloud) + std::to_string(s.show_keypoints) +
          std::to_string(s.show_object) + std::to_string(s.paint_heatmap) + std::to_string(gui.view_w) + "x" + std::to_string(gui.view_h) +
@@ -50,10 +57,42 @@ std::string Signature(const Gui& gui) {
   return sig;
 }
 
+// Orbit, pan and zoom the camera (shared by both views) with the mouse over the last image.
+bool CameraInput(Gui& gui) {
+  if (!ImGui::IsItemHovered()) return false;
+  InspectorState& s = gui.state;
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.MouseWheel != 0) s.camera.Zoom(std::pow(0.88f, io.MouseWheel));
+  const bool pan = ImGui::IsMouseDragging(ImGuiMouseButton_Middle) ||
+                   (ImGui::IsMouseDragging(ImGuiMouseButton_Left) && io.KeyShift);
+  if (pan) {
+    s.camera.Pan(io.MouseDelta.x / gui.view_w, io.MouseDelta.y / gui.view_h);
+  } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
+    s.camera.Orbit(-io.MouseDelta.x * 0.01f, io.MouseDelta.y * 0.01f);
+  }
+  return true;
+}
+
+// View B: the compare grasp, drawn by its own renderer (each keeps its picture until ImGui
+// draws it), redrawn when anything it shows changes.
+void CompareViewport(Gui& gui) {
+  const std::string signature = Signature(gui);
+  if (!gui.compare_renderer) gui.compare_renderer = std::make_unique<render::Renderer>(*gui.context);
+  if (signature != gui.compare_signature || !gui.compare_texture) {
+    gui.compare_texture = gui.compare_renderer->RenderToTexture(gui.state.BuildCompareScene(), gui.view_w, gui.view_h);
+    gui.compare_signature = signature;
+  }
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(gui.compare_texture)),
+               ImVec2(float(gui.view_w), float(gui.view_h)), ImVec2(0, 1), ImVec2(1, 0));
+  CameraInput(gui);
+}
+
 void Viewport(Gui& gui) {
   InspectorState& s = gui.state;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  gui.view_w = std::max(16, static_cast<int>(avail.x));
+  const bool split = s.comparing();
+  constexpr int kGap = 4;
+  gui.view_w = std::max(16, split ? (static_cast<int>(avail.x) - kGap) / 2 : static_cast<int>(avail.x));
   gui.view_h = std::max(16, static_cast<int>(avail.y));
   if (gui.fit_pending) {
     s.FitView(float(gui.view_w) / float(gui.view_h));
@@ -71,16 +110,13 @@ void Viewport(Gui& gui) {
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(gui.texture)),
                ImVec2(float(gui.view_w), float(gui.view_h)), ImVec2(0, 1), ImVec2(1, 0));
-  if (!ImGui::IsItemHovered()) return;
-  const ImGuiIO& io = ImGui::GetIO();
-  if (io.MouseWheel != 0) s.camera.Zoom(std::pow(0.88f, io.MouseWheel));
-  const bool pan = ImGui::IsMouseDragging(ImGuiMouseButton_Middle) ||
-                   (ImGui::IsMouseDragging(ImGuiMouseButton_Left) && io.KeyShift);
-  if (pan) {
-    s.camera.Pan(io.MouseDelta.x / gui.view_w, io.MouseDelta.y / gui.view_h);
-  } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
-    s.camera.Orbit(-io.MouseDelta.x * 0.01f, io.MouseDelta.y * 0.01f);
+  const bool hovered = CameraInput(gui);
+  if (split) {
+    ImGui::SameLine(0, kGap);
+    CompareViewport(gui);
   }
+  if (!hovered) return;
+  const ImGuiIO& io = ImGui::GetIO();
   // The hover marker: the vertex and link a click would pick (ray cast only when the mouse moves).
   if (!ImGui::IsAnyMouseDown() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
     const auto hover = s.HoverPixel(gui.view_w, gui.view_h, io.MousePos.x - origin.x, io.MousePos.y - origin.y);
@@ -108,6 +144,10 @@ void Viewport(Gui& gui) {
 
 void Shortcuts(Gui& gui) {
   const ImGuiIO& io = ImGui::GetIO();
+  GraspKeys(gui);
+  if (!io.WantTextInput && gui.Pressed(GLFW_KEY_F12)) gui.screenshot_pending = true;
+  if (gui.Pressed(GLFW_KEY_Q, GLFW_MOD_CONTROL)) glfwSetWindowShouldClose(glfwGetCurrentContext(), GLFW_TRUE);
+  gui.pressed_keys.clear();
   if (io.WantTextInput || !io.KeyCtrl) return;
   // ImGui 1.86's GLFW backend reports keys by their GLFW codes.
   if (ImGui::IsKeyPressed(GLFW_KEY_Z)) gui.state.UndoKeypoints();
@@ -172,11 +212,13 @@ void LoadDialog(Gui& gui) {
 void Frame(Gui& gui, int width, int height) {
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                  ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoBringToFrontOnFocus;
+  const float panel = gui.state.has_grasps() ? kWidePanelWidth : kPanelWidth;
   ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, height - kStatusHeight));
+  ImGui::SetNextWindowSize(ImVec2(panel, height - kStatusHeight));
   ImGui::Begin("Inspector", nullptr, fixed);
   ImGui::Text("GeoMatch Studio inspector");
   FilesPanel(gui);
+  GraspsPanel(gui);
   KeypointPanel(gui);
   JointPanel(gui);
   IkPanel(gui);
@@ -186,8 +228,8 @@ void Frame(Gui& gui, int width, int height) {
   ViewPanel(gui);
   ImGui::End();
 
-  ImGui::SetNextWindowPos(ImVec2(kPanelWidth, 0));
-  ImGui::SetNextWindowSize(ImVec2(width - kPanelWidth, height - kStatusHeight));
+  ImGui::SetNextWindowPos(ImVec2(panel, 0));
+  ImGui::SetNextWindowSize(ImVec2(width - panel, height - kStatusHeight));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   ImGui::Begin("Viewport", nullptr, fixed | ImGuiWindowFlags_NoScrollbar);
   Viewport(gui);
@@ -209,6 +251,7 @@ void Frame(Gui& gui, int width, int height) {
     ImGui::TextUnformatted(gui.state.message().c_str());
   }
   ImGui::End();
+  AdvancePlayback(gui);
   Shortcuts(gui);
   CloseDialog(gui);
   LoadDialog(gui);
@@ -242,12 +285,50 @@ void ApplyStartOptions(InspectorState& state, const InspectorOptions& options) {
     state.OpenPrediction(options.prediction);
     if (options.prediction_step >= 0) state.ShowPredictionStep(0, options.prediction_step);
   }
-  state.SetProtocol(ParseProtocol(options.protocol));
+  if (!options.grasps.empty()) {
+    state.OpenGrasps(options.grasps, options.report);
+    if (options.failures_only) {
+      GraspFilter failures;
+      failures.failures_only = true;
+      state.FilterGrasps(failures);
+    }
+    if (options.grasp_row >= 0) state.SelectGrasp(options.grasp_row);
+    if (options.compare_row >= 0) state.SetCompare(options.compare_row, ParseEngine(options.compare_engine));
+  } else {
+    state.SetProtocol(ParseProtocol(options.protocol));
+  }
   if (options.shake) {
     state.RunShake();
     if (options.shake_time >= 0) state.shake_time = options.shake_time;
   }
 
+}
+
+bool Testing(const InspectorState& s) {
+  using State = InspectorState::RecordingState;
+  return s.recording_state() == State::kRunning || s.compare_state() == State::kRunning;
+}
+
+// F12: the window as a PNG, at --screenshot's path when one was given.
+void TakeScreenshot(Gui& gui, const render::Image& image) {
+  gui.screenshot_pending = false;
+  const std::string name = !gui.options.screenshot.empty() ? gui.options.screenshot
+                                                            : "inspector_" + std::to_string(std::time(nullptr)) + ".png";
+  Try(gui, [&] {
+    render::WritePng(name, image);
+    gui.state.SetMessage("saved " + name);
+  });
+}
+
+// --state-file: what is shown, for scripted tests; rewritten (atomically) when it changes.
+void WriteStateFile(Gui& gui) {
+  nlohmann::json summary = gui.state.Summary();
+  const std::string text = summary.dump(2);
+  // Every few frames even unchanged: the frame count tells a script its keys were seen.
+  if (text == gui.last_state_dump && gui.frames_drawn % 4 != 0) return;
+  summary["frame"] = gui.frames_drawn;
+  WriteTextAtomically(gui.options.state_file, summary.dump(2));
+  gui.last_state_dump = text;
 }
 
 void PrintFrameTimes(const std::vector<double>& frame_ms, const InspectorOptions& options, const Gui& gui) {
@@ -270,6 +351,7 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
   render::Renderer renderer(*context);
   auto* window = static_cast<GLFWwindow*>(context->NativeWindow());
   Gui gui(state, renderer, options);
+  gui.context = context.get();
   if (const GraspRecord* r = state.dataset_grasp()) {
     // The panel's choices follow the grasp shown at start.
     auto index_of = [](const auto& map, const std::string& key) {
@@ -290,6 +372,12 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
     }
   });
 
+  // Before ImGui's backend installs its own callback, which then calls this one first.
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int mods) {
+    if (action == GLFW_PRESS || action == GLFW_REPEAT) {
+      static_cast<Gui*>(glfwGetWindowUserPointer(w))->pressed_keys.emplace_back(key, mods);
+    }
+  });
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
@@ -311,6 +399,7 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
     }
     const auto start = std::chrono::steady_clock::now();
     glfwPollEvents();
+    state.PollRecordings();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -322,9 +411,13 @@ int RunInspector(const InspectorOptions& options, const DataRoot& data) {
     ImGui::Render();
     renderer.BeginWindowFrame(fb_w, fb_h);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    ++frame;
+    // --wait-recordings: the automation's frames count once the background tests are done.
+    if (!options.wait_recordings || !Testing(state)) ++frame;
     const bool last = automated && frame >= std::max(options.run_frames, options.bench_frames);
     if (last && !options.screenshot.empty()) render::WritePng(options.screenshot, renderer.ReadWindow(fb_w, fb_h));
+    if (gui.screenshot_pending) TakeScreenshot(gui, renderer.ReadWindow(fb_w, fb_h));
+    ++gui.frames_drawn;
+    if (!options.state_file.empty()) WriteStateFile(gui);
     context->SwapBuffers();
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     if (last) break;

@@ -19,6 +19,13 @@ struct InspectorOptions {
   bool shake = false;       // run the shake test on the start pose before the first frame
   double shake_time = -1;   // with shake: show the recording at this time (s)
   std::string protocol = "gendexgrasp";  // the shake panel's physics test
+  std::string grasps, report;  // a grasps file for the table, and its eval report
+  int grasp_row = -1;          // >= 0: choose this row (the grasp's index) at start
+  bool failures_only = false;  // start with the table filtered to failures
+  int compare_row = -1;        // >= 0: view B shows this row
+  std::string compare_engine = "ode";
+  std::string state_file;      // automation: a JSON summary of what is shown, rewritten as it changes
+  bool wait_recordings = false;  // with run_frames: count frames only once the recordings are ready
   int width = 1280, height = 800;
   int run_frames = 0;       // > 0: quit after this many frames (automation)
   std::string screenshot;   // with run_frames: PNG of the whole window at the end

@@ -2,7 +2,10 @@
 // The inspector window's parts (app/inspector, ImGui): the state the panels share and the panel
 // functions, each over InspectorState; inspector_panels.cpp draws the side panels and
 // inspector_gui.cpp the viewport, the frame and the window loop.
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "app/inspector/inspector_gui.h"
 #include "app/inspector/inspector_state.h"
@@ -12,15 +15,34 @@
 namespace geomatch::app::gui_detail {
 
 constexpr float kPanelWidth = 350;
+constexpr float kWidePanelWidth = 480;  // with a grasps table open: room for its columns
 constexpr float kStatusHeight = 26;
 
 struct Gui {
   Gui(InspectorState& s, render::Renderer& r, const InspectorOptions& o)
-      : state(s), renderer(r), hand_input(o.hand), object_input(o.object) {}
+      : state(s), renderer(r), options(o), hand_input(o.hand), object_input(o.object), grasps_path(o.grasps),
+        report_path(o.report), compare_engine(o.compare_engine == "mujoco") {}
   InspectorState& state;
   render::Renderer& renderer;
+  const InspectorOptions& options;
+  render::GlContext* context = nullptr;
+  std::unique_ptr<render::Renderer> compare_renderer;  // view B's own targets, made when needed
   RecentFiles recent;
   std::string hand_input, object_input, save_path, contacts_path, dataset_path, prediction_path;
+  std::string grasps_path, report_path;
+  int compare_engine = 0;           // view B's engine: 0 ODE, 1 MuJoCo
+  bool scroll_to_selected = false;  // the keys moved the selection: bring its row into sight
+  bool fit_on_select = false;       // fit the view to every grasp chosen
+  std::string compare_signature;
+  unsigned compare_texture = 0;
+  std::string last_state_dump;      // --state-file: what was written last
+  int frames_drawn = 0;
+  bool screenshot_pending = false;  // F12: a PNG of the window after this frame
+  // Keys pressed since the last frame (GLFW key, modifiers), from GLFW's callback: ImGui 1.86
+  // sees only whether a key is down at each frame, and misses a tap shorter than a slow frame.
+  std::vector<std::pair<int, int>> pressed_keys;
+  // Whether `key` was pressed with (at least) `mods`; without mods, not with Ctrl.
+  bool Pressed(int key, int mods = 0) const;
   int likelihood_keypoint = 0;
   int dataset_hand = 0, dataset_object = 0;
   bool error = false;
@@ -63,5 +85,13 @@ void ShakePanel(Gui& gui);
 void DatasetPanel(Gui& gui);
 void PredictionPanel(Gui& gui);
 void ViewPanel(Gui& gui);
+// inspector_grasp_panel.cpp
+void GraspsPanel(Gui& gui);
+void GraspTable(Gui& gui);
+void GraspDetails(Gui& gui);
+void PhysicsToggles(Gui& gui);
+void Playback(Gui& gui);         // the recording's time slider, play/pause and speed
+void AdvancePlayback(Gui& gui);  // once per frame: moves the time while playing
+void GraspKeys(Gui& gui);
 
 }  // namespace geomatch::app::gui_detail

@@ -30,6 +30,16 @@ int main(int argc, char** argv) {
   auto* maps = app.add_option("--predictions", o.prediction, "likelihood maps from geomatch predict --maps");
   app.add_option("--prediction-step", o.prediction_step, "with --predictions: show grasp 0 at this step (0..6)")
       ->needs(maps);
+  auto* grasps = app.add_option("--grasps", o.grasps, "grasps file to list in the grasps table");
+  app.add_option("--report", o.report, "with --grasps: its eval report (geomatch eval)")->needs(grasps);
+  app.add_option("--grasp", o.grasp_row, "with --grasps: show the grasp of this index at start")->needs(grasps);
+  app.add_flag("--failures-only", o.failures_only, "with --grasps: list only the grasps that failed")->needs(grasps);
+  app.add_option("--compare", o.compare_row, "with --grasps: show this grasp index beside it (view B)")->needs(grasps);
+  app.add_option("--compare-engine", o.compare_engine, "with --compare: view B's engine, ode or mujoco")
+      ->check(CLI::IsMember({"ode", "mujoco"}))
+      ->capture_default_str();
+  app.add_option("--state-file", o.state_file, "automation: keep a JSON summary of what is shown in this file");
+  app.add_flag("--wait-recordings", o.wait_recordings, "with --run-frames: count frames once the recordings are ready");
   app.add_option("--data", data, "data-set folder; default $GEOMATCH_DATA");
   app.add_option("--size", size, "window size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--run-frames", o.run_frames, "quit after N frames (automation)");

@@ -56,6 +56,16 @@ void FilesPanel(Gui& gui) {
     }
     ImGui::TreePop();
   }
+  // A grasps file and, optionally, its eval report: the grasps table (the Grasps panel).
+  ImGui::InputTextWithHint("##grasps", "grasps file (.json)", &gui.grasps_path);
+  ImGui::InputTextWithHint("##report", "its eval report (optional)", &gui.report_path);
+  ImGui::SameLine();
+  if (ImGui::Button("Open grasps")) {
+    Try(gui, [&] {
+      gui.state.OpenGrasps(gui.grasps_path, gui.report_path);
+      gui.recent.Add(gui.grasps_path);
+    });
+  }
   ImGui::TextDisabled("Drop URDF, mesh or keypoint files on the window.");
 }
 
@@ -189,7 +199,7 @@ void ShakePanel(Gui& gui) {
     Try(gui, [&] { s.RunShake(); });
     gui.shake_playing = false;
   }
-  const auto& r = s.shake();
+  const ShakeResult* r = s.shake();
   if (!r) return;
   ImGui::SameLine();
   if (ImGui::Button("Clear##shake")) {
@@ -236,28 +246,7 @@ void ShakePanel(Gui& gui) {
     ImGui::EndTable();
   }
   ImGui::Checkbox("show the recording", &s.shake_view);
-  if (r->frames.empty()) return;
-  float t = static_cast<float>(s.shake_time);
-  const float end = static_cast<float>(r->frames.back().time);
-  if (ImGui::SliderFloat("time (s)", &t, 0, end, "%.2f")) {
-    s.shake_time = t;
-    s.shake_view = true;
-    gui.shake_playing = false;
-  }
-  if (ImGui::Button(gui.shake_playing ? "Pause" : "Play")) {
-    gui.shake_playing = !gui.shake_playing;
-    if (gui.shake_playing && s.shake_time >= end) s.shake_time = 0;
-    s.shake_view = true;
-  }
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(120);
-  ImGui::SliderFloat("speed", &gui.shake_speed, 0.1f, 4.0f, "%.1fx");
-  ImGui::Text("%s, object moved %.1f mm so far", PhaseAt(s.shake_options(), s.shake_time).c_str(),
-              1000 * s.ShakeDisplacementNow());
-  if (gui.shake_playing) {
-    s.shake_time = std::min<double>(end, s.shake_time + gui.shake_speed * ImGui::GetIO().DeltaTime);
-    if (s.shake_time >= end) gui.shake_playing = false;
-  }
+  Playback(gui);
 }
 
 void DatasetPanel(Gui& gui) {
@@ -269,6 +258,11 @@ void DatasetPanel(Gui& gui) {
   if (ImGui::Button("Open##dataset")) Try(gui, [&] { s.OpenDataset(gui.dataset_path); });
   const GraspDataset* d = s.dataset();
   if (!d) return;
+  if (s.grasps_from_dataset() && ImGui::TreeNodeEx("All kept grasps", ImGuiTreeNodeFlags_DefaultOpen)) {
+    GraspTable(gui);
+    GraspDetails(gui);
+    ImGui::TreePop();
+  }
   std::vector<std::string> hands, objects;
   for (const auto& [name, h] : d->manifest().hands) hands.push_back(name);
   for (const auto& [name, o] : d->manifest().objects) objects.push_back(name);
