@@ -16,3 +16,7 @@ target_link_libraries(bench_sim PRIVATE geomatch_data geomatch_ik geomatch_sim b
 # LibTorch: the one benchmark that needs it (the others start without its 0.55 s).
 add_executable(bench_predict bench_predict.cpp bench_main.cpp)
 target_link_libraries(bench_predict PRIVATE geomatch_model geomatch_ik geomatch_formats geomatch_data benchmark::benchmark)
+
+# The inspector's grasps table and row switching (InspectorState; no window, no physics).
+add_executable(bench_inspector bench_inspector.cpp)
+target_link_libraries(bench_inspector PRIVATE geomatch_inspector_state benchmark::benchmark)
