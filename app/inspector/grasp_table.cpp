@@ -1,7 +1,6 @@
 #include "app/inspector/grasp_table.h"
 
 #include <algorithm>
-#include <numeric>
 #include <set>
 
 namespace geomatch::app {

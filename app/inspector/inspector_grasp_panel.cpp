@@ -66,6 +66,17 @@ void Filters(Gui& gui) {
 
 }  // namespace
 
+// Shows a row (or steps to one) and fits the view when the hand or object changed with it.
+void ShowRow(Gui& gui, int row, int delta) {
+  InspectorState& s = gui.state;
+  const std::string before = s.object_name() + "|" + (s.hand() ? s.hand()->name() : "");
+  Try(gui, [&] {
+    if (delta == 0) s.SelectGrasp(row);
+    else s.StepGrasp(delta);
+  });
+  gui.fit_pending |= before != s.object_name() + "|" + (s.hand() ? s.hand()->name() : "");
+}
+
 bool Gui::Pressed(int key, int mods) const {
   for (const auto& [k, m] : pressed_keys) {
     if (k == key && (m & mods) == mods && (mods != 0 || !(m & GLFW_MOD_CONTROL))) return true;
@@ -112,8 +123,7 @@ void GraspTable(Gui& gui) {
       ImGui::TableSetColumnIndex(0);
       const std::string label = std::to_string(r.index) + (visible[i] == s.compare_row() ? " B" : "");
       if (ImGui::Selectable(label.c_str(), visible[i] == s.selected_grasp(), ImGuiSelectableFlags_SpanAllColumns)) {
-        Try(gui, [&] { s.SelectGrasp(visible[i]); });
-        gui.fit_pending = gui.fit_pending || gui.fit_on_select;
+        ShowRow(gui, visible[i], 0);
       }
       for (int c = 1; c < kGraspColumns; ++c) {
         ImGui::TableSetColumnIndex(c);
@@ -124,12 +134,21 @@ void GraspTable(Gui& gui) {
   ImGui::EndTable();
 }
 
+void GraspDetailsBody(Gui& gui);
+
 void GraspDetails(Gui& gui) {
   InspectorState& s = gui.state;
   if (s.selected_grasp() < 0) {
     ImGui::TextDisabled("Choose a row to see the grasp and its test.");
     return;
   }
+  ImGui::PushID("grasp");  // apart from the Shake panel's playback, which may show too
+  GraspDetailsBody(gui);
+  ImGui::PopID();
+}
+
+void GraspDetailsBody(Gui& gui) {
+  InspectorState& s = gui.state;
   const GraspRow& r = s.grasps().rows()[s.selected_grasp()];
   ImGui::Text("#%d %s on %s%s", r.index, r.hand.c_str(), r.object.c_str(), r.method.empty() ? "" : (" (" + r.method + ")").c_str());
   switch (s.recording_state()) {
@@ -228,7 +247,7 @@ void GraspKeys(Gui& gui) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput || !s.has_grasps()) return;
   auto step = [&](int delta) {
-    Try(gui, [&] { s.StepGrasp(delta); });
+    ShowRow(gui, -1, delta);
     gui.scroll_to_selected = true;
   };
   if (gui.Pressed(GLFW_KEY_J) || gui.Pressed(GLFW_KEY_DOWN)) step(1);

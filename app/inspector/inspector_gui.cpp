@@ -115,7 +115,9 @@ void Viewport(Gui& gui) {
     ImGui::SameLine(0, kGap);
     CompareViewport(gui);
   }
-  if (!hovered) return;
+  // Clicks edit the keypoints: not while a grasp of the table is shown, where a stray click
+  // would leave edits that then stop the stepping.
+  if (!hovered || s.selected_grasp() >= 0) return;
   const ImGuiIO& io = ImGui::GetIO();
   // The hover marker: the vertex and link a click would pick (ray cast only when the mouse moves).
   if (!ImGui::IsAnyMouseDown() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {

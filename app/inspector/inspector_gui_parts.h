@@ -32,7 +32,6 @@ struct Gui {
   std::string grasps_path, report_path;
   int compare_engine = 0;           // view B's engine: 0 ODE, 1 MuJoCo
   bool scroll_to_selected = false;  // the keys moved the selection: bring its row into sight
-  bool fit_on_select = false;       // fit the view to every grasp chosen
   std::string compare_signature;
   unsigned compare_texture = 0;
   std::string last_state_dump;      // --state-file: what was written last

@@ -12,6 +12,23 @@ namespace geomatch::app {
 namespace {
 
 constexpr float kLegendTop = 34;  // pixels: the legend's first line, under the caption
+constexpr float kLine = 24;       // pixels from one caption line to the next
+
+// Where the recording is at `now`; in a split view (half as wide) the view's name goes on a line
+// of its own above. Returns where the legend starts.
+float AddCaption(render::Scene& scene, const std::string& view, const ShakeFrame& now, const SimOptions& options,
+                 double moved) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%s%.2f s  %s  moved %.1f mm", view.empty() ? "t = " : "", now.time,
+                PhaseAt(options, now.time).c_str(), 1000 * moved);
+  float y = 10;
+  if (!view.empty()) {
+    scene.texts.push_back({view, {12, y}});
+    y += kLine;
+  }
+  scene.texts.push_back({text, {12, y}});
+  return y + kLine;
+}
 constexpr float kPhysicsObjectAlpha = 0.45f;
 
 }  // namespace
@@ -30,6 +47,7 @@ render::Scene InspectorState::BuildScene() const {
   render::Scene scene;
   scene.camera = camera.ToCamera();
   const bool painted = paint_heatmap && heatmap_ && !heatmap_->values.empty() && object_mesh_ && show_object;
+  float legend_top = kLegendTop;
   // See-through enough, while a recording plays, for the arrows and trails inside the object.
   const float object_alpha = !hand_ ? 1.0f : ShowingShake() ? kPhysicsObjectAlpha : 0.9f;
   if (object_ && show_object) {
@@ -43,10 +61,9 @@ render::Scene InspectorState::BuildScene() const {
       // The object where the recording has it; the trails come with the other overlays.
       const ShakeFrame& now = FrameAt(recording_->result, shake_time);
       scene.meshes.back().model = now.object.matrix().cast<float>();
-      char text[160];
-      std::snprintf(text, sizeof text, "%st = %.2f s  %s  object moved %.1f mm", comparing() ? "A: " : "", now.time,
-                    PhaseAt(recording_->options, now.time).c_str(), 1000 * ShakeDisplacementNow());
-      scene.texts.push_back({text, {12, 10}});
+      const GraspRow* row = selected_row_ >= 0 ? &table_.rows()[selected_row_] : nullptr;
+      const std::string view = !comparing() ? "" : row ? "A: #" + std::to_string(row->index) + " " + row->hand + " on " + row->object : "A";
+      legend_top = AddCaption(scene, view, now, recording_->options, ShakeDisplacementNow());
     }
   }
   if (heatmap_ && show_object && !painted) {
@@ -119,7 +136,7 @@ render::Scene InspectorState::BuildScene() const {
   }
   if (ShowingShake()) {
     AddPhysicsOverlays(scene, *recording_, shake_time, overlays, NewtonsPerCm(), OverlaySize(*object_mesh_, size),
-                       kLegendTop);
+                       legend_top);
   }
   return scene;
 }
@@ -133,25 +150,24 @@ render::Scene InspectorState::BuildCompareScene() const {
   const bool playing = rec && shake_view && !rec->result.frames.empty();
   AddObject(scene, v.object, playing ? kPhysicsObjectAlpha : 0.9f);
   std::vector<Eigen::Isometry3d> T = LinkTransforms(*v.hand, v.q);
-  char text[200];
-  const std::string what = "B: #" + std::to_string(table_.rows().at(v.row).index) + " on " + EngineName(v.engine);
+  const GraspRow& row = table_.rows().at(v.row);
+  const std::string what = "B: #" + std::to_string(row.index) + " " + row.hand + " on " + row.object + ", " + EngineName(v.engine);
+  float legend_top = kLegendTop;
   if (playing) {
     const ShakeFrame& now = FrameAt(rec->result, shake_time);
     scene.meshes.back().model = now.object.matrix().cast<float>();
     T = now.links;
     const double moved = (now.object.translation() - rec->result.frames.front().object.translation()).norm();
-    std::snprintf(text, sizeof text, "%s  t = %.2f s  %s  object moved %.1f mm", what.c_str(), now.time,
-                  PhaseAt(rec->options, now.time).c_str(), 1000 * moved);
+    legend_top = AddCaption(scene, what, now, rec->options, moved);
   } else {
-    std::snprintf(text, sizeof text, "%s  %s", what.c_str(),
-                  v.error.empty() ? (v.request ? "running..." : "") : ("failed: " + v.error).c_str());
+    const std::string state = !v.error.empty() ? "  failed: " + v.error : v.request ? "  running..." : "";
+    scene.texts.push_back({what + state, {12, 10}});
   }
-  scene.texts.push_back({text, {12, 10}});
   v.drawable->Draw(scene, T, 1.0f);
   const render::Bounds3f b = render::SceneBounds(scene);
   if (playing) {
     AddPhysicsOverlays(scene, *rec, shake_time, overlays, NewtonsPerCm(), OverlaySize(*v.mesh, (b.max - b.min).norm()),
-                       kLegendTop);
+                       legend_top);
   }
   return scene;
 }

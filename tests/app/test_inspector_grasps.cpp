@@ -279,8 +279,8 @@ TEST(InspectorGrasps, ComparesTheSameGraspUnderTheOtherEngine) {
   EXPECT_EQ(s.compare_recording()->result.frames.size(), s.shake()->frames.size());  // one time for both
   const render::Scene b = s.BuildCompareScene();
   ASSERT_FALSE(b.texts.empty());
-  EXPECT_EQ(b.texts[0].text.rfind("B: #0 on mujoco", 0), 0u) << b.texts[0].text;
-  EXPECT_EQ(s.BuildScene().texts.at(0).text.rfind("A: ", 0), 0u);
+  EXPECT_EQ(b.texts[0].text, "B: #0 gripper2 on box, mujoco");
+  EXPECT_EQ(s.BuildScene().texts.at(0).text, "A: #0 gripper2 on box");
   EXPECT_FALSE(s.ExplainCompare().empty());
   const nlohmann::json summary = s.Summary();
   EXPECT_EQ(summary["compare"]["engine"], "mujoco");
