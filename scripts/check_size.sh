@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The size rules of the style guide (README, "Where to change what"): no source file over 500
+# The size rules of the style guide (docs/LAYOUT.md, "Where to change what"): no source file over 500
 # lines and no function over 100 lines outside tests/. Prints each offender and exits 1 if any.
 # Needs universal-ctags (scripts/setup.sh installs it). Usage: scripts/check_size.sh [max_file] [max_function]
 set -euo pipefail

@@ -255,7 +255,7 @@ void AddPredictCommand(CLI::App& app) {
   auto* candidates_option = predict->add_option("--candidates", p.candidates,
                       "contact chains per rank: the arg-max one and C-1 that draw each AR step in proportion to "
                       "the vertices' probability (over all, or the --sample-top likeliest); the grasp is the IK pose "
-                      "that touches the object best (see README)")
+                      "that touches the object best (docs/PROTOCOL.md, \"Touch choice\")")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   predict->add_option("--tries", p.tries,

@@ -1,6 +1,6 @@
 #pragma once
 // Hand-written kernels for the network's memory-bound steps, with their own backward passes
-// (docs/PROTOCOL.md, "Network"; measured in README, "Training speed"). Include only from
+// (docs/PROTOCOL.md, "Network"; measured in docs/PERFORMANCE.md, "Training speed"). Include only from
 // core/model: this header pulls in torch.
 //   GraphAdjacency  the sparse adjacency of a batch as CSR rows and, for the backward pass, CSR
 //                   columns, built once per encoder call from LibTorch's coalesced COO tensor

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs one case of the command-line bad-input corpus (tests/badinput/cases.txt) and checks the
-# README's promise for it: exit status 1, exactly one line of output that says "error", names what
-# the case's `want` lines give (the file, the field, the problem) and is not an "internal error",
-# and none of the case's `none` paths written. A case marked `ok` is an input that looks bad but is
+# promise of docs/TESTING.md, "Bad input and fuzzing": exit status 1, exactly one line of output
+# that says "error", names what the case's `want` lines give (the file, the field, the problem)
+# and is not an "internal error", and none of the case's `none` paths written. A case marked `ok` is an input that looks bad but is
 # not (a 20000-link URDF): the command must succeed.
 #   run_case.sh GEOMATCH SOURCE_DIR CASE_NAME
 # The case's `setup` lines run first (bash, in a fresh scratch folder); `run` is geomatch's
