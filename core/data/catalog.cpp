@@ -80,15 +80,15 @@ HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data) {
   if (IsUrdfPath(name_or_urdf)) {
     if (!fs::is_regular_file(as_path)) ThrowFileError(as_path, "URDF not found");
     const std::string name = as_path.stem().string();
-    return {name, as_path, {}, FindHandProfile(name)};
+    return {name, as_path, {}, FindHandProfile(name, as_path)};
   }
   const fs::path builtin = AssetsDir() / "hands" / name_or_urdf / (name_or_urdf + ".urdf");
-  if (fs::is_regular_file(builtin)) return {name_or_urdf, builtin, {}, FindHandProfile(name_or_urdf)};
+  if (fs::is_regular_file(builtin)) return {name_or_urdf, builtin, {}, FindHandProfile(name_or_urdf, builtin)};
   for (const auto& [name, hand] : DataHands(data)) {
     if (name != name_or_urdf) continue;
     std::vector<fs::path> roots;
     if (!hand.meshes.empty()) roots.push_back(hand.meshes);
-    HandProfile profile = FindHandProfile(name);
+    HandProfile profile = FindHandProfile(name, hand.urdf);
     // The data set's poses hold every movable joint, mimic joints included (MultiDex layout).
     if (profile.mimic == HandProfile::Mimic::kDefault) profile.mimic = HandProfile::Mimic::kIndependent;
     return {name, hand.urdf, roots, profile};

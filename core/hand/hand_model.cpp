@@ -141,9 +141,12 @@ int MimicTarget(const std::vector<Joint>& joints, int j, const fs::path& urdf_pa
 }
 
 // Couples each movable mimic joint to the actuated joint at the end of its mimic chain, then
-// numbers the actuated joints and narrows their limits so that every coupled joint stays within
-// its own. Throws naming the file for a mimic cycle or limits no value can meet.
-void ResolveMimics(std::vector<Joint>& joints, bool couple, const fs::path& urdf_path, std::vector<int>* dof_joints) {
+// numbers the actuated joints and, with `limits` kNarrow, narrows their limits so that every
+// coupled joint stays within its own; with kFollow a coupled joint's limits become the image of
+// its actuated joint's range instead. Throws naming the file for a mimic cycle or limits that
+// leave an actuated joint no range.
+void ResolveMimics(std::vector<Joint>& joints, bool couple, HandProfile::MimicLimits limits, const fs::path& urdf_path,
+                   std::vector<int>* dof_joints) {
   const int n = static_cast<int>(joints.size());
   std::vector<int> root(n, -1);
   for (int j = 0; j < n; ++j) {
@@ -171,12 +174,13 @@ void ResolveMimics(std::vector<Joint>& joints, bool couple, const fs::path& urdf
       joints[j].dof = -1;
     }
   }
+  const bool follow = limits == HandProfile::MimicLimits::kFollow;
   for (int j = 0; j < n; ++j) {
     if (root[j] < 0) continue;
     Joint& parent = joints[root[j]];
     Coupling& c = joints[j].coupling;
     c.dof = parent.dof;
-    if (joints[j].type == JointType::kContinuous) continue;
+    if (joints[j].type == JointType::kContinuous || follow) continue;
     const Joint& child = joints[j];
     if (c.multiplier == 0) {
       if (c.offset < child.lower || c.offset > child.upper) {
@@ -186,12 +190,32 @@ void ResolveMimics(std::vector<Joint>& joints, bool couple, const fs::path& urdf
     }
     double lo = (child.lower - c.offset) / c.multiplier, hi = (child.upper - c.offset) / c.multiplier;
     if (lo > hi) std::swap(lo, hi);
+    const bool had_range = parent.upper > parent.lower;
     parent.lower = std::max(parent.lower, lo);
     parent.upper = std::min(parent.upper, hi);
-    if (!(parent.lower <= parent.upper)) {
-      ThrowFileError(urdf_path, "joint '" + child.name + "' mimics '" + parent.name + "', but no value of '" +
-                                    parent.name + "' within its limits keeps '" + child.name + "' within its own");
+    // A range narrowed to nothing (or to one value, where the URDF gave one) is limits that
+    // contradict the multiplier, not a hand that cannot move: say how to go on.
+    if (!(parent.lower <= parent.upper) || (had_range && !(parent.upper - parent.lower > 1e-9))) {
+      std::ostringstream why;
+      why << "joint '" << child.name << "' mimics '" << parent.name << "' with multiplier " << c.multiplier
+          << ", but its limits [" << child.lower << ", " << child.upper << "] leave '" << parent.name
+          << "' no range within its own [" << parent.urdf_lower << ", " << parent.urdf_upper
+          << "]; if the limits are wrong, set \"mimic_limits\": \"follow\" in the hand's profile ("
+          << ProfileBeside(urdf_path).filename().string() << " beside the URDF) to follow the multiplier and ignore '"
+          << child.name << "''s own limits";
+      ThrowFileError(urdf_path, why.str());
     }
+  }
+  if (!follow) return;
+  // The coupled joint's limits, for the engines' stops: wherever its actuated joint takes it.
+  for (int j = 0; j < n; ++j) {
+    if (root[j] < 0 || joints[j].type == JointType::kContinuous) continue;
+    const Joint& parent = joints[root[j]];
+    const Coupling& c = joints[j].coupling;
+    double lo = c.multiplier * parent.lower + c.offset, hi = c.multiplier * parent.upper + c.offset;
+    if (lo > hi) std::swap(lo, hi);
+    joints[j].lower = lo;
+    joints[j].upper = hi;
   }
 }
 
@@ -346,7 +370,8 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     ThrowFileError(urdf_path, "links not connected to the root: " +
                                   std::to_string(model->links_.size() - hand.links_.size()));
   }
-  ResolveMimics(hand.joints_, profile.mimic != HandProfile::Mimic::kIndependent, urdf_path, &hand.dof_joints_);
+  ResolveMimics(hand.joints_, profile.mimic != HandProfile::Mimic::kIndependent, profile.mimic_limits, urdf_path,
+                &hand.dof_joints_);
   return hand;
 }
 

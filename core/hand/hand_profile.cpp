@@ -30,6 +30,15 @@ HandProfile LoadHandProfile(const std::filesystem::path& path) {
         } else {
           ThrowFileError(path, "mimic must be \"coupled\" or \"independent\", not \"" + mode + "\"");
         }
+      } else if (key == "mimic_limits") {
+        const std::string mode = value.get<std::string>();
+        if (mode == "narrow") {
+          profile.mimic_limits = HandProfile::MimicLimits::kNarrow;
+        } else if (mode == "follow") {
+          profile.mimic_limits = HandProfile::MimicLimits::kFollow;
+        } else {
+          ThrowFileError(path, "mimic_limits must be \"narrow\" or \"follow\", not \"" + mode + "\"");
+        }
       } else if (key != "comment") {
         ThrowFileError(path, "unknown key '" + key + "'");
       }
@@ -50,6 +59,22 @@ HandProfile FindHandProfile(const std::string& name) {
   const std::filesystem::path path = AssetsDir() / "hand_profiles" / (name + ".json");
   if (std::filesystem::exists(path)) return LoadHandProfile(path);
   return HandProfile{};
+}
+
+std::filesystem::path ProfileBeside(const std::filesystem::path& urdf) {
+  std::filesystem::path beside = urdf;
+  return beside.replace_extension(".profile.json");
+}
+
+HandProfile FindHandProfile(const std::string& name, const std::filesystem::path& urdf) {
+  const std::filesystem::path beside = ProfileBeside(urdf);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(beside, ec)) return LoadHandProfile(beside);
+  return FindHandProfile(name);
+}
+
+const char* MimicLimitsName(HandProfile::MimicLimits limits) {
+  return limits == HandProfile::MimicLimits::kFollow ? "follow" : "narrow";
 }
 
 }  // namespace geomatch

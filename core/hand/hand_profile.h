@@ -21,6 +21,13 @@ struct HandProfile {
   // poses (its ezgripper and barrett). kDefault: coupled, except for the data set's hands.
   enum class Mimic { kDefault, kCoupled, kIndependent };
   Mimic mimic = Mimic::kDefault;
+  // What a coupled joint's own URDF limits do. kNarrow: the actuated joint's range shrinks so
+  // that every joint coupled to it stays within its own limits (the URDF taken at its word).
+  // kFollow: the coupled joint follows multiplier x value + offset over the actuated joint's whole
+  // range and its own limits are ignored, for URDFs whose mimic limits contradict the multiplier
+  // (e.g. [0, 0.8757] on a joint with multiplier -1, which narrowing leaves no range).
+  enum class MimicLimits { kNarrow, kFollow };
+  MimicLimits mimic_limits = MimicLimits::kNarrow;
   // Keypoint file (relative to the profile's folder), empty if the hand has none yet.
   std::string keypoints;
   std::filesystem::path source;  // the profile file, empty for defaults
@@ -30,5 +37,11 @@ struct HandProfile {
 HandProfile LoadHandProfile(const std::filesystem::path& path);
 // The project's profile for hand `name` if assets/hand_profiles/<name>.json exists, else defaults.
 HandProfile FindHandProfile(const std::string& name);
+// The profile of a hand loaded from `urdf`: <urdf without .urdf>.profile.json beside it when that
+// exists (a user's own hand, whose folder the project does not own), else FindHandProfile(name).
+HandProfile FindHandProfile(const std::string& name, const std::filesystem::path& urdf);
+// The profile file a user puts beside `urdf` (what FindHandProfile(name, urdf) reads first).
+std::filesystem::path ProfileBeside(const std::filesystem::path& urdf);
+const char* MimicLimitsName(HandProfile::MimicLimits limits);  // "narrow", "follow"
 
 }  // namespace geomatch

@@ -121,7 +121,7 @@ TEST(Mimic, BadCouplingsAreRefusedNamingTheFileAndJoint) {
   ExpectLoadError(MimicUrdf(R"(<mimic joint="nope"/>)"), "joint 'cj' mimics 'nope', which the URDF does not have");
   ExpectLoadError(MimicUrdf(R"(<mimic joint="pj"/>)", "lower=\"-1\" upper=\"1\"", "fixed"), "a fixed joint");
   // Within pj's [-1, 1], 2 x pj + 3.5 never enters cj's [-1, 1].
-  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="2" offset="3.5"/>)"), "no value of 'pj'");
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="2" offset="3.5"/>)"), "leave 'pj' no range");
   ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="0" offset="5"/>)"), "multiplier 0");
 }
 
@@ -146,6 +146,56 @@ TEST(Mimic, ACoupledJointsLimitsNarrowTheActuatedJoint) {
   const HandCheck check = CheckHand(hand, std::nullopt);
   ASSERT_FALSE(check.warnings.empty());
   EXPECT_NE(check.warnings.front().find("joint 'pj' is limited to [-0.75, 0.25]"), std::string::npos) << check.warnings.front();
+}
+
+// Issue 47: limits that contradict the multiplier ([0, 1] on a joint that mimics [-1, 1] with
+// multiplier -1 leaves only 0) stop the load with the way on; the profile's "mimic_limits":
+// "follow" takes it, the coupled joint moving wherever its actuated joint takes it, and
+// hand-info says so.
+TEST(Mimic, LimitsThatContradictTheMultiplierOfferToFollowIt) {
+  testing::TempDir dir;
+  const std::string xml = MimicUrdf(R"(<mimic joint="pj" multiplier="-1"/>)", "lower=\"0\" upper=\"1\"");
+  std::string narrowed = xml;
+  narrowed.replace(narrowed.find(R"(<limit lower="-1" upper="1")"), 27, R"(<limit lower="0" upper="1")");
+  ExpectLoadError(narrowed, "\"mimic_limits\": \"follow\"");
+  ExpectLoadError(narrowed, "m.profile.json beside the URDF");
+  const auto path = dir.Write("m.urdf", narrowed);
+  HandProfile follow;
+  follow.mimic_limits = HandProfile::MimicLimits::kFollow;
+  const HandModel hand = HandModel::Load(path, "m", follow);
+  EXPECT_DOUBLE_EQ(hand.LowerLimits()[0], 0);
+  EXPECT_DOUBLE_EQ(hand.UpperLimits()[0], 1);
+  for (const Joint& j : hand.joints()) {
+    if (j.name != "cj") continue;
+    EXPECT_DOUBLE_EQ(j.lower, -1);  // the image of [0, 1] under -1 x
+    EXPECT_DOUBLE_EQ(j.upper, 0);
+    EXPECT_DOUBLE_EQ(j.urdf_lower, 0);
+  }
+  const HandCheck check = CheckHand(hand, std::nullopt);
+  bool warned = false;
+  for (const std::string& w : check.warnings) warned = warned || w.find("joint 'cj' follows 'pj'") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // The profile beside the URDF is what loading by path reads.
+  dir.Write("m.profile.json", R"({"mimic_limits": "follow"})");
+  EXPECT_EQ(LoadHand(path.string(), std::nullopt).UpperLimits()[0], 1);
+  dir.Write("m.profile.json", R"({"mimic_limits": "loose"})");
+  try {
+    LoadHand(path.string(), std::nullopt);
+    ADD_FAILURE() << "a bad mimic_limits loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("m.profile.json: mimic_limits must be"), std::string::npos) << e.what();
+  }
+}
+
+// The bundled parallel_flip gripper is such a URDF; its profile follows the multiplier.
+TEST(Mimic, TheBundledFlippedGripperFollowsItsMultiplier) {
+  const HandModel hand = LoadHand("parallel_flip", std::nullopt);
+  ASSERT_EQ(hand.NumDof(), 1);
+  EXPECT_EQ(hand.profile().mimic_limits, HandProfile::MimicLimits::kFollow);
+  EXPECT_DOUBLE_EQ(hand.UpperLimits()[0], 0.04);
+  HandSource source = ResolveHand("parallel_flip", std::nullopt);
+  source.profile.mimic_limits = HandProfile::MimicLimits::kNarrow;
+  EXPECT_THROW(HandModel::Load(source.urdf, source.name, source.profile), Error);
 }
 
 // A hand whose limits keep the jaws apart gets a warning naming the narrowest opening.
