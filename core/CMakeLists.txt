@@ -55,6 +55,7 @@ add_library(geomatch_hand
   hand/keypoint_suggest.cpp
   hand/keypoint_reach.cpp
   hand/hand_checks.cpp
+  hand/linkage_check.cpp
   hand/hand_ref.cpp)
 target_link_libraries(geomatch_hand PUBLIC geomatch_geometry PRIVATE PkgConfig::URDFDOM)
 

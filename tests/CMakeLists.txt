@@ -45,7 +45,7 @@ geomatch_add_test(test_geometry LABEL unit SOURCES
 geomatch_add_test(test_hand LABEL unit SOURCES
   core/hand/test_rotation6d.cpp core/hand/test_kinematics.cpp core/hand/test_hand_model.cpp
   core/hand/test_keypoints.cpp core/hand/test_hand_cloud.cpp core/hand/test_hand_connectivity.cpp
-  core/hand/test_mimic.cpp)
+  core/hand/test_mimic.cpp core/hand/test_linkage.cpp)
 geomatch_add_test(test_formats LABEL unit SOURCES
   core/formats/test_grasps_file.cpp core/formats/test_likelihood_maps_file.cpp core/formats/test_pose_file.cpp
   core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp LIBS geomatch_formats)

@@ -122,6 +122,33 @@ std::vector<Eigen::VectorXd> JointSamples(const HandModel& hand) {
   return samples;
 }
 
+// Coupled joints that "mimic_limits": "follow" moves outside their own URDF limits.
+void AddMimicLimitWarnings(const HandModel& hand, HandCheck* check) {
+  for (const Joint& j : hand.joints()) {
+    if (!j.Coupled() || (j.lower >= j.urdf_lower - 1e-12 && j.upper <= j.urdf_upper + 1e-12)) continue;
+    std::ostringstream w;
+    w << "joint '" << j.name << "' follows '" << hand.joints()[hand.DofJoint(j.coupling.dof)].name << "' x "
+      << j.coupling.multiplier << " over [" << j.lower << ", " << j.upper << "], outside its URDF limits [" << j.urdf_lower
+      << ", " << j.urdf_upper << "]: the profile's \"mimic_limits\": \"follow\" ignores them (check the jaws with "
+      << "hand-info --sweep)";
+    check->warnings.push_back(w.str());
+  }
+}
+
+// Closed linkages (core/hand/linkage_check.h), and a warning for each that tears open.
+void AddLinkageWarnings(const HandModel& hand, HandCheck* check) {
+  check->linkages = MeasureLinkages(hand);
+  for (const LinkageGap& g : check->linkages) {
+    if (g.max_gap <= kLinkageTear) continue;
+    std::ostringstream w;
+    w << "links '" << hand.links()[g.a].name << "' and '" << hand.links()[g.b].name << "' touch at rest but separate by "
+      << Mm(g.max_gap) << " at " << std::lround(100 * g.at_fraction)
+      << "% of the way from the lower to the upper limits: if they close a linkage, its mimic multipliers or offsets "
+         "are wrong (see hand-info --sweep)";
+    check->warnings.push_back(w.str());
+  }
+}
+
 }  // namespace
 
 std::vector<std::vector<bool>> LinksMovedByDof(const HandModel& hand) {
@@ -151,6 +178,8 @@ HandCheck CheckHand(const HandModel& hand, const std::optional<KeypointSet>& key
     }
     if (!j.mimic.joint.empty() && j.dof >= 0) check.independent_mimics.push_back(j.dof);
   }
+  AddMimicLimitWarnings(hand, &check);
+  AddLinkageWarnings(hand, &check);
   const auto moved = LinksMovedByDof(hand);
   const std::vector<bool> wrist = hand.WristDofs();
   std::vector<int> keypoint_links;

@@ -9,6 +9,7 @@
 
 #include "core/hand/hand_model.h"
 #include "core/hand/keypoints.h"
+#include "core/hand/linkage_check.h"
 
 namespace geomatch {
 
@@ -25,6 +26,9 @@ struct HandCheck {
   // of the joint space. NaN with fewer than two tips.
   double min_aperture_m = 0, max_aperture_m = 0;
   std::pair<int, int> aperture_links{-1, -1};
+  // Links that touch at rest across a coupled joint (a closed linkage) and their largest gap as
+  // the hand closes; a gap over kLinkageTear is warned about.
+  std::vector<LinkageGap> linkages;
   std::vector<std::string> warnings;
 };
 
