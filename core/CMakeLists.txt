@@ -111,11 +111,16 @@ add_library(geomatch_eval
   eval/grasp_quality.cpp)
 target_link_libraries(geomatch_eval PUBLIC geomatch_formats geomatch_sim geomatch_data)
 
+# The self-collision matrix's override files are SRDF, read with TinyXML (Debian: libtinyxml-dev,
+# which urdfdom already needs).
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 add_library(geomatch_synth
   synth/grasp_synth.cpp
   synth/synth_hand.cpp
-  synth/finger_groups.cpp)
-target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres)
+  synth/finger_groups.cpp
+  synth/collision_matrix.cpp
+  synth/collision_matrix_io.cpp)
+target_link_libraries(geomatch_synth PUBLIC geomatch_hand geomatch_ik geomatch_sim PRIVATE Ceres::ceres PkgConfig::TINYXML)
 
 add_library(geomatch_baselines
   baselines/baselines.cpp)

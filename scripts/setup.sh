@@ -9,6 +9,8 @@ PACKAGES=(
   # core
   libeigen3-dev libassimp-dev liburdfdom-dev libode-dev libceres-dev libtorch-dev
   nlohmann-json3-dev libcli11-dev libnanoflann-dev libstb-dev zlib1g-dev libqhull-dev
+  # SRDF collision overrides (urdfdom needs it too)
+  libtinyxml-dev
   # the second physics engine, and the convex pieces its collisions need (HACD after
   # meshoptimizer's simplification)
   libmujoco-dev libbullet-extras-dev libmeshoptimizer-dev

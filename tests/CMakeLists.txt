@@ -58,7 +58,8 @@ geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/
 geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake.cpp core/sim/test_ode_verdicts.cpp
   core/sim/test_mujoco_world.cpp core/sim/test_convex_decomposition.cpp LIBS geomatch_sim)
 target_compile_definitions(test_sim PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp LIBS geomatch_synth)
+geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp core/synth/test_collision_matrix.cpp
+  LIBS geomatch_synth)
 geomatch_add_test(test_baselines LABEL unit SOURCES core/baselines/test_baselines.cpp LIBS geomatch_baselines geomatch_sim)
 # LibTorch tests: label "model" (the sanitizer run skips them: LibTorch is not built with ASan).
 geomatch_add_test(test_model LABEL model SOURCES core/model/test_model.cpp core/model/test_multidex_pickle.cpp

@@ -245,6 +245,28 @@ Eigen::VectorXd JoltJoints(const HandModel& hand, Eigen::VectorXd joints, double
   return joints;
 }
 
+// The gates before the shake test: sets the candidate's rejection and cause, empty when it passes.
+// The links first: an overlap no pose can undo (links that touch by design) pushes the contacts
+// off the surface too, and must not hide behind them. Which gate names it does not change what
+// is kept: a grasp must pass all three.
+void GateGrasp(const HandModel& model, const SynthOptions& o, SynthCandidate* result) {
+  char why[192] = "";
+  const SynthEnergy& e = result->energy;
+  if (e.self_penetration > o.max_self_penetration) {
+    const std::string& a = model.links()[e.self_pair.first].name;
+    const std::string& b = model.links()[e.self_pair.second].name;
+    result->cause = "links overlap: " + a + " / " + b;
+    std::snprintf(why, sizeof why, "links overlap %.1f mm (%s / %s)", 1000 * e.self_penetration, a.c_str(), b.c_str());
+  } else if (e.distance > o.max_contact_distance) {
+    std::snprintf(why, sizeof why, "contact %.1f mm off the surface", 1000 * e.distance);
+    result->cause = "contact off the surface";
+  } else if (e.penetration > o.max_penetration) {
+    std::snprintf(why, sizeof why, "hand %.1f mm inside the object", 1000 * e.penetration);
+    result->cause = "hand inside the object";
+  }
+  result->rejection = why;
+}
+
 }  // namespace
 
 SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const Eigen::VectorXd& q,
@@ -269,7 +291,10 @@ SynthEnergy MeasureGrasp(const SynthHand& hand, const SynthObject& object, const
   for (const auto& [a, b] : hand.sphere_pairs()) {
     const double overlap = spheres[a].radius + spheres[b].radius -
                            (T[spheres[a].link] * spheres[a].centre - T[spheres[b].link] * spheres[b].centre).norm();
-    e.self_penetration = std::max(e.self_penetration, overlap);
+    if (overlap > e.self_penetration) {
+      e.self_penetration = overlap;
+      e.self_pair = std::minmax(spheres[a].link, spheres[b].link);
+    }
   }
   return e;
 }
@@ -398,20 +423,16 @@ SynthCandidate SynthesizeGrasp(const SynthHand& hand, const SynthObject& object,
   }
   result.energy = MeasureGrasp(hand, object, result.q, result.contacts, o);
   result.energy.total = best.energy;
-  char why[128] = "";
-  if (result.energy.distance > o.max_contact_distance) {
-    std::snprintf(why, sizeof why, "contact %.1f mm off the surface", 1000 * result.energy.distance);
-  } else if (result.energy.penetration > o.max_penetration) {
-    std::snprintf(why, sizeof why, "hand %.1f mm inside the object", 1000 * result.energy.penetration);
-  } else if (result.energy.self_penetration > o.max_self_penetration) {
-    std::snprintf(why, sizeof why, "links overlap %.1f mm", 1000 * result.energy.self_penetration);
-  }
-  result.rejection = why;
+  GateGrasp(model, o, &result);
   result.gated = result.rejection.empty();
   if (result.gated) {
     result.test = RunShakeTest(hand.sim_hand(), object.sim, result.q, sim);
     result.kept = result.test.success;
-    if (!result.kept) result.rejection = "shake test: " + result.test.failure;
+    if (!result.kept) {
+      result.rejection = "shake test: " + result.test.failure;
+      const std::string name = FailureCauseName(result.test.cause);
+      result.cause = "shake test: " + (name.empty() ? std::string("other") : name);
+    }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@
 #include "core/hand/keypoints.h"
 #include "core/ik/ik_solver.h"
 #include "core/sim/shake.h"
+#include "core/synth/collision_matrix.h"
 
 namespace geomatch {
 
@@ -60,9 +62,11 @@ class SynthHand {
  public:
   // The palm centre of `keypoints` orients the start; its link defines the fingers (the subtrees
   // of its child links). With options.keypoint_radius, a finger or the palm keeps only the
-  // candidates near its keypoints (none: the group is dropped). Throws geomatch::Error for a
-  // hand with no finger or no candidates.
-  SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options = {});
+  // candidates near its keypoints (none: the group is dropped). Self-collision: the pairs
+  // `matrix` checks, by default HandCollisionMatrix(hand) (cached; no override). Throws
+  // geomatch::Error for a hand with no finger or no candidates.
+  SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options = {},
+            std::optional<CollisionMatrix> matrix = std::nullopt);
   ~SynthHand();
   struct Candidate {
     int link;
@@ -75,8 +79,9 @@ class SynthHand {
   const SimHand& sim_hand() const { return sim_; }  // the shake test's view of the hand
   // Contact candidates per finger.
   const std::vector<std::vector<Candidate>>& fingers() const { return fingers_; }
-  // Self-collision spheres (coarse) and which link pairs may not touch.
+  // Self-collision spheres (coarse) and which link pairs may not touch: the matrix's checked ones.
   const HandCollision& self_spheres() const { return self_spheres_; }
+  const CollisionMatrix& collision_matrix() const { return matrix_; }
   bool MayCollide(int link_a, int link_b) const { return may_collide_[link_a * num_links_ + link_b]; }
   const std::vector<std::pair<int, int>>& sphere_pairs() const { return sphere_pairs_; }
   const IkSolver& solver() const { return *solver_; }  // for the palm-facing start
@@ -86,6 +91,7 @@ class SynthHand {
   KeypointSet keypoints_;
   SimHand sim_;
   HandCollision self_spheres_;
+  CollisionMatrix matrix_;
   std::vector<std::vector<Candidate>> fingers_;
   int num_links_ = 0;
   std::vector<char> may_collide_;
@@ -106,6 +112,7 @@ struct SynthEnergy {
   double force_closure = 0;  // |G 1| (dimensionless, DFC's relaxed residual)
   double penetration = 0;    // m: deepest hand point inside the object
   double self_penetration = 0;  // m: deepest overlap of two collision spheres
+  std::pair<int, int> self_pair{-1, -1};  // the links of that overlap (checked pairs only)
   double total = 0;          // the optimiser's energy at the end
 };
 
@@ -115,6 +122,9 @@ struct SynthCandidate {
   std::vector<Eigen::Vector3d> contacts;  // world, on the hand
   bool gated = false;             // passed the gates (then the shake test ran)
   std::string rejection;          // why not kept: a gate, or the shake test's failure
+  // The rejection's cause, for counting: "contact off the surface", "hand inside the object",
+  // "links overlap: <link> / <link>", "shake test: <FailureCauseName>"; empty when kept.
+  std::string cause;
   ShakeResult test;               // when gated
   bool kept = false;              // gated and held the shake test
   int solver_iterations = 0;

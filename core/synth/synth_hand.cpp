@@ -1,4 +1,5 @@
-// SynthHand (the contact groups, their candidates and the self-collision pairs of a hand) and
+// SynthHand (the contact groups, their candidates and the self-collision pairs of a hand, from its
+// collision matrix) and
 // SynthObject: what synthesis and refinement prepare once per hand and per object.
 #include <algorithm>
 
@@ -16,10 +17,12 @@ namespace {
 constexpr int kKeypointCloudSize = 20000;
 }  // namespace
 
-SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options)
+SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options,
+                     std::optional<CollisionMatrix> matrix)
     : hand_(hand), keypoints_(keypoints), solver_(std::make_unique<IkSolver>(hand, keypoints)) {
   sim_ = PrepareSimHand(hand);
-  self_spheres_ = MakeHandCollision(hand, 0.012, 12);
+  self_spheres_ = MakeSelfCollisionSpheres(hand);
+  matrix_ = matrix ? std::move(*matrix) : HandCollisionMatrix(hand);
   num_links_ = static_cast<int>(hand.links().size());
   const int palm = hand.LinkIndex(keypoints.palm_center->link);
   std::vector<int> finger, depth;
@@ -64,32 +67,12 @@ SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const 
   fingers_.erase(std::remove_if(fingers_.begin(), fingers_.end(), [](const auto& f) { return f.size() < 3; }),
                  fingers_.end());
   if (fingers_.empty()) throw Error("hand '" + hand.name() + "' has no inward-facing finger surface to grasp with");
-  // Self-collision: links of different fingers, and the palm against links two joints into a finger.
+  // Self-collision: the pairs the hand's matrix checks (the one hand-info prints).
   may_collide_.assign(static_cast<size_t>(num_links_) * num_links_, 0);
-  for (int a = 0; a < num_links_; ++a) {
-    for (int b = 0; b < num_links_; ++b) {
-      const bool different_fingers = finger[a] >= 0 && finger[b] >= 0 && finger[a] != finger[b];
-      const bool palm_and_tip = (finger[a] < 0 && finger[b] >= 0 && depth[b] >= 2) ||
-                                (finger[b] < 0 && finger[a] >= 0 && depth[a] >= 2);
-      may_collide_[a * num_links_ + b] = different_fingers || palm_and_tip;
-    }
+  for (const CollisionPair& p : matrix_.pairs) {
+    if (p.reason == CollisionReason::kChecked) may_collide_[p.a * num_links_ + p.b] = may_collide_[p.b * num_links_ + p.a] = 1;
   }
   const auto& spheres = self_spheres_.spheres;
-  // A linkage's bars touch by design (a four-bar's inner knuckle meets the pad it carries): links
-  // below a coupled joint whose spheres already overlap at rest never count as colliding.
-  std::vector<bool> below_coupling(num_links_, false);
-  for (int l = 1; l < num_links_; ++l) {
-    const Joint& j = hand.joints()[hand.links()[l].parent_joint];
-    below_coupling[l] = j.Coupled() || below_coupling[j.parent_link];
-  }
-  for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {
-    for (int b = a + 1; b < static_cast<int>(spheres.size()); ++b) {
-      const int la = spheres[a].link, lb = spheres[b].link;
-      if (!MayCollide(la, lb) || !(below_coupling[la] || below_coupling[lb])) continue;
-      const double gap = (T[la] * spheres[a].centre - T[lb] * spheres[b].centre).norm() - spheres[a].radius - spheres[b].radius;
-      if (gap < 0) may_collide_[la * num_links_ + lb] = may_collide_[lb * num_links_ + la] = 0;
-    }
-  }
   for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(spheres.size()); ++b) {
       if (MayCollide(spheres[a].link, spheres[b].link)) sphere_pairs_.emplace_back(a, b);
