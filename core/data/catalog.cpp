@@ -83,7 +83,8 @@ HandSource ResolveHand(const std::string& name_or_urdf, const DataRoot& data) {
     return {name, as_path, {}, FindHandProfile(name, as_path)};
   }
   const fs::path builtin = AssetsDir() / "hands" / name_or_urdf / (name_or_urdf + ".urdf");
-  if (fs::is_regular_file(builtin)) return {name_or_urdf, builtin, {}, FindHandProfile(name_or_urdf, builtin)};
+  if (fs::is_regular_file(builtin))
+    return {name_or_urdf, builtin, {}, FindHandProfile(name_or_urdf, builtin)};
   for (const auto& [name, hand] : DataHands(data)) {
     if (name != name_or_urdf) continue;
     std::vector<fs::path> roots;

@@ -125,11 +125,13 @@ std::vector<Eigen::VectorXd> JointSamples(const HandModel& hand) {
 // Coupled joints that "mimic_limits": "follow" moves outside their own URDF limits.
 void AddMimicLimitWarnings(const HandModel& hand, HandCheck* check) {
   for (const Joint& j : hand.joints()) {
-    if (!j.Coupled() || (j.lower >= j.urdf_lower - 1e-12 && j.upper <= j.urdf_upper + 1e-12)) continue;
+    if (!j.Coupled() || (j.lower >= j.urdf_lower - 1e-12 && j.upper <= j.urdf_upper + 1e-12))
+      continue;
     std::ostringstream w;
-    w << "joint '" << j.name << "' follows '" << hand.joints()[hand.DofJoint(j.coupling.dof)].name << "' x "
-      << j.coupling.multiplier << " over [" << j.lower << ", " << j.upper << "], outside its URDF limits [" << j.urdf_lower
-      << ", " << j.urdf_upper << "]: the profile's \"mimic_limits\": \"follow\" ignores them (check the jaws with "
+    w << "joint '" << j.name << "' follows '" << hand.joints()[hand.DofJoint(j.coupling.dof)].name
+      << "' x " << j.coupling.multiplier << " over [" << j.lower << ", " << j.upper
+      << "], outside its URDF limits [" << j.urdf_lower << ", " << j.urdf_upper
+      << "]: the profile's \"mimic_limits\": \"follow\" ignores them (check the jaws with "
       << "hand-info --sweep)";
     check->warnings.push_back(w.str());
   }
@@ -141,10 +143,11 @@ void AddLinkageWarnings(const HandModel& hand, HandCheck* check) {
   for (const LinkageGap& g : check->linkages) {
     if (g.max_gap <= kLinkageTear) continue;
     std::ostringstream w;
-    w << "links '" << hand.links()[g.a].name << "' and '" << hand.links()[g.b].name << "' touch at rest but separate by "
-      << Mm(g.max_gap) << " at " << std::lround(100 * g.at_fraction)
-      << "% of the way from the lower to the upper limits: if they close a linkage, its mimic multipliers or offsets "
-         "are wrong (see hand-info --sweep)";
+    w << "links '" << hand.links()[g.a].name << "' and '" << hand.links()[g.b].name
+      << "' touch at rest but separate by " << Mm(g.max_gap) << " at "
+      << std::lround(100 * g.at_fraction)
+      << "% of the way from the lower to the upper limits: if they close a linkage, its mimic "
+         "multipliers or offsets are wrong (see hand-info --sweep)";
     check->warnings.push_back(w.str());
   }
 }

@@ -3,8 +3,8 @@
 // actuated and coupled joints, how narrow and how wide its fingertips can close, and the joints
 // that can never matter. Each finding that needs action is a one-line warning naming the joint.
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/hand/hand_model.h"

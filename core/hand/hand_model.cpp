@@ -145,8 +145,8 @@ int MimicTarget(const std::vector<Joint>& joints, int j, const fs::path& urdf_pa
 // coupled joint stays within its own; with kFollow a coupled joint's limits become the image of
 // its actuated joint's range instead. Throws naming the file for a mimic cycle or limits that
 // leave an actuated joint no range.
-void ResolveMimics(std::vector<Joint>& joints, bool couple, HandProfile::MimicLimits limits, const fs::path& urdf_path,
-                   std::vector<int>* dof_joints) {
+void ResolveMimics(std::vector<Joint>& joints, bool couple, HandProfile::MimicLimits limits,
+                   const fs::path& urdf_path, std::vector<int>* dof_joints) {
   const int n = static_cast<int>(joints.size());
   std::vector<int> root(n, -1);
   for (int j = 0; j < n; ++j) {
@@ -197,12 +197,14 @@ void ResolveMimics(std::vector<Joint>& joints, bool couple, HandProfile::MimicLi
     // contradict the multiplier, not a hand that cannot move: say how to go on.
     if (!(parent.lower <= parent.upper) || (had_range && !(parent.upper - parent.lower > 1e-9))) {
       std::ostringstream why;
-      why << "joint '" << child.name << "' mimics '" << parent.name << "' with multiplier " << c.multiplier
-          << ", but its limits [" << child.lower << ", " << child.upper << "] leave '" << parent.name
-          << "' no range within its own [" << parent.urdf_lower << ", " << parent.urdf_upper
+      why << "joint '" << child.name << "' mimics '" << parent.name << "' with multiplier "
+          << c.multiplier << ", but its limits [" << child.lower << ", " << child.upper
+          << "] leave '" << parent.name << "' no range within its own [" << parent.urdf_lower
+          << ", " << parent.urdf_upper
           << "]; if the limits are wrong, set \"mimic_limits\": \"follow\" in the hand's profile ("
-          << ProfileBeside(urdf_path).filename().string() << " beside the URDF) to follow the multiplier and ignore '"
-          << child.name << "''s own limits";
+          << ProfileBeside(urdf_path).filename().string()
+          << " beside the URDF) to follow the multiplier and ignore '" << child.name
+          << "''s own limits";
       ThrowFileError(urdf_path, why.str());
     }
   }
@@ -370,8 +372,8 @@ HandModel HandModel::Load(const fs::path& urdf_path, const std::string& name,
     ThrowFileError(urdf_path, "links not connected to the root: " +
                                   std::to_string(model->links_.size() - hand.links_.size()));
   }
-  ResolveMimics(hand.joints_, profile.mimic != HandProfile::Mimic::kIndependent, profile.mimic_limits, urdf_path,
-                &hand.dof_joints_);
+  ResolveMimics(hand.joints_, profile.mimic != HandProfile::Mimic::kIndependent,
+                profile.mimic_limits, urdf_path, &hand.dof_joints_);
   return hand;
 }
 

@@ -37,7 +37,8 @@ HandProfile LoadHandProfile(const std::filesystem::path& path) {
         } else if (mode == "follow") {
           profile.mimic_limits = HandProfile::MimicLimits::kFollow;
         } else {
-          ThrowFileError(path, "mimic_limits must be \"narrow\" or \"follow\", not \"" + mode + "\"");
+          ThrowFileError(path,
+                         "mimic_limits must be \"narrow\" or \"follow\", not \"" + mode + "\"");
         }
       } else if (key != "comment") {
         ThrowFileError(path, "unknown key '" + key + "'");

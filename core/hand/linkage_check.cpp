@@ -22,7 +22,8 @@ struct LinkSurface {
 
 LinkSurface SampleLink(const HandModel& hand, int link) {
   TriMesh mesh;
-  for (const Visual& v : hand.links()[link].visuals) Append(mesh, Transformed(v.mesh, v.T_link_visual));
+  for (const Visual& v : hand.links()[link].visuals)
+    Append(mesh, Transformed(v.mesh, v.T_link_visual));
   LinkSurface s;
   s.points = SampleSurface(mesh, kSurfacePoints, 100 + link).cloud.points;
   s.tree = std::make_unique<KdTree>(s.points);
@@ -30,7 +31,8 @@ LinkSurface SampleLink(const HandModel& hand, int link) {
 }
 
 // Closest distance between the two sampled surfaces at link transforms T (to about the spacing).
-double Gap(const LinkSurface& a, int la, const LinkSurface& b, int lb, const std::vector<Eigen::Isometry3d>& T) {
+double Gap(const LinkSurface& a, int la, const LinkSurface& b, int lb,
+           const std::vector<Eigen::Isometry3d>& T) {
   const Eigen::Isometry3d T_b_a = T[lb].inverse() * T[la];
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < a.points.rows(); ++i) {
@@ -62,7 +64,9 @@ bool CoupledBetween(const HandModel& hand, int a, int b) {
 }
 
 bool JoinedByOneJoint(const HandModel& hand, int a, int b) {
-  auto parent = [&](int l) { return l > 0 ? hand.joints()[hand.links()[l].parent_joint].parent_link : -1; };
+  auto parent = [&](int l) {
+    return l > 0 ? hand.joints()[hand.links()[l].parent_joint].parent_link : -1;
+  };
   return parent(a) == b || parent(b) == a;
 }
 
@@ -84,7 +88,8 @@ std::vector<LinkageGap> MeasureLinkages(const HandModel& hand, int steps) {
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
       if (hand.links()[a].visuals.empty() || hand.links()[b].visuals.empty()) continue;
-      if (!JoinedByOneJoint(hand, a, b) && CoupledBetween(hand, a, b)) candidates.emplace_back(a, b);
+      if (!JoinedByOneJoint(hand, a, b) && CoupledBetween(hand, a, b))
+        candidates.emplace_back(a, b);
     }
   }
   if (candidates.empty()) return {};

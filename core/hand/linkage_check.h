@@ -21,10 +21,10 @@ inline constexpr double kLinkageTear = 0.002;
 std::vector<Eigen::VectorXd> ClosingSweep(const HandModel& hand, int steps);
 
 struct LinkageGap {
-  int a = -1, b = -1;       // link indices
-  double rest_gap = 0;      // m: closest surfaces at rest
-  double max_gap = 0;       // m: the largest gap over the sweep
-  double at_fraction = 0;   // where on the sweep (0 lower .. 1 upper)
+  int a = -1, b = -1;      // link indices
+  double rest_gap = 0;     // m: closest surfaces at rest
+  double max_gap = 0;      // m: the largest gap over the sweep
+  double at_fraction = 0;  // where on the sweep (0 lower .. 1 upper)
 };
 
 // Every pair of links, not joined by one joint, that touches at rest (within kLinkageTouch)

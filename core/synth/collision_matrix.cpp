@@ -21,13 +21,15 @@ struct LinkSpheres {
 
 std::vector<LinkSpheres> GroupSpheres(const HandCollision& spheres, int num_links) {
   std::vector<LinkSpheres> out(num_links);
-  for (int s = 0; s < static_cast<int>(spheres.spheres.size()); ++s) out[spheres.spheres[s].link].spheres.push_back(s);
+  for (int s = 0; s < static_cast<int>(spheres.spheres.size()); ++s)
+    out[spheres.spheres[s].link].spheres.push_back(s);
   for (LinkSpheres& l : out) {
     if (l.spheres.empty()) continue;
     for (int s : l.spheres) l.centre += spheres.spheres[s].centre;
     l.centre /= static_cast<double>(l.spheres.size());
     for (int s : l.spheres) {
-      l.radius = std::max(l.radius, (spheres.spheres[s].centre - l.centre).norm() + spheres.spheres[s].radius);
+      l.radius = std::max(
+          l.radius, (spheres.spheres[s].centre - l.centre).norm() + spheres.spheres[s].radius);
     }
   }
   return out;
@@ -35,8 +37,9 @@ std::vector<LinkSpheres> GroupSpheres(const HandCollision& spheres, int num_link
 
 // The deepest overlap of two links' spheres at T (negative: apart), or a value at most
 // `threshold` when none can exceed it; with `first`, any overlap above `threshold` ends the search.
-double LinkOverlap(const HandCollision& spheres, const std::vector<LinkSpheres>& by_link, int a, int b,
-                   const std::vector<Eigen::Isometry3d>& T, double threshold, bool first = true) {
+double LinkOverlap(const HandCollision& spheres, const std::vector<LinkSpheres>& by_link, int a,
+                   int b, const std::vector<Eigen::Isometry3d>& T, double threshold,
+                   bool first = true) {
   const LinkSpheres& la = by_link[a];
   const LinkSpheres& lb = by_link[b];
   const double bound = la.radius + lb.radius - (T[a] * la.centre - T[b] * lb.centre).norm();
@@ -126,12 +129,18 @@ HandCollision MakeSelfCollisionSpheres(const HandModel& hand) {
 
 const char* CollisionReasonName(CollisionReason reason) {
   switch (reason) {
-    case CollisionReason::kChecked: return "checked";
-    case CollisionReason::kAdjacent: return "adjacent";
-    case CollisionReason::kDefault: return "default";
-    case CollisionReason::kAlways: return "always";
-    case CollisionReason::kNever: return "never";
-    case CollisionReason::kUser: return "user";
+    case CollisionReason::kChecked:
+      return "checked";
+    case CollisionReason::kAdjacent:
+      return "adjacent";
+    case CollisionReason::kDefault:
+      return "default";
+    case CollisionReason::kAlways:
+      return "always";
+    case CollisionReason::kNever:
+      return "never";
+    case CollisionReason::kUser:
+      return "user";
   }
   return "?";
 }
@@ -139,7 +148,8 @@ const char* CollisionReasonName(CollisionReason reason) {
 void CollisionMatrix::Index() {
   index_.assign(static_cast<size_t>(num_links) * num_links, -1);
   for (size_t i = 0; i < pairs.size(); ++i) {
-    index_[pairs[i].a * num_links + pairs[i].b] = index_[pairs[i].b * num_links + pairs[i].a] = static_cast<int>(i);
+    index_[pairs[i].a * num_links + pairs[i].b] = index_[pairs[i].b * num_links + pairs[i].a] =
+        static_cast<int>(i);
   }
 }
 
@@ -159,13 +169,15 @@ bool CollisionMatrix::Checked(int a, int b) const {
 }
 
 int CollisionMatrix::Count(CollisionReason reason) const {
-  return static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [&](const CollisionPair& p) { return p.reason == reason; }));
+  return static_cast<int>(std::count_if(
+      pairs.begin(), pairs.end(), [&](const CollisionPair& p) { return p.reason == reason; }));
 }
 
 std::string CollisionMatrix::Hash(const HandModel& hand) const {
   std::string text;
   for (const CollisionPair& p : pairs) {
-    text += hand.links()[p.a].name + ' ' + hand.links()[p.b].name + ' ' + CollisionReasonName(p.reason) + '\n';
+    text += hand.links()[p.a].name + ' ' + hand.links()[p.b].name + ' ' +
+            CollisionReasonName(p.reason) + '\n';
   }
   return HashText(text);
 }
@@ -185,7 +197,8 @@ CollisionMatrix ComputeCollisionMatrix(const HandModel& hand, const HandCollisio
       CollisionPair p{a, b, CollisionReason::kChecked, 0, ""};
       if (adjacent[a][b]) {
         p.reason = CollisionReason::kAdjacent;
-      } else if (LinkOverlap(spheres, by_link, a, b, T_rest, settings.tolerance) > settings.tolerance) {
+      } else if (LinkOverlap(spheres, by_link, a, b, T_rest, settings.tolerance) >
+                 settings.tolerance) {
         p.reason = CollisionReason::kDefault;
       } else {
         sampled.push_back(static_cast<int>(m.pairs.size()));
@@ -198,11 +211,13 @@ CollisionMatrix ComputeCollisionMatrix(const HandModel& hand, const HandCollisio
   Rng rng(settings.seed);
   int n = 0;
   while (n < settings.max_samples) {
-    const auto T = LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), RandomJoints(hand, rng)));
+    const auto T = LinkTransforms(
+        hand, MakePose(hand, Eigen::Isometry3d::Identity(), RandomJoints(hand, rng)));
     ++n;
     for (size_t i = 0; i < sampled.size(); ++i) {
       const CollisionPair& p = m.pairs[sampled[i]];
-      if (LinkOverlap(spheres, by_link, p.a, p.b, T, settings.tolerance) > settings.tolerance) ++count[i];
+      if (LinkOverlap(spheres, by_link, p.a, p.b, T, settings.tolerance) > settings.tolerance)
+        ++count[i];
       const CollisionReason now = SampledClass(count[i], n, settings.always_fraction);
       if (now != last[i] && n > 1) m.last_change = n;
       last[i] = now;
@@ -233,7 +248,8 @@ std::vector<PairOverlap> CollidingPairs(const HandCollision& spheres, const Coll
     const double overlap = LinkOverlap(spheres, by_link, p.a, p.b, T, tolerance, /*first=*/false);
     if (overlap > tolerance) out.push_back({p.a, p.b, overlap});
   }
-  std::sort(out.begin(), out.end(), [](const PairOverlap& x, const PairOverlap& y) { return x.overlap > y.overlap; });
+  std::sort(out.begin(), out.end(),
+            [](const PairOverlap& x, const PairOverlap& y) { return x.overlap > y.overlap; });
   return out;
 }
 

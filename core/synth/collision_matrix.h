@@ -39,7 +39,7 @@ enum class CollisionReason { kChecked, kAdjacent, kDefault, kAlways, kNever, kUs
 const char* CollisionReasonName(CollisionReason reason);  // "checked", "adjacent", ..., "user"
 
 struct CollisionMatrixSettings {
-  double tolerance = 0;          // m of sphere overlap above which two links collide
+  double tolerance = 0;  // m of sphere overlap above which two links collide
   double always_fraction = 0.95;
   int min_samples = 10000, batch = 1000, max_samples = 200000;
   uint64_t seed = 47;
@@ -56,11 +56,11 @@ struct CollisionPair {
 struct CollisionMatrix {
   std::vector<CollisionPair> pairs;  // every pair of links with geometry, a < b, in link order
   int num_links = 0;
-  int samples = 0;       // joint-space samples drawn
-  int last_change = 0;   // the sample after which no pair changed class
-  bool stable = false;   // last_change at most half of samples
+  int samples = 0;      // joint-space samples drawn
+  int last_change = 0;  // the sample after which no pair changed class
+  bool stable = false;  // last_change at most half of samples
   bool from_cache = false;
-  double seconds = 0;    // to compute it (0 from the cache)
+  double seconds = 0;         // to compute it (0 from the cache)
   std::string override_file;  // the --collisions file applied, if any
 
   // Rebuilds the pair lookup after `pairs` changed.
@@ -92,7 +92,8 @@ CollisionMatrix HandCollisionMatrix(const HandModel& hand, const std::string& ov
 // kUser, enabled ones are checked. Throws geomatch::Error naming the file and the problem for
 // malformed XML, an unknown element or link, a link paired with itself, or enabling a pair
 // with a link that has no geometry.
-void ApplyCollisionOverride(const HandModel& hand, const std::filesystem::path& file, CollisionMatrix* matrix);
+void ApplyCollisionOverride(const HandModel& hand, const std::filesystem::path& file,
+                            CollisionMatrix* matrix);
 
 // The checked pairs whose spheres overlap (by more than `tolerance`) at the link transforms T,
 // with the overlap (m), deepest first.
@@ -101,6 +102,7 @@ struct PairOverlap {
   double overlap;
 };
 std::vector<PairOverlap> CollidingPairs(const HandCollision& spheres, const CollisionMatrix& matrix,
-                                        const std::vector<Eigen::Isometry3d>& T, double tolerance = 0);
+                                        const std::vector<Eigen::Isometry3d>& T,
+                                        double tolerance = 0);
 
 }  // namespace geomatch

@@ -29,36 +29,41 @@ std::string ReadText(const fs::path& path) {
 
 // Everything the matrix depends on: the URDF's bytes, the model as loaded (the profile's
 // choices show in its limits and couplings), the spheres (the meshes show in them), the settings.
-std::string CacheKey(const HandModel& hand, const HandCollision& spheres, const CollisionMatrixSettings& settings) {
+std::string CacheKey(const HandModel& hand, const HandCollision& spheres,
+                     const CollisionMatrixSettings& settings) {
   std::ostringstream s;
   s.precision(17);
   s << ReadText(hand.urdf_path()) << '\n';
   for (const Joint& j : hand.joints()) {
-    s << j.name << ' ' << j.parent_link << ' ' << j.child_link << ' ' << j.dof << ' ' << j.lower << ' ' << j.upper << ' '
-      << j.coupling.dof << ' ' << j.coupling.multiplier << ' ' << j.coupling.offset << '\n';
+    s << j.name << ' ' << j.parent_link << ' ' << j.child_link << ' ' << j.dof << ' ' << j.lower
+      << ' ' << j.upper << ' ' << j.coupling.dof << ' ' << j.coupling.multiplier << ' '
+      << j.coupling.offset << '\n';
   }
   for (const auto& sphere : spheres.spheres) {
     s << sphere.link << ' ' << sphere.centre.transpose() << ' ' << sphere.radius << '\n';
   }
-  s << hand.profile().rest_fraction << ' ' << settings.tolerance << ' ' << settings.always_fraction << ' '
-    << settings.min_samples << ' ' << settings.batch << ' ' << settings.max_samples << ' ' << settings.seed << ' '
-    << settings.version;
+  s << hand.profile().rest_fraction << ' ' << settings.tolerance << ' ' << settings.always_fraction
+    << ' ' << settings.min_samples << ' ' << settings.batch << ' ' << settings.max_samples << ' '
+    << settings.seed << ' ' << settings.version;
   return HashText(s.str());
 }
 
-nlohmann::json ToJson(const HandModel& hand, const CollisionMatrix& m, const std::string& key, int version) {
+nlohmann::json ToJson(const HandModel& hand, const CollisionMatrix& m, const std::string& key,
+                      int version) {
   nlohmann::json pairs = nlohmann::json::array();
   for (const CollisionPair& p : m.pairs) {
-    pairs.push_back({hand.links()[p.a].name, hand.links()[p.b].name, CollisionReasonName(p.reason), p.fraction});
+    pairs.push_back({hand.links()[p.a].name, hand.links()[p.b].name, CollisionReasonName(p.reason),
+                     p.fraction});
   }
-  return {{"format", kCacheFormat}, {"version", version},       {"key", key},
-          {"hand", hand.name()},    {"samples", m.samples},     {"last_change", m.last_change},
-          {"stable", m.stable},     {"seconds", m.seconds},     {"pairs", pairs}};
+  return {{"format", kCacheFormat}, {"version", version},   {"key", key},
+          {"hand", hand.name()},    {"samples", m.samples}, {"last_change", m.last_change},
+          {"stable", m.stable},     {"seconds", m.seconds}, {"pairs", pairs}};
 }
 
 CollisionReason ParseReason(const std::string& name) {
-  for (const CollisionReason r : {CollisionReason::kChecked, CollisionReason::kAdjacent, CollisionReason::kDefault,
-                                  CollisionReason::kAlways, CollisionReason::kNever}) {
+  for (const CollisionReason r :
+       {CollisionReason::kChecked, CollisionReason::kAdjacent, CollisionReason::kDefault,
+        CollisionReason::kAlways, CollisionReason::kNever}) {
     if (name == CollisionReasonName(r)) return r;
   }
   throw Error("bad reason '" + name + "'");
@@ -66,17 +71,20 @@ CollisionReason ParseReason(const std::string& name) {
 
 // A cached matrix, checked against the hand: the same key, every pair of links with geometry
 // once. Throws on anything else (the caller recomputes).
-CollisionMatrix FromJson(const HandModel& hand, const HandCollision& spheres, const nlohmann::json& j,
-                         const std::string& key, int version) {
-  if (j.at("format") != kCacheFormat || j.at("version") != version || j.at("key") != key) throw Error("stale");
+CollisionMatrix FromJson(const HandModel& hand, const HandCollision& spheres,
+                         const nlohmann::json& j, const std::string& key, int version) {
+  if (j.at("format") != kCacheFormat || j.at("version") != version || j.at("key") != key)
+    throw Error("stale");
   CollisionMatrix m;
   m.num_links = static_cast<int>(hand.links().size());
   std::set<int> with_geometry;
   for (const auto& s : spheres.spheres) with_geometry.insert(s.link);
   for (const auto& p : j.at("pairs")) {
-    CollisionPair pair{hand.LinkIndex(p.at(0).get<std::string>()), hand.LinkIndex(p.at(1).get<std::string>()),
+    CollisionPair pair{hand.LinkIndex(p.at(0).get<std::string>()),
+                       hand.LinkIndex(p.at(1).get<std::string>()),
                        ParseReason(p.at(2).get<std::string>()), p.at(3).get<double>(), ""};
-    if (!with_geometry.count(pair.a) || !with_geometry.count(pair.b) || pair.a >= pair.b) throw Error("bad pair");
+    if (!with_geometry.count(pair.a) || !with_geometry.count(pair.b) || pair.a >= pair.b)
+      throw Error("bad pair");
     m.pairs.push_back(pair);
   }
   const size_t n = with_geometry.size();
@@ -100,7 +108,9 @@ std::pair<int, int> NamedPair(const HandModel& hand, const fs::path& file, const
   if (!n1 || !n2) ThrowFileError(file, where + " needs link1 and link2");
   const int a = hand.LinkIndex(n1), b = hand.LinkIndex(n2);
   for (const auto& [index, name] : {std::pair<int, const char*>{a, n1}, {b, n2}}) {
-    if (index < 0) ThrowFileError(file, where + " names link '" + name + "', which hand '" + hand.name() + "' does not have");
+    if (index < 0)
+      ThrowFileError(file, where + " names link '" + name + "', which hand '" + hand.name() +
+                               "' does not have");
   }
   if (a == b) ThrowFileError(file, where + " pairs link '" + std::string(n1) + "' with itself");
   return {std::min(a, b), std::max(a, b)};
@@ -116,9 +126,11 @@ void ApplyCollisionOverride(const HandModel& hand, const fs::path& file, Collisi
   doc.Parse(text.c_str());
   if (doc.Error()) ThrowFileError(file, std::string("cannot parse XML: ") + doc.ErrorDesc());
   const TiXmlElement* root = doc.RootElement();
-  if (!root || std::string(root->Value()) != "robot") ThrowFileError(file, "the root element must be <robot>");
+  if (!root || std::string(root->Value()) != "robot")
+    ThrowFileError(file, "the root element must be <robot>");
   // What the rest of an SRDF says is not about collisions between the hand's links.
-  static const std::set<std::string> kIgnored = {"group", "group_state", "end_effector", "virtual_joint",
+  static const std::set<std::string> kIgnored = {"group",         "group_state",
+                                                 "end_effector",  "virtual_joint",
                                                  "passive_joint", "link_sphere_approximation"};
   std::vector<const TiXmlElement*> defaults, disables, enables;
   for (const TiXmlElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
@@ -130,8 +142,10 @@ void ApplyCollisionOverride(const HandModel& hand, const fs::path& file, Collisi
     } else if (name == "disable_default_collisions") {
       defaults.push_back(e);
     } else if (!kIgnored.count(name)) {
-      ThrowFileError(file, "unknown element <" + name + "> at line " + std::to_string(e->Row()) +
-                               " (expected disable_collisions, enable_collisions or disable_default_collisions)");
+      ThrowFileError(
+          file,
+          "unknown element <" + name + "> at line " + std::to_string(e->Row()) +
+              " (expected disable_collisions, enable_collisions or disable_default_collisions)");
     }
   }
   const std::string label = file.filename().string();
@@ -140,11 +154,13 @@ void ApplyCollisionOverride(const HandModel& hand, const fs::path& file, Collisi
     const char* name = e->Attribute("link");
     const int l = name ? hand.LinkIndex(name) : -1;
     if (l < 0) {
-      ThrowFileError(file, "<disable_default_collisions> at line " + std::to_string(e->Row()) + " names link '" +
-                               (name ? name : "") + "', which hand '" + hand.name() + "' does not have");
+      ThrowFileError(file, "<disable_default_collisions> at line " + std::to_string(e->Row()) +
+                               " names link '" + (name ? name : "") + "', which hand '" +
+                               hand.name() + "' does not have");
     }
     for (CollisionPair& p : matrix->pairs) {
-      if (p.a == l || p.b == l) p = {p.a, p.b, CollisionReason::kUser, p.fraction, "all of its collisions, " + label};
+      if (p.a == l || p.b == l)
+        p = {p.a, p.b, CollisionReason::kUser, p.fraction, "all of its collisions, " + label};
     }
   }
   for (const TiXmlElement* e : disables) {

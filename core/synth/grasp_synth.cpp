@@ -256,7 +256,8 @@ void GateGrasp(const HandModel& model, const SynthOptions& o, SynthCandidate* re
     const std::string& a = model.links()[e.self_pair.first].name;
     const std::string& b = model.links()[e.self_pair.second].name;
     result->cause = "links overlap: " + a + " / " + b;
-    std::snprintf(why, sizeof why, "links overlap %.1f mm (%s / %s)", 1000 * e.self_penetration, a.c_str(), b.c_str());
+    std::snprintf(why, sizeof why, "links overlap %.1f mm (%s / %s)", 1000 * e.self_penetration,
+                  a.c_str(), b.c_str());
   } else if (e.distance > o.max_contact_distance) {
     std::snprintf(why, sizeof why, "contact %.1f mm off the surface", 1000 * e.distance);
     result->cause = "contact off the surface";

@@ -17,8 +17,8 @@ namespace {
 constexpr int kKeypointCloudSize = 20000;
 }  // namespace
 
-SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const SynthOptions& options,
-                     std::optional<CollisionMatrix> matrix)
+SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints,
+                     const SynthOptions& options, std::optional<CollisionMatrix> matrix)
     : hand_(hand), keypoints_(keypoints), solver_(std::make_unique<IkSolver>(hand, keypoints)) {
   sim_ = PrepareSimHand(hand);
   self_spheres_ = MakeSelfCollisionSpheres(hand);
@@ -70,7 +70,8 @@ SynthHand::SynthHand(const HandModel& hand, const KeypointSet& keypoints, const 
   // Self-collision: the pairs the hand's matrix checks (the one hand-info prints).
   may_collide_.assign(static_cast<size_t>(num_links_) * num_links_, 0);
   for (const CollisionPair& p : matrix_.pairs) {
-    if (p.reason == CollisionReason::kChecked) may_collide_[p.a * num_links_ + p.b] = may_collide_[p.b * num_links_ + p.a] = 1;
+    if (p.reason == CollisionReason::kChecked)
+      may_collide_[p.a * num_links_ + p.b] = may_collide_[p.b * num_links_ + p.a] = 1;
   }
   const auto& spheres = self_spheres_.spheres;
   for (int a = 0; a < static_cast<int>(spheres.size()); ++a) {

@@ -33,7 +33,8 @@ TEST(Linkage, TheFourBarsPadsStayOnTheirInnerKnuckles) {
     EXPECT_LE(g.rest_gap, kLinkageTouch);
     EXPECT_LE(g.max_gap, kLinkageTear);
   }
-  for (const std::string& w : check.warnings) EXPECT_EQ(w.find("separate by"), std::string::npos) << w;
+  for (const std::string& w : check.warnings)
+    EXPECT_EQ(w.find("separate by"), std::string::npos) << w;
 }
 
 // The same four-bar with one inner knuckle turning at 0.3 of its outer knuckle's angle: the loop
@@ -55,7 +56,8 @@ TEST(Linkage, AWrongMultiplierTearsTheLinkageAndIsWarnedAbout) {
   for (const std::string& w : check.warnings) {
     if (w.find("separate by") != std::string::npos) warning = w;
   }
-  EXPECT_NE(warning.find("links 'left_inner_finger' and 'left_inner_knuckle' touch at rest but separate by"),
+  EXPECT_NE(warning.find(
+                "links 'left_inner_finger' and 'left_inner_knuckle' touch at rest but separate by"),
             std::string::npos)
       << warning;
   double torn = 0;

@@ -121,7 +121,8 @@ TEST(Mimic, BadCouplingsAreRefusedNamingTheFileAndJoint) {
   ExpectLoadError(MimicUrdf(R"(<mimic joint="nope"/>)"), "joint 'cj' mimics 'nope', which the URDF does not have");
   ExpectLoadError(MimicUrdf(R"(<mimic joint="pj"/>)", "lower=\"-1\" upper=\"1\"", "fixed"), "a fixed joint");
   // Within pj's [-1, 1], 2 x pj + 3.5 never enters cj's [-1, 1].
-  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="2" offset="3.5"/>)"), "leave 'pj' no range");
+  ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="2" offset="3.5"/>)"),
+                  "leave 'pj' no range");
   ExpectLoadError(MimicUrdf(R"(<mimic joint="pj" multiplier="0" offset="5"/>)"), "multiplier 0");
 }
 
@@ -154,9 +155,11 @@ TEST(Mimic, ACoupledJointsLimitsNarrowTheActuatedJoint) {
 // hand-info says so.
 TEST(Mimic, LimitsThatContradictTheMultiplierOfferToFollowIt) {
   testing::TempDir dir;
-  const std::string xml = MimicUrdf(R"(<mimic joint="pj" multiplier="-1"/>)", "lower=\"0\" upper=\"1\"");
+  const std::string xml =
+      MimicUrdf(R"(<mimic joint="pj" multiplier="-1"/>)", "lower=\"0\" upper=\"1\"");
   std::string narrowed = xml;
-  narrowed.replace(narrowed.find(R"(<limit lower="-1" upper="1")"), 27, R"(<limit lower="0" upper="1")");
+  narrowed.replace(narrowed.find(R"(<limit lower="-1" upper="1")"), 27,
+                   R"(<limit lower="0" upper="1")");
   ExpectLoadError(narrowed, "\"mimic_limits\": \"follow\"");
   ExpectLoadError(narrowed, "m.profile.json beside the URDF");
   const auto path = dir.Write("m.urdf", narrowed);
@@ -173,7 +176,8 @@ TEST(Mimic, LimitsThatContradictTheMultiplierOfferToFollowIt) {
   }
   const HandCheck check = CheckHand(hand, std::nullopt);
   bool warned = false;
-  for (const std::string& w : check.warnings) warned = warned || w.find("joint 'cj' follows 'pj'") != std::string::npos;
+  for (const std::string& w : check.warnings)
+    warned = warned || w.find("joint 'cj' follows 'pj'") != std::string::npos;
   EXPECT_TRUE(warned);
   // The profile beside the URDF is what loading by path reads.
   dir.Write("m.profile.json", R"({"mimic_limits": "follow"})");
@@ -183,7 +187,8 @@ TEST(Mimic, LimitsThatContradictTheMultiplierOfferToFollowIt) {
     LoadHand(path.string(), std::nullopt);
     ADD_FAILURE() << "a bad mimic_limits loaded";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("m.profile.json: mimic_limits must be"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("m.profile.json: mimic_limits must be"), std::string::npos)
+        << e.what();
   }
 }
 

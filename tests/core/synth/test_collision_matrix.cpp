@@ -15,7 +15,8 @@
 namespace geomatch {
 namespace {
 
-CollisionReason ReasonOf(const HandModel& hand, const CollisionMatrix& m, const char* a, const char* b) {
+CollisionReason ReasonOf(const HandModel& hand, const CollisionMatrix& m, const char* a,
+                         const char* b) {
   const CollisionPair* p = m.Find(hand.LinkIndex(a), hand.LinkIndex(b));
   EXPECT_NE(p, nullptr) << a << " / " << b;
   return p ? p->reason : CollisionReason::kChecked;
@@ -67,15 +68,18 @@ TEST(CollisionMatrix, AdjacencyPassesThroughFixedJointsAndLinksWithoutGeometry) 
   };
   auto joint = [](const std::string& name, const std::string& type, const std::string& parent,
                   const std::string& child, double z) {
-    return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child +
-           "\"/><origin xyz=\"0 0 " + std::to_string(z) + "\"/><axis xyz=\"0 1 0\"/>" +
+    return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child + "\"/><origin xyz=\"0 0 " + std::to_string(z) +
+           "\"/><axis xyz=\"0 1 0\"/>" +
            "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
   };
   // base -fixed- mount -revolute- arm: base and arm are one joint apart once base and mount are
   // one body. base -revolute- hub (no geometry) -revolute- tip: the empty hub passes on.
-  const std::string xml = "<robot name=\"t\">" + link("base", true) + link("mount", true) + link("arm", true) +
-                          link("hub", false) + link("tip", true) + joint("f", "fixed", "base", "mount", 0.02) +
-                          joint("r1", "revolute", "mount", "arm", 0.02) + joint("r2", "revolute", "base", "hub", -0.05) +
+  const std::string xml = "<robot name=\"t\">" + link("base", true) + link("mount", true) +
+                          link("arm", true) + link("hub", false) + link("tip", true) +
+                          joint("f", "fixed", "base", "mount", 0.02) +
+                          joint("r1", "revolute", "mount", "arm", 0.02) +
+                          joint("r2", "revolute", "base", "hub", -0.05) +
                           joint("r3", "revolute", "hub", "tip", -0.02) + "</robot>";
   const HandModel hand = HandModel::Load(dir.Write("t.urdf", xml), "t");
   const CollisionMatrix m = ComputeCollisionMatrix(hand, MakeSelfCollisionSpheres(hand));
@@ -98,7 +102,8 @@ TEST(CollisionMatrix, IsCachedByContentAndADamagedEntryIsRecomputed) {
   EXPECT_EQ(again.Hash(hand), first.Hash(hand));
   EXPECT_EQ(again.samples, first.samples);
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir / "collision_matrix")) files.push_back(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(dir / "collision_matrix"))
+    files.push_back(e.path());
   ASSERT_EQ(files.size(), 1u);
   std::ofstream(files[0]) << "{\"format\": \"geomatch-collision-matrix\", \"pairs\": [";  // torn
   const CollisionMatrix repaired = HandCollisionMatrix(hand);
@@ -118,7 +123,8 @@ TEST(CollisionMatrix, AnSrdfOverridesPairsAndBadOnesAreOneLineErrors) {
 </robot>)");
   const CollisionMatrix m = HandCollisionMatrix(hand, srdf.string());
   EXPECT_EQ(ReasonOf(hand, m, "a1_distal", "b1_distal"), CollisionReason::kUser);
-  EXPECT_EQ(m.Find(hand.LinkIndex("a1_distal"), hand.LinkIndex("b1_distal"))->note, "Never, q.srdf");
+  EXPECT_EQ(m.Find(hand.LinkIndex("a1_distal"), hand.LinkIndex("b1_distal"))->note,
+            "Never, q.srdf");
   EXPECT_TRUE(m.Checked(hand.LinkIndex("a1_knuckle"), hand.LinkIndex("a2_knuckle")));
   EXPECT_NE(m.Hash(hand), HandCollisionMatrix(hand).Hash(hand));
   auto expect_error = [&](const std::string& body, const std::string& fragment) {
@@ -133,10 +139,13 @@ TEST(CollisionMatrix, AnSrdfOverridesPairsAndBadOnesAreOneLineErrors) {
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
   };
-  expect_error(R"(<disable_collisions link1="a1_distal" link2="a9_distal"/>)", "names link 'a9_distal', which hand");
-  expect_error(R"(<disable_collisions link1="palm" link2="palm"/>)", "pairs link 'palm' with itself");
+  expect_error(R"(<disable_collisions link1="a1_distal" link2="a9_distal"/>)",
+               "names link 'a9_distal', which hand");
+  expect_error(R"(<disable_collisions link1="palm" link2="palm"/>)",
+               "pairs link 'palm' with itself");
   expect_error(R"(<disable_collisions link1="palm"/>)", "needs link1 and link2");
-  expect_error(R"(<disable_colisions link1="palm" link2="a1_distal"/>)", "unknown element <disable_colisions>");
+  expect_error(R"(<disable_colisions link1="palm" link2="a1_distal"/>)",
+               "unknown element <disable_colisions>");
   expect_error(R"(<disable_collisions link1="palm" link2="a1_distal">)", "malformed XML");
 }
 
@@ -150,10 +159,12 @@ TEST(CollisionMatrix, SynthesisUsesTheMatrixHandInfoPrints) {
   EXPECT_EQ(synth.collision_matrix().Hash(hand), printed.Hash(hand));
   const int n = static_cast<int>(hand.links().size());
   for (int a = 0; a < n; ++a) {
-    for (int b = 0; b < n; ++b) EXPECT_EQ(synth.MayCollide(a, b), printed.Checked(a, b)) << a << " " << b;
+    for (int b = 0; b < n; ++b)
+      EXPECT_EQ(synth.MayCollide(a, b), printed.Checked(a, b)) << a << " " << b;
   }
   const auto& spheres = synth.self_spheres().spheres;
-  for (const auto& [i, j] : synth.sphere_pairs()) EXPECT_TRUE(printed.Checked(spheres[i].link, spheres[j].link));
+  for (const auto& [i, j] : synth.sphere_pairs())
+    EXPECT_TRUE(printed.Checked(spheres[i].link, spheres[j].link));
 }
 
 // Issue 47's figure in small: with the matrix the four-finger hand keeps at least a fifth of its
@@ -163,7 +174,8 @@ TEST(CollisionMatrix, TheTouchingKnucklesHandSynthesisesWithTheMatrixAndNotWitho
   testing::TempDir dir;
   const HandModel hand = LoadHand("quadhand", std::nullopt);
   const KeypointSet keypoints = LoadKeypoints(*DefaultKeypointFile(hand), hand);
-  const auto srdf = dir.Write("k.srdf", R"(<robot><enable_collisions link1="a1_knuckle" link2="a2_knuckle"/>
+  const auto srdf =
+      dir.Write("k.srdf", R"(<robot><enable_collisions link1="a1_knuckle" link2="a2_knuckle"/>
 <enable_collisions link1="b1_knuckle" link2="b2_knuckle"/></robot>)");
   const SynthHand with(hand, keypoints);
   const SynthHand without(hand, keypoints, {}, HandCollisionMatrix(hand, srdf.string()));
@@ -177,7 +189,8 @@ TEST(CollisionMatrix, TheTouchingKnucklesHandSynthesisesWithTheMatrixAndNotWitho
       kept_without += c.kept;
       // The links' gate comes first, so the knuckles are named even where the overlap's penalty
       // also pushed the contacts off the surface.
-      knuckles += c.cause.rfind("links overlap: ", 0) == 0 && c.rejection.find("_knuckle)") != std::string::npos;
+      knuckles += c.cause.rfind("links overlap: ", 0) == 0 &&
+                  c.rejection.find("_knuckle)") != std::string::npos;
     }
   }
   EXPECT_GE(kept_with, attempts / 5) << kept_with << " of " << attempts;
