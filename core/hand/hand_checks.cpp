@@ -144,7 +144,7 @@ void AddLinkageWarnings(const HandModel& hand, HandCheck* check) {
     if (g.max_gap <= kLinkageTear) continue;
     std::ostringstream w;
     w << "links '" << hand.links()[g.a].name << "' and '" << hand.links()[g.b].name
-      << "' touch at rest but separate by " << Mm(g.max_gap) << " at "
+      << "' touch at rest or in the URDF's zero pose but separate by " << Mm(g.max_gap) << " at "
       << std::lround(100 * g.at_fraction)
       << "% of the way from the lower to the upper limits: if they close a linkage, its mimic "
          "multipliers or offsets are wrong (see hand-info --sweep)";

@@ -26,8 +26,8 @@ struct HandCheck {
   // of the joint space. NaN with fewer than two tips.
   double min_aperture_m = 0, max_aperture_m = 0;
   std::pair<int, int> aperture_links{-1, -1};
-  // Links that touch at rest across a coupled joint (a closed linkage) and their largest gap as
-  // the hand closes; a gap over kLinkageTear is warned about.
+  // Links that touch at rest or in the zero pose across a coupled joint (a closed linkage) and
+  // their largest gap as the hand closes; a gap over kLinkageTear is warned about.
   std::vector<LinkageGap> linkages;
   std::vector<std::string> warnings;
 };

@@ -98,7 +98,14 @@ std::vector<LinkageGap> MeasureLinkages(const HandModel& hand, int steps) {
     if (!surfaces[l]) surfaces[l] = std::make_unique<LinkSurface>(SampleLink(hand, l));
     return *surfaces[l];
   };
+  // Where the loop is closed: at rest, or in the pose the URDF was drawn in (every joint at 0,
+  // within its limits), where an exported linkage is closed whatever its multipliers; with a
+  // wrong multiplier it may already be open at rest.
   const auto T_rest = LinkTransforms(hand, RestPose(hand));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(hand.NumDof())
+                                   .cwiseMax(hand.LowerLimits())
+                                   .cwiseMin(hand.UpperLimits());
+  const auto T_zero = LinkTransforms(hand, MakePose(hand, Eigen::Isometry3d::Identity(), zero));
   const std::vector<Eigen::VectorXd> sweep = ClosingSweep(hand, steps);
   std::vector<std::vector<Eigen::Isometry3d>> T_sweep;
   for (const Eigen::VectorXd& joints : sweep) {
@@ -106,7 +113,10 @@ std::vector<LinkageGap> MeasureLinkages(const HandModel& hand, int steps) {
   }
   std::vector<LinkageGap> out;
   for (const auto& [a, b] : candidates) {
-    LinkageGap g{a, b, Gap(surface(a), a, surface(b), b, T_rest), 0, 0};
+    LinkageGap g{a, b,
+                 std::min(Gap(surface(a), a, surface(b), b, T_rest),
+                          Gap(surface(a), a, surface(b), b, T_zero)),
+                 0, 0};
     if (g.rest_gap > kLinkageTouch) continue;
     for (size_t s = 0; s < T_sweep.size(); ++s) {
       const double gap = Gap(surface(a), a, surface(b), b, T_sweep[s]);

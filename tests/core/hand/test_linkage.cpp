@@ -56,8 +56,8 @@ TEST(Linkage, AWrongMultiplierTearsTheLinkageAndIsWarnedAbout) {
   for (const std::string& w : check.warnings) {
     if (w.find("separate by") != std::string::npos) warning = w;
   }
-  EXPECT_NE(warning.find(
-                "links 'left_inner_finger' and 'left_inner_knuckle' touch at rest but separate by"),
+  EXPECT_NE(warning.find("links 'left_inner_finger' and 'left_inner_knuckle' touch at rest or in "
+                         "the URDF's zero pose but separate by"),
             std::string::npos)
       << warning;
   double torn = 0;
