@@ -7,6 +7,8 @@ add_executable(geomatch
   cli_util.cpp
   progress.cpp
   cmd_hand_info.cpp
+  hand_info_parts.cpp
+  hand_sweep.cpp
   cmd_sample.cpp
   cmd_catalog.cpp
   demo/cmd_demo.cpp

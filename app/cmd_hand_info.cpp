@@ -3,13 +3,15 @@
 // stop it from being annotated or grasping.
 #include <cmath>
 #include <iomanip>
-#include <optional>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/hand_info_parts.h"
+#include "core/common/atomic_file.h"
 #include "core/data/catalog.h"
 #include "core/geometry/tri_mesh.h"
 #include "core/hand/hand_checks.h"
@@ -25,7 +27,8 @@ std::optional<KeypointSet> Keypoints(const HandModel& hand, const std::string& g
   return std::nullopt;
 }
 
-nlohmann::json HandJson(const HandModel& hand, const HandCheck& check) {
+nlohmann::json HandJson(const HandModel& hand, const HandCheck& check,
+                        const CollisionMatrix& matrix) {
   nlohmann::json j;
   j["name"] = hand.name();
   j["urdf"] = hand.urdf_path().string();
@@ -39,6 +42,15 @@ nlohmann::json HandJson(const HandModel& hand, const HandCheck& check) {
   }
   j["warnings"] = check.warnings;
   j["rest_fraction"] = hand.profile().rest_fraction;
+  j["mimic_limits"] = MimicLimitsName(hand.profile().mimic_limits);
+  j["collision_matrix"] = CollisionMatrixJson(hand, matrix);
+  j["linkages"] = nlohmann::json::array();
+  for (const LinkageGap& g : check.linkages) {
+    j["linkages"].push_back({{"links", {hand.links()[g.a].name, hand.links()[g.b].name}},
+                             {"rest_gap_m", g.rest_gap},
+                             {"max_gap_m", g.max_gap},
+                             {"at_fraction", g.at_fraction}});
+  }
   j["links"] = nlohmann::json::array();
   for (const Link& link : hand.links()) {
     int faces = 0;
@@ -147,21 +159,33 @@ void AddHandInfoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("hand-info", "Show a hand's links, joints, limits and rest pose");
   static std::string hand;
   static bool json = false;
-  static std::string keypoint_file;
+  static std::string keypoint_file, sweep;
   cmd->add_option("hand", hand, "hand name (see 'geomatch hands') or URDF file")->required();
   cmd->add_flag("--json", json, "print JSON instead of text");
   cmd->add_option("--keypoints", keypoint_file, "keypoint file to check (default: the hand's own, if it has one)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--sweep", sweep,
+                  "PNG: the hand at five poses from its lower to its upper limits (across the "
+                  "closing motion and iso), overlapping checked link pairs and torn linkages in "
+                  "red");
+  std::string* collisions = AddCollisionsOption(cmd);
   std::string* data = AddDataOption(cmd);
-  cmd->callback([data] {
+  cmd->callback([data, collisions] {
+    if (!sweep.empty()) PrepareOutput(sweep);
     const HandModel model = LoadHand(hand, ResolveDataRoot(*data));
     const std::optional<KeypointSet> keypoints = Keypoints(model, keypoint_file);
+    const CollisionMatrix matrix = HandCollisionMatrix(model, *collisions);
     const HandCheck check = CheckHand(model, keypoints);
     if (json) {
-      std::cout << HandJson(model, check).dump(2) << "\n";
+      std::cout << HandJson(model, check, matrix).dump(2) << "\n";
     } else {
       const auto file = DefaultKeypointFile(model);
       PrintHand(model, check, keypoints, !keypoint_file.empty() ? keypoint_file : file ? file->string() : "");
+      PrintCollisionMatrix(model, matrix);
+    }
+    if (!sweep.empty()) {
+      WriteSweep(model, check, matrix, sweep);
+      if (!json) std::cout << "  sweep -> " << sweep << "\n";
     }
   });
 }

@@ -47,12 +47,15 @@ HandDrawable::HandDrawable(const HandModel& hand) {
 }
 
 void HandDrawable::Draw(render::Scene& scene, const std::vector<Eigen::Isometry3d>& T_world_links,
-                        float opacity) const {
+                        float opacity, const std::vector<bool>* highlighted,
+                        const Eigen::Vector4f& highlight) const {
   for (const Part& part : parts_) {
     render::MeshDraw draw;
     draw.geometry = part.geometry;
     draw.model = (T_world_links[part.link] * part.T_link_visual).matrix().cast<float>();
-    draw.color = LinkColor(part.link);
+    const bool marked = highlighted && part.link < static_cast<int>(highlighted->size()) &&
+                        (*highlighted)[part.link];
+    draw.color = marked ? highlight : LinkColor(part.link);
     draw.color[3] = opacity;
     scene.meshes.push_back(draw);
   }

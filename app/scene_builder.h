@@ -17,8 +17,10 @@ std::shared_ptr<const render::MeshGeometry> ToGeometry(const TriMesh& mesh);
 class HandDrawable {
  public:
   explicit HandDrawable(const HandModel& hand);
+  // Links marked in `highlighted` (one flag per link) are drawn in `highlight` instead.
   void Draw(render::Scene& scene, const std::vector<Eigen::Isometry3d>& T_world_links,
-            float opacity = 1.0f) const;
+            float opacity = 1.0f, const std::vector<bool>* highlighted = nullptr,
+            const Eigen::Vector4f& highlight = Eigen::Vector4f(0.85f, 0.15f, 0.12f, 1)) const;
 
  private:
   struct Part {
