@@ -9,6 +9,7 @@ add_executable(geomatch
   cmd_hand_info.cpp
   hand_info_parts.cpp
   hand_sweep.cpp
+  synth_causes.cpp
   cmd_sample.cpp
   cmd_catalog.cpp
   demo/cmd_demo.cpp

@@ -15,14 +15,16 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <tuple>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "app/cli_range.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/hand_info_parts.h"
 #include "app/progress.h"
+#include "app/synth_causes.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
@@ -45,6 +47,7 @@ constexpr int kCloudPoints = 2048;  // docs/PROTOCOL.md, "Inputs and point cloud
 
 struct SynthArgs {
   std::string hand, objects, out, keypoints, shard = "0/1", protocol = "gendexgrasp", engine = "ode";
+  std::string* collisions = nullptr;  // --collisions, an override of the hand's collision matrix
   int per_object = 40, jobs = 0, max_attempts = 0;
   uint64_t seed = 0;
   double keypoint_radius = 0;
@@ -73,6 +76,15 @@ nlohmann::json GeneratorSettings(const SynthOptions& o, const SimOptions& s, uin
   }
   // Only when set, so data sets made before the setting existed keep their id.
   if (o.keypoint_radius > 0) j["keypoint_radius_m"] = o.keypoint_radius;
+  // Issue 47: the links kept apart are the hand's collision matrix's checked pairs, no longer a
+  // heuristic of fingers and depths. Deliberately always present, so a data set made before
+  // (without this key) is refused rather than resumed with other self-collision pairs; the
+  // hand's own matrix hash is in its manifest entry (data sets hold several hands).
+  const CollisionMatrixSettings m;
+  j["self_collision"] = {{"matrix_version", m.version},
+                         {"tolerance_m", m.tolerance},
+                         {"always_fraction", m.always_fraction},
+                         {"spheres", {kSelfSphereSpacing, kSelfSpheresPerLink}}};
   return j;
 }
 
@@ -105,6 +117,7 @@ double ProcessCpuSeconds() {
 struct ObjectWork {
   std::string name, key;
   int kept = 0, committed = 0;  // committed attempts: 0 .. committed-1
+  CauseCounts rejections;       // of the committed attempts not kept
   int submitted = 0;            // attempts handed out: 0 .. submitted-1
   std::map<int, GraspRecord> waiting;  // finished, not yet committed (an earlier one is running)
   std::vector<Eigen::VectorXd> kept_q;  // of the committed kept grasps (the summary's diversity)
@@ -115,6 +128,8 @@ struct ObjectWork {
     if (r.kept) {
       ++kept;
       kept_q.push_back(r.q);
+    } else {
+      ++rejections[RejectionCause(r)];
     }
     cpu_seconds += r.metrics.value("cpu_seconds", 0.0);
   }
@@ -134,8 +149,10 @@ class SynthJob {
     max_attempts_ = a.max_attempts > 0 ? a.max_attempts : std::max(100, 20 * a.per_object);
     std::tie(shard_i_, shard_n_) = ParseShard(a.shard);
     options_.keypoint_radius = a.keypoint_radius;
+    // The matrix (and its override) before any object is loaded: a bad --collisions fails first.
+    CollisionMatrix matrix = HandCollisionMatrix(hand_, a.collisions ? *a.collisions : "");
     LoadObjects(root);
-    synth_hand_ = std::make_unique<SynthHand>(hand_, keypoints_, options_);
+    synth_hand_ = std::make_unique<SynthHand>(hand_, keypoints_, options_, std::move(matrix));
   }
 
   void Run() {
@@ -195,6 +212,10 @@ void SynthJob::WriteManifest() {
   for (int d = 0; d < hand_.NumDof(); ++d) mh.joints.push_back(hand_.joints()[hand_.DofJoint(d)].name);
   mh.keypoints = ReadJsonFile(keypoint_file_);
   mh.keypoints_hash = HashText(mh.keypoints.dump());
+  mh.collision_matrix = synth_hand_->collision_matrix().Hash(hand_);
+  if (hand_.profile().mimic_limits != HandProfile::MimicLimits::kNarrow) {
+    mh.mimic_limits = MimicLimitsName(hand_.profile().mimic_limits);
+  }
   update.hands[hand_.name()] = mh;
   for (size_t k = 0; k < work_.size(); ++k) {
     update.objects[work_[k].key] = {fs::relative(CloudFile(out_, work_[k].key), out_).string(), kCloudPoints,
@@ -247,10 +268,12 @@ GraspRecord SynthJob::Attempt(int k, int attempt) const {
     r.q = c.q;
     r.rejection = c.rejection;
     r.metrics = Metrics(c);
+    if (!c.cause.empty()) r.metrics["cause"] = c.cause;
     r.metrics["cpu_seconds"] = ProcessCpuSeconds() - cpu_start;
   } catch (const std::exception& e) {
     r.q = RestPose(hand_);
     r.rejection = std::string("synthesis error: ") + e.what();
+    r.metrics = {{"cause", "synthesis error"}};
   }
   return r;
 }
@@ -306,6 +329,7 @@ void SynthJob::RunAttempts(RecordWriter& writer) {
       r.seed = AttemptSeed(a_.seed, hand_.name(), w.key, attempt);
       r.q = RestPose(hand_);
       r.rejection = "worker process died (" + result->result + ")";
+      r.metrics = {{"cause", "worker died"}};
     } else {
       r = RecordFromJson(nlohmann::json::parse(result->result), "worker result");
     }
@@ -323,23 +347,34 @@ void SynthJob::RunAttempts(RecordWriter& writer) {
   }
 }
 
-// Per object, and the batch's rate, acceptance and diversity (docs/PROTOCOL.md, "Metrics").
+nlohmann::json CountsJson(const CauseCounts& counts) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [cause, n] : counts) j[cause] = n;
+  return j;
+}
+
+// Per object, and the batch's rate, acceptance and diversity (docs/PROTOCOL.md, "Metrics"), and
+// why the attempts not kept were rejected.
 void SynthJob::Summarise() const {
   std::vector<GraspOutcome> kept_outcomes;
   int kept = 0, committed = 0;
   double cpu = 0;
+  CauseCounts rejections;
   nlohmann::json per_object = nlohmann::json::object();
-  std::cout << "object                              kept  attempts  acceptance\n";
+  std::cout << "object                              kept  attempts  acceptance  "
+               "rejected (most frequent first)\n";
   for (const ObjectWork& w : work_) {
     kept += w.kept;
     committed += w.committed;
     cpu += w.cpu_seconds;
+    for (const auto& [cause, n] : w.rejections) rejections[cause] += n;
     char line[160];
-    std::snprintf(line, sizeof line, "%-34s %5d %9d %10.0f%%%s\n", w.key.c_str(), w.kept, w.committed,
-                  w.committed ? 100.0 * w.kept / w.committed : 0.0,
-                  w.kept < a_.per_object ? "  (short: --max-attempts reached)" : "");
-    std::cout << line;
-    per_object[w.key] = {{"kept", w.kept}, {"attempts", w.committed}};
+    std::snprintf(line, sizeof line, "%-34s %5d %9d %10.0f%%  ", w.key.c_str(), w.kept, w.committed,
+                  w.committed ? 100.0 * w.kept / w.committed : 0.0);
+    std::cout << line << (w.rejections.empty() ? "-" : DescribeCauses(w.rejections, 2))
+              << (w.kept < a_.per_object ? "  (short: --max-attempts reached)" : "") << "\n";
+    per_object[w.key] = {
+        {"kept", w.kept}, {"attempts", w.committed}, {"rejections", CountsJson(w.rejections)}};
     for (const Eigen::VectorXd& q : w.kept_q) {
       GraspOutcome o;
       o.hand = hand_.name();
@@ -361,17 +396,22 @@ void SynthJob::Summarise() const {
                 name.c_str(), kept, committed, committed ? 100.0 * kept / committed : 0.0, rate, div_a, div_b,
                 out_.string().c_str());
   std::cout << text;
+  if (!rejections.empty())
+    std::cout << name << ": rejected " << DescribeCauses(rejections, 4) << "\n";
   const fs::path summary_file = out_ / (shard_n_ > 1 ? "summary-" + name + ".shard-" + std::to_string(shard_i_) + ".json"
                                                      : "summary-" + name + ".json");
-  WriteJsonFileAtomically(summary_file, {{"hand", name},
-                                         {"kept", kept},
-                                         {"attempts", committed},
-                                         {"acceptance", committed ? double(kept) / committed : 0.0},
-                                         {"cpu_seconds", cpu},
-                                         {"kept_per_cpu_minute", rate},
-                                         {"diversity_object_rad", div_a},
-                                         {"diversity_pooled_rad", div_b},
-                                         {"objects", per_object}});
+  WriteJsonFileAtomically(summary_file,
+                          {{"hand", name},
+                           {"kept", kept},
+                           {"attempts", committed},
+                           {"acceptance", committed ? double(kept) / committed : 0.0},
+                           {"cpu_seconds", cpu},
+                           {"kept_per_cpu_minute", rate},
+                           {"diversity_object_rad", div_a},
+                           {"diversity_pooled_rad", div_b},
+                           {"rejections", CountsJson(rejections)},
+                           {"collision_matrix", synth_hand_->collision_matrix().Hash(hand_)},
+                           {"objects", per_object}});
 }
 
 void RunSynth(const SynthArgs& a, const DataRoot& root) { SynthJob(a, root).Run(); }
@@ -398,6 +438,7 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--shard", a.shard, "objects i, i+N, ... of the list only (split across machines)")
       ->capture_default_str();
   cmd->add_option("-o,--out", a.out, "data-set folder (created; an existing one is resumed)")->required();
+  a.collisions = AddCollisionsOption(cmd);
   cmd->callback([data] { RunSynth(a, ResolveDataRoot(*data)); });
 }
 

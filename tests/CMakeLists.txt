@@ -96,6 +96,10 @@ if(NOT GEOMATCH_SANITIZE)
   geomatch_add_test(test_cli LABEL e2e SOURCES app/test_cli.cpp LIBS geomatch_render)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli geomatch geomatch-learn)
+  # Hands as their makers publish them (issue 47): geomatch only, no LibTorch to build.
+  geomatch_add_test(test_cli_hands LABEL e2e SOURCES app/test_cli_hands.cpp LIBS geomatch_render)
+  target_compile_definitions(test_cli_hands PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_cli_hands geomatch)
 endif()
 
 # The Python module against the command line (pytest; tests/python).

@@ -20,6 +20,8 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/demo/demo.h"
+#include "app/hand_info_parts.h"
+#include "app/synth_causes.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/data/grasp_dataset.h"
@@ -33,6 +35,7 @@ namespace {
 struct OnboardArgs {
   std::string hand, out, keypoints, model, train_objects, test_objects, ranks = "0,10,20,30,50,75";
   int per_object = 10, epochs = 10, jobs = 0;
+  std::string* collisions = nullptr;  // --collisions, handed on to synth
 };
 
 // The stages, in order: Check, Keypoints, Synthesise, Predict (zero-shot), Train, Predict
@@ -44,6 +47,10 @@ class OnboardJob {
     // A URDF given by a relative path must still resolve from the child steps' files.
     hand_ = IsUrdfPath(a.hand) ? fs::absolute(a.hand).lexically_normal().string() : a.hand;
     model_ = LoadHand(hand_, root_);  // an unknown hand or a bad URDF fails before any work
+    if (!a.collisions->empty()) {
+      collisions_ = fs::absolute(*a.collisions).string();
+      HandCollisionMatrix(model_, collisions_);  // a bad override, likewise
+    }
     if (!a.model.empty() && !fs::exists(a.model)) ThrowFileError(a.model, "model not found");
     fs::create_directories(out_);
     if (a.train_objects.empty() || a.test_objects.empty()) {
@@ -62,11 +69,14 @@ class OnboardJob {
     const auto t0 = std::chrono::steady_clock::now();
     Check();
     Keypoints();
-    run_->Run("synthesise " + std::to_string(a_.per_object) + " grasps per object on " + std::to_string(train_.size()) +
-                  " training objects",
-              "synth",
-              With({"synth", "--hand", hand_, "--keypoints", keypoints_.string(), "--objects", JoinList(train_),
-                    "--per-object", std::to_string(a_.per_object), "-j", jobs_, "-o", (out_ / "dataset").string()}));
+    std::vector<std::string> synth = {"synth", "--hand", hand_, "--keypoints", keypoints_.string()};
+    synth.insert(synth.end(), {"--objects", JoinList(train_), "--per-object",
+                               std::to_string(a_.per_object), "-j", jobs_});
+    synth.insert(synth.end(), {"-o", (out_ / "dataset").string()});
+    if (!collisions_.empty()) synth.insert(synth.end(), {"--collisions", collisions_});
+    run_->Run("synthesise " + std::to_string(a_.per_object) + " grasps per object on " +
+                  std::to_string(train_.size()) + " training objects",
+              "synth", With(synth));
     RequireKeptGrasps();
     if (!a_.model.empty()) results_.push_back(PredictAndTest("zero-shot", fs::absolute(a_.model), true));
     Train();
@@ -101,7 +111,7 @@ class OnboardJob {
   const OnboardArgs& a_;
   DataRoot root_;
   fs::path out_, keypoints_;
-  std::string hand_;
+  std::string hand_, collisions_;
   HandModel model_;
   std::vector<std::string> train_, test_, data_, warnings_;
   HandCheck check_;
@@ -133,19 +143,31 @@ void OnboardJob::Keypoints() {
           out_ / "contact_sheet.png");
 }
 
-// Nothing to train on is the hand's or the keypoints' problem: say so before training fails.
+// Nothing to train on is the hand's or the keypoints' problem: say so before training fails,
+// naming the leading cause of the rejections (the link pair where there is one) and what to change.
 void OnboardJob::RequireKeptGrasps() const {
   int kept = 0, attempts = 0;
+  CauseCounts causes;
   const GraspDataset dataset = GraspDataset::Open(out_ / "dataset");
   for (const GraspRecord& r : dataset.records()) {
-    kept += r.kept && r.hand == model_.name();
-    attempts += r.hand == model_.name();
+    if (r.hand != model_.name()) continue;
+    ++attempts;
+    if (r.kept) {
+      ++kept;
+    } else {
+      ++causes[RejectionCause(r)];
+    }
   }
-  if (kept == 0) {
-    throw Error("synthesis kept none of " + std::to_string(attempts) + " grasps of " + model_.name() + " (see " +
-                (out_ / "logs").string() + "): check hand-info's warnings and the keypoints in " + keypoints_.string() +
-                ", then rerun");
+  if (kept > 0) return;
+  std::string why;
+  if (!causes.empty()) {
+    const auto [cause, n] = Ranked(causes).front();
+    why = ": most were rejected for " + cause + " (" + std::to_string(n) + " of " +
+          std::to_string(attempts) + "); " + AdviceFor(cause);
   }
+  throw Error("synthesis kept none of " + std::to_string(attempts) + " grasps of " + model_.name() +
+              why + " (logs: " + (out_ / "logs").string() + "; keypoints: " + keypoints_.string() +
+              "), then rerun");
 }
 
 void OnboardJob::Train() {
@@ -244,6 +266,7 @@ void AddOnboardCommand(CLI::App& app) {
   cmd->add_option("--epochs", a.epochs, "training epochs")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--ranks", a.ranks, "keypoint-0 ranks of the predicted grasps (one each per object)")->capture_default_str();
   cmd->add_option("-j,--jobs", a.jobs, "worker processes (default: all cores)")->check(CLI::Range(1, 256));
+  a.collisions = AddCollisionsOption(cmd);
   std::string* data = AddDataOption(cmd);
   cmd->callback([data] { OnboardJob(a, ResolveDataRoot(*data), SelfExecutable("onboard")).Run(); });
 }

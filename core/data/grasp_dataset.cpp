@@ -73,6 +73,8 @@ nlohmann::json ManifestToJson(const Manifest& m) {
     j["hands"][name] = {{"dof", h.dof}, {"joints", h.joints}, {"keypoints", h.keypoints},
                         {"keypoints_hash", h.keypoints_hash}};
     if (!h.source.empty()) j["hands"][name]["source"] = h.source;
+    if (!h.collision_matrix.empty()) j["hands"][name]["collision_matrix"] = h.collision_matrix;
+    if (!h.mimic_limits.empty()) j["hands"][name]["mimic_limits"] = h.mimic_limits;
   }
   j["objects"] = nlohmann::json::object();
   for (const auto& [name, o] : m.objects) {
@@ -95,6 +97,8 @@ Manifest ManifestFromJson(const nlohmann::json& j, const fs::path& path) {
     for (const auto& [name, h] : j.at("hands").items()) {
       ManifestHand hand;
       hand.source = h.value("source", "");
+      hand.collision_matrix = h.value("collision_matrix", "");
+      hand.mimic_limits = h.value("mimic_limits", "");
       hand.dof = JsonInteger<int>(h.at("dof"));
       hand.joints = h.at("joints").get<std::vector<std::string>>();
       hand.keypoints = h.at("keypoints");
@@ -189,6 +193,12 @@ Manifest UpdateManifest(const fs::path& dir, const Manifest& update) {
         m.hands[name] = hand;
       } else if (it->second.keypoints_hash != hand.keypoints_hash || it->second.joints != hand.joints) {
         ThrowFileError(path, "already has hand '" + name + "' with other keypoints or joints; use another --out");
+      } else if (it->second.collision_matrix != hand.collision_matrix ||
+                 it->second.mimic_limits != hand.mimic_limits) {
+        ThrowFileError(path, "already has hand '" + name +
+                                 "' synthesised with another self-collision matrix (" +
+                                 it->second.collision_matrix + ", now " + hand.collision_matrix +
+                                 ") or mimic_limits; use another --out");
       }
     }
     for (const auto& [name, object] : update.objects) m.objects.emplace(name, object);

@@ -53,6 +53,11 @@ struct ManifestHand {
   std::vector<std::string> joints;
   nlohmann::json keypoints;
   std::string keypoints_hash;
+  // Written by synth: the hash of the self-collision matrix synthesis kept the links apart by
+  // (core/synth/collision_matrix.h), and the profile's mimic_limits when not "narrow". Empty in
+  // data sets made before either existed (or imported).
+  std::string collision_matrix;
+  std::string mimic_limits;
 };
 struct ManifestObject {
   std::string cloud;   // relative to the data-set folder

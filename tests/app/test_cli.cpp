@@ -9,8 +9,8 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/common/json_io.h"
 #include "core/geometry/point_cloud_io.h"
@@ -18,6 +18,7 @@
 #include "core/hand/kinematics.h"
 #include "core/sim/shake.h"
 #include "render/image.h"
+#include "tests/app/cli_run.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -25,32 +26,9 @@ namespace {
 
 using testing::TempDir;
 
-struct CliRun {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-// `environment`: assignments (NAME=value ...) the command runs with.
-CliRun Geomatch(const std::string& args, const std::string& environment = "") {
-  const std::string prefix = environment.empty() ? "" : "env " + environment + " ";
-  const std::string command = prefix + std::string(GEOMATCH_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-// A failed command prints exactly one line that names `needle`, and exits with status 1.
-void ExpectOneLineError(const CliRun& run, const std::string& needle) {
-  EXPECT_EQ(run.code, 1) << run.output;
-  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
-  EXPECT_NE(run.output.find("error"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find(needle), std::string::npos) << run.output;
-}
+using testing::CliRun;
+using testing::ExpectOneLineError;
+using testing::Geomatch;
 
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun run = Geomatch("--help");
@@ -317,6 +295,34 @@ TEST(Cli, OnboardTakesANewMimicHandFromItsUrdfToAReportAndResumes) {
   EXPECT_EQ(std::filesystem::last_write_time(out / "eval-tuned.json"), first);
   // A URDF that does not exist fails before any work, in one line.
   ExpectOneLineError(Geomatch("onboard nope.urdf -o " + (dir / "x").string()), "nope.urdf");
+}
+
+// Issue 47: a gripper as its maker published it, mimic limits contradicting the multiplier. It
+// does not load until the documented choice is made beside its URDF; then it onboards, warned
+// about, and its data set records the choice.
+TEST(Cli, OnboardTakesAGripperWhoseMimicLimitsContradictItsMultiplier) {
+  TempDir dir;
+  std::filesystem::copy(
+      std::filesystem::path(GEOMATCH_SOURCE_DIR) / "assets/hands/parallel_flip/parallel_flip.urdf",
+      dir / "jaws.urdf");
+  const auto out = dir / "onboard";
+  const std::string args = "onboard " + (dir / "jaws.urdf").string() +
+                           " --per-object 2 --epochs 1 --ranks 0 " +
+                           "--train-objects box --test-objects sphere -j 2 -o " + out.string();
+  ExpectOneLineError(
+      Geomatch(args),
+      "\"mimic_limits\": \"follow\" in the hand's profile (jaws.profile.json beside the URDF)");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  dir.Write("jaws.profile.json", R"({"mimic_limits": "follow"})");
+  const CliRun run = Geomatch(args);
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find(
+                "warning: joint 'right_jaw_joint' follows 'left_jaw_joint' x -1 over [-0.04, 0]"),
+            std::string::npos)
+      << run.output;
+  const nlohmann::json manifest = ReadJsonFile(out / "dataset/manifest.json");
+  EXPECT_EQ(manifest.at("hands").at("jaws").at("mimic_limits"), "follow");
+  EXPECT_TRUE(std::filesystem::exists(out / "report.md"));
 }
 
 TEST(Cli, DataHandsLoadFromTheCommandLine) {
