@@ -16,3 +16,12 @@ target_link_libraries(bench_sim PRIVATE geomatch_data geomatch_ik geomatch_sim b
 # LibTorch: the one benchmark that needs it (the others start without its 0.55 s).
 add_executable(bench_predict bench_predict.cpp bench_main.cpp)
 target_link_libraries(bench_predict PRIVATE geomatch_model geomatch_ik geomatch_formats geomatch_data benchmark::benchmark)
+
+# What very finely tessellated hand meshes cost, stage by stage (issue 47; plain timing, no
+# Google Benchmark: each stage runs once on the original and once on the dense copy).
+add_executable(bench_dense_hand bench_dense_hand.cpp)
+target_link_libraries(bench_dense_hand PRIVATE geomatch_data geomatch_synth)
+
+# The self-collision matrix under several seeds: samples, seconds, pairs a seed flips (issue 47).
+add_executable(bench_collision_matrix bench_collision_matrix.cpp)
+target_link_libraries(bench_collision_matrix PRIVATE geomatch_data geomatch_synth)
