@@ -20,3 +20,12 @@ target_link_libraries(bench_predict PRIVATE geomatch_model geomatch_ik geomatch_
 # The inspector's grasps table and row switching (InspectorState; no window, no physics).
 add_executable(bench_inspector bench_inspector.cpp)
 target_link_libraries(bench_inspector PRIVATE geomatch_inspector_state benchmark::benchmark)
+
+# What very finely tessellated hand meshes cost, stage by stage (issue 47; plain timing, no
+# Google Benchmark: each stage runs once on the original and once on the dense copy).
+add_executable(bench_dense_hand bench_dense_hand.cpp)
+target_link_libraries(bench_dense_hand PRIVATE geomatch_data geomatch_synth)
+
+# The self-collision matrix under several seeds: samples, seconds, pairs a seed flips (issue 47).
+add_executable(bench_collision_matrix bench_collision_matrix.cpp)
+target_link_libraries(bench_collision_matrix PRIVATE geomatch_data geomatch_synth)

@@ -45,7 +45,7 @@ geomatch_add_test(test_geometry LABEL unit SOURCES
 geomatch_add_test(test_hand LABEL unit SOURCES
   core/hand/test_rotation6d.cpp core/hand/test_kinematics.cpp core/hand/test_hand_model.cpp
   core/hand/test_keypoints.cpp core/hand/test_hand_cloud.cpp core/hand/test_hand_connectivity.cpp
-  core/hand/test_mimic.cpp)
+  core/hand/test_mimic.cpp core/hand/test_linkage.cpp)
 geomatch_add_test(test_formats LABEL unit SOURCES
   core/formats/test_grasps_file.cpp core/formats/test_likelihood_maps_file.cpp core/formats/test_pose_file.cpp
   core/formats/test_contacts_file.cpp core/formats/test_report_file.cpp core/formats/test_joint_grasps_file.cpp
@@ -59,7 +59,8 @@ geomatch_add_test(test_ik LABEL unit SOURCES core/ik/test_ik_solver.cpp core/ik/
 geomatch_add_test(test_sim LABEL unit SOURCES core/sim/test_shake.cpp core/sim/test_ode_verdicts.cpp
   core/sim/test_mujoco_world.cpp core/sim/test_convex_decomposition.cpp LIBS geomatch_sim)
 target_compile_definitions(test_sim PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp LIBS geomatch_synth)
+geomatch_add_test(test_synth LABEL unit SOURCES core/synth/test_grasp_synth.cpp core/synth/test_collision_matrix.cpp
+  LIBS geomatch_synth)
 geomatch_add_test(test_baselines LABEL unit SOURCES core/baselines/test_baselines.cpp LIBS geomatch_baselines geomatch_sim)
 # LibTorch tests: label "model" (the sanitizer run skips them: LibTorch is not built with ASan).
 geomatch_add_test(test_model LABEL model SOURCES core/model/test_model.cpp core/model/test_multidex_pickle.cpp
@@ -103,6 +104,10 @@ if(NOT GEOMATCH_SANITIZE)
   geomatch_add_test(test_cli LABEL e2e SOURCES app/test_cli.cpp LIBS geomatch_render)
   target_compile_definitions(test_cli PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli geomatch geomatch-learn)
+  # Hands as their makers publish them (issue 47): geomatch only, no LibTorch to build.
+  geomatch_add_test(test_cli_hands LABEL e2e SOURCES app/test_cli_hands.cpp LIBS geomatch_render)
+  target_compile_definitions(test_cli_hands PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>" GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_cli_hands geomatch)
 endif()
 
 # The Python module against the command line (pytest; tests/python).
