@@ -44,6 +44,7 @@ set(GEOMATCH_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(core)
 add_subdirectory(render)
+add_subdirectory(scene)
 add_subdirectory(app)
 if(GEOMATCH_BUILD_PYTHON AND NOT GEOMATCH_SANITIZE)
   add_subdirectory(python)

@@ -1,7 +1,4 @@
 # The headless CLI. It links no LibTorch, so every subcommand here starts instantly.
-add_library(geomatch_app_scene scene_builder.cpp contact_sheet.cpp grasp_sheet.cpp)
-target_link_libraries(geomatch_app_scene PUBLIC geomatch_hand geomatch_formats geomatch_render)
-
 add_executable(geomatch
   main.cpp
   cli_util.cpp
@@ -30,7 +27,7 @@ add_executable(geomatch
   cmd_baseline.cpp
   cmd_grasps.cpp
   shake_report.cpp)
-target_link_libraries(geomatch PRIVATE geomatch_data geomatch_app_scene geomatch_ik geomatch_sim geomatch_eval
+target_link_libraries(geomatch PRIVATE geomatch_data geomatch_scene geomatch_ik geomatch_sim geomatch_eval
   geomatch_synth geomatch_baselines CLI11::CLI11)
 
 # The inspector: state and commands (testable without a window), then the ImGui front end.
@@ -45,7 +42,7 @@ add_library(geomatch_inspector_state
   inspector/grasp_overlay.cpp
   inspector/shake_runner.cpp
   inspector/recent_files.cpp)
-target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_app_scene geomatch_ik geomatch_sim
+target_link_libraries(geomatch_inspector_state PUBLIC geomatch_data geomatch_scene geomatch_ik geomatch_sim
   geomatch_eval)
 
 find_library(IMGUI_LIBRARY imgui REQUIRED)

@@ -1,6 +1,7 @@
 // geomatch hand-info: what a hand is made of (links, joints, limits, couplings, rest pose), how
 // narrow and wide it closes, how far apart its keypoints can get, and warnings for what would
 // stop it from being annotated or grasping.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "app/commands.h"
 #include "app/hand_info_parts.h"
 #include "core/common/atomic_file.h"
+#include "core/common/error.h"
 #include "core/data/catalog.h"
 #include "core/geometry/tri_mesh.h"
 #include "core/hand/hand_checks.h"
@@ -28,7 +30,7 @@ std::optional<KeypointSet> Keypoints(const HandModel& hand, const std::string& g
 }
 
 nlohmann::json HandJson(const HandModel& hand, const HandCheck& check,
-                        const CollisionMatrix& matrix) {
+                        const CollisionMatrix* matrix) {
   nlohmann::json j;
   j["name"] = hand.name();
   j["urdf"] = hand.urdf_path().string();
@@ -43,7 +45,7 @@ nlohmann::json HandJson(const HandModel& hand, const HandCheck& check,
   j["warnings"] = check.warnings;
   j["rest_fraction"] = hand.profile().rest_fraction;
   j["mimic_limits"] = MimicLimitsName(hand.profile().mimic_limits);
-  j["collision_matrix"] = CollisionMatrixJson(hand, matrix);
+  j["collision_matrix"] = matrix ? CollisionMatrixJson(hand, *matrix) : nlohmann::json(nullptr);
   j["linkages"] = nlohmann::json::array();
   for (const LinkageGap& g : check.linkages) {
     j["linkages"].push_back({{"links", {hand.links()[g.a].name, hand.links()[g.b].name}},
@@ -174,17 +176,27 @@ void AddHandInfoCommand(CLI::App& app) {
     if (!sweep.empty()) PrepareOutput(sweep);
     const HandModel model = LoadHand(hand, ResolveDataRoot(*data));
     const std::optional<KeypointSet> keypoints = Keypoints(model, keypoint_file);
-    const CollisionMatrix matrix = HandCollisionMatrix(model, *collisions);
+    // A hand of bare links (no meshes, no primitives) has nothing to collide or draw.
+    const bool geometry = std::any_of(model.links().begin(), model.links().end(), [](const Link& l) {
+      return std::any_of(l.visuals.begin(), l.visuals.end(), [](const Visual& v) { return v.mesh.NumFaces() > 0; });
+    });
+    if (!geometry && !sweep.empty()) throw Error(hand + ": the hand has no link geometry to draw (--sweep)");
+    std::optional<CollisionMatrix> matrix;
+    if (geometry) matrix = HandCollisionMatrix(model, *collisions);
     const HandCheck check = CheckHand(model, keypoints);
     if (json) {
-      std::cout << HandJson(model, check, matrix).dump(2) << "\n";
+      std::cout << HandJson(model, check, matrix ? &*matrix : nullptr).dump(2) << "\n";
     } else {
       const auto file = DefaultKeypointFile(model);
       PrintHand(model, check, keypoints, !keypoint_file.empty() ? keypoint_file : file ? file->string() : "");
-      PrintCollisionMatrix(model, matrix);
+      if (matrix) {
+        PrintCollisionMatrix(model, *matrix);
+      } else {
+        std::cout << "  self-collision matrix: none (no link has geometry)\n";
+      }
     }
     if (!sweep.empty()) {
-      WriteSweep(model, check, matrix, sweep);
+      WriteSweep(model, check, *matrix, sweep);
       if (!json) std::cout << "  sweep -> " << sweep << "\n";
     }
   });

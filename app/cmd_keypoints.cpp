@@ -3,7 +3,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/common/error.h"
 #include "core/common/json_io.h"
 #include "core/geometry/kd_tree.h"

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/hand/kinematics.h"
 #include "render/camera.h"
 #include "render/gl_context.h"

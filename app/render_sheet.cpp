@@ -4,7 +4,7 @@
 #include <map>
 #include <memory>
 
-#include "app/grasp_sheet.h"
+#include "scene/grasp_sheet.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/eval/report_merge.h"

@@ -3,7 +3,7 @@ add_executable(bench_kinematics bench_kinematics.cpp bench_main.cpp)
 target_link_libraries(bench_kinematics PRIVATE geomatch_data benchmark::benchmark)
 
 add_executable(bench_render bench_render.cpp)
-target_link_libraries(bench_render PRIVATE geomatch_data geomatch_app_scene benchmark::benchmark)
+target_link_libraries(bench_render PRIVATE geomatch_data geomatch_scene benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE GEOMATCH_CLI="$<TARGET_FILE:geomatch>")
 add_dependencies(bench_render geomatch)
 

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/common/data_paths.h"
 #include "core/data/catalog.h"
 #include "core/geometry/mesh_io.h"

@@ -12,7 +12,7 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(geomatch_python MODULE geomatch_module.cpp py_arrays.cpp py_dataset.cpp py_predict.cpp py_interchange.cpp)
 set_target_properties(geomatch_python PROPERTIES OUTPUT_NAME geomatch
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-target_link_libraries(geomatch_python PRIVATE geomatch_data geomatch_ik geomatch_sim geomatch_eval geomatch_app_scene ${CMAKE_DL_LIBS})
+target_link_libraries(geomatch_python PRIVATE geomatch_data geomatch_ik geomatch_sim geomatch_eval geomatch_scene ${CMAKE_DL_LIBS})
 # `cmake --install build --component python` copies the module into the interpreter's
 # site-packages (or GEOMATCH_PYTHON_DIR, e.g. a venv's).
 set(GEOMATCH_PYTHON_DIR "${Python3_SITEARCH}" CACHE PATH "where `cmake --install` puts the geomatch module")

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/common/data_paths.h"
 #include "core/common/error.h"
 #include "core/common/process_pool.h"

@@ -159,8 +159,13 @@ Image LinePlot(const std::vector<PlotSeries>& series_in, const std::string& titl
     Text(im, label, left - 8 - TextWidth(label, 1.5f), static_cast<float>(py(y) - 6), 1.5f, axis);
   }
   std::vector<double> x_ticks;
-  if (axes.log2_x) {
-    for (double e = std::ceil(xmin); e <= xmax; ++e) x_ticks.push_back(e);
+  if (axes.log2_x) {  // ticked at the x values measured, not at every power of two between
+    for (const PlotSeries& s : series) {
+      for (double x : s.x) {
+        if (std::isfinite(x) && std::find(x_ticks.begin(), x_ticks.end(), x) == x_ticks.end()) x_ticks.push_back(x);
+      }
+    }
+    std::sort(x_ticks.begin(), x_ticks.end());
   } else {
     x_ticks = PlotTicks(xmin, xmax, 6, &x_decimals);
   }

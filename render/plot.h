@@ -17,7 +17,7 @@ struct PlotSeries {
 };
 
 struct PlotAxes {
-  bool log2_x = false;  // x on a log2 scale, ticked at the powers of two (try counts 1, 2, 4, ...)
+  bool log2_x = false;  // x on a log2 scale, ticked at the series' x values only (try counts 1, 4, ...)
   double y_min = std::numeric_limits<double>::quiet_NaN(), y_max = std::numeric_limits<double>::quiet_NaN();  // else the data's
 };
 

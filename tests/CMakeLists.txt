@@ -79,7 +79,7 @@ if(NOT GEOMATCH_SANITIZE)
   add_executable(check_png render/check_png.cpp)
   target_link_libraries(check_png PRIVATE geomatch_render)
   geomatch_add_test(test_render LABEL render SOURCES render/test_render.cpp render/test_sheet_gltf.cpp
-    LIBS geomatch_app_scene assimp::assimp)
+    LIBS geomatch_scene assimp::assimp)
   target_compile_definitions(test_render PRIVATE GEOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)

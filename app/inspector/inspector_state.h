@@ -13,7 +13,7 @@
 #include "app/inspector/grasp_table.h"
 #include "app/inspector/keypoint_editor.h"
 #include "app/inspector/shake_runner.h"
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/data/catalog.h"
 #include "core/data/contact_labels.h"
 #include "core/data/grasp_dataset.h"

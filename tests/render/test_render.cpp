@@ -7,7 +7,7 @@
 
 #include <cstdlib>
 
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/common/error.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/surface_sampler.h"

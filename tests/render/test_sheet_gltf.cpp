@@ -8,7 +8,7 @@
 #include <assimp/Importer.hpp>
 #include <cstdlib>
 
-#include "app/grasp_sheet.h"
+#include "scene/grasp_sheet.h"
 #include "core/common/error.h"
 #include "core/formats/grasps_file.h"
 #include "core/geometry/mesh_io.h"

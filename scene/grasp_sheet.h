@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 #include "core/formats/report_file.h"
 #include "render/renderer.h"
 

@@ -1,4 +1,4 @@
-#include "app/contact_sheet.h"
+#include "scene/contact_sheet.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "app/scene_builder.h"
+#include "scene/scene_builder.h"
 
 #include <algorithm>
 #include <cmath>

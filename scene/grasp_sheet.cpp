@@ -1,9 +1,9 @@
-#include "app/grasp_sheet.h"
+#include "scene/grasp_sheet.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "app/contact_sheet.h"
+#include "scene/contact_sheet.h"
 #include "render/text.h"
 
 namespace geomatch::app {
