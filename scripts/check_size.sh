@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 max_file=${1:-500}
 max_fn=${2:-100}
 command -v ctags >/dev/null || { echo "check_size: needs universal-ctags (scripts/setup.sh)" >&2; exit 2; }
-dirs=(app core render bench python)
+dirs=(app core render scene bench python)
 bad=0
 while read -r n f; do
   if [ "$n" -gt "$max_file" ]; then echo "file over $max_file lines: $f ($n)"; bad=1; fi
