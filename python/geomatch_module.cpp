@@ -87,6 +87,11 @@ py::dict ShakeDict(const GraspOutcome& o) {
   d["contacts"] = o.contacts;
   d["refined_q"] = ToArray(o.refined_q);
   d["seconds"] = o.seconds;
+  if (o.epsilon) {  // quality at the settled contacts (docs/PROTOCOL.md, "Grasp quality")
+    d["epsilon"] = *o.epsilon;
+    d["volume"] = o.volume.value_or(0.0);
+    d["quality_contacts"] = o.quality_contacts;
+  }
   if (o.trials_count > 0) {
     d["trials"] = o.trials_count;
     d["p_hat"] = static_cast<double>(o.trials_held) / o.trials_count;

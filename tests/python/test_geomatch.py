@@ -31,12 +31,16 @@ def grasps(tmp_path_factory):
 def test_shake_test_matches_geomatch_eval(grasps):
     _, qs, outcomes = grasps
     hand, box = geomatch.Hand("gripper2"), geomatch.Object("box")
+    assert any("quality" in o for o in outcomes)
     for q, outcome in zip(qs, outcomes):
         r = geomatch.shake_test(hand, box, q)
         assert r["success"] == outcome["success"]
         assert r["failure"] == outcome["failure"]
         np.testing.assert_array_equal(r["displacement"], np.array(outcome["displacement_m"], dtype=float))
         assert r["initial_penetration"] == outcome["initial_penetration_m"]
+        if "quality" in outcome:  # the same epsilon and volume as the report's
+            assert r["epsilon"] == pytest.approx(outcome["quality"]["epsilon"], rel=1e-9, abs=1e-12)
+            assert r["volume"] == pytest.approx(outcome["quality"]["volume"], rel=1e-9, abs=1e-15)
 
 
 def test_gravity_protocol_matches_geomatch_eval(grasps, tmp_path):
