@@ -12,23 +12,14 @@
 #include "core/hand/kinematics.h"
 #include "core/sim/shake.h"
 #include "tests/test_util.h"
+#include "tests/core/sim/gripper2_box.h"
 
 namespace geomatch {
 namespace {
 
 SimOptions Mujoco(Protocol p = Protocol::kGenDexGrasp) { return ProtocolOptions(p, Engine::kMujoco); }
 
-struct Gripper2AndBox {
-  HandModel hand = LoadHand("gripper2", std::nullopt);
-  SimHand sim = PrepareSimHand(hand);
-  SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
-  // Jaws along x around the box's 5 cm width; palm 1 cm below it (as in test_shake.cpp).
-  Eigen::VectorXd Pose(double jaw, double z = -0.06) const {
-    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-    base.translation() = Eigen::Vector3d(0, 0, z);
-    return MakePose(hand, base, Eigen::Vector2d(jaw, jaw));
-  }
-};
+using sim_test::Gripper2AndBox;
 
 TEST(MujocoWorld, ASqueezedBoxHoldsUnderBothProtocolsAndOpenJawsLoseIt) {
   Gripper2AndBox s;

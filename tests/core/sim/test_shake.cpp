@@ -12,24 +12,12 @@
 #include "core/sim/shake.h"
 #include "core/sim/sim_assets.h"
 #include "tests/test_util.h"
+#include "tests/core/sim/gripper2_box.h"
 
 namespace geomatch {
 namespace {
 
-struct Gripper2AndBox {
-  HandModel hand = LoadHand("gripper2", std::nullopt);
-  SimHand sim = PrepareSimHand(hand);
-  // The bundled 5 x 5 x 8 cm box, centred at the origin.
-  SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
-
-  // Jaws along x around the box's 5 cm width; palm 1 cm below the box, approach +z.
-  // Opening q: each jaw's inner face is at |x| = 0.04 - q, the box's faces at |x| = 0.025.
-  Eigen::VectorXd Pose(double jaw, double z = -0.06) const {
-    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-    base.translation() = Eigen::Vector3d(0, 0, z);
-    return MakePose(hand, base, Eigen::Vector2d(jaw, jaw));
-  }
-};
+using sim_test::Gripper2AndBox;
 
 TEST(ShakeTest, ParallelJawSqueezingABoxHolds) {
   Gripper2AndBox s;
