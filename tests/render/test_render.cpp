@@ -5,6 +5,7 @@
 // Set GEOMATCH_RENDER_OUT=DIR to keep every picture the tests make, for looking at them.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "scene/scene_builder.h"
@@ -367,6 +368,36 @@ TEST(RenderBackends, GlfwMatchesOsMesa) {
   const Image window = shoot("glfw");
   Keep(window, "glfw_gripper3");
   EXPECT_GE(render::FractionWithin(offscreen, window, 2), 0.99);
+}
+
+
+// A log2 axis is ticked only at the x values measured: tries 1 and 4 get grid lines, 2 does not
+// (a tick at k = 2 read as a measurement that was never made).
+TEST(Plot, Log2AxisTicksOnlyTheMeasuredValues) {
+  render::PlotSeries s;
+  s.name = "method";
+  s.x = {1, 4};
+  s.y = {50, 50};
+  render::PlotAxes axes;
+  axes.log2_x = true;
+  axes.y_min = 0;
+  axes.y_max = 100;
+  const int width = 600, height = 400;
+  const render::Image im = render::LinePlot({s}, "t", "tries", width, height, axes);
+  // The frame as above: log2 x in [0, 2] with a quarter step either side.
+  const int left = 70, right = width - 20, top = 60, bottom = height - 50;
+  auto px = [&](double log2x) { return static_cast<int>(std::lround(left + (log2x + 0.25) / 2.5 * (right - left))); };
+  const int row = static_cast<int>(std::lround(bottom - 0.7 * (bottom - top)));  // y = 70: no y tick, no data
+  auto grey_near = [&](int x0) {  // a grid line within a pixel of x0
+    for (int x = x0 - 1; x <= x0 + 1; ++x) {
+      const uint8_t* p = im.Pixel(x, row);
+      if (p[0] < 235 && p[0] > 180 && p[0] == p[1] && p[1] == p[2]) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(grey_near(px(0)));   // k = 1
+  EXPECT_TRUE(grey_near(px(2)));   // k = 4
+  EXPECT_FALSE(grey_near(px(1)));  // k = 2: not measured
 }
 
 }  // namespace
