@@ -294,26 +294,18 @@ std::shared_ptr<const CompiledModel> Compile(const SimHand& hand, const SimObjec
 std::shared_ptr<const CompiledModel> ModelFor(const SimHand& hand, const SimObject& object, const SimOptions& o) {
   static std::mutex lock;
   static std::list<std::pair<std::string, std::shared_ptr<const CompiledModel>>> cache;
-  std::ostringstream key;
-  key.precision(17);
-  const MujocoSettings& m = o.mujoco;
-  // Every number the model is made of (the protocol's steps and forces are not in it).
-  key << hand.id << ' ' << object.id << ' ' << o.density << ' ' << o.friction << ' ' << o.stiffness
-      << ' ' << o.damping << ' ' << o.max_drive_effort << ' ' << o.link_mass << ' ' << o.link_inertia_radius << ' '
-      << m.timestep << ' ' << m.iterations << ' ' << m.noslip_iterations << ' ' << m.impratio << ' '
-      << m.elliptic_cones << m.multi_ccd << ' ' << m.solref_timeconst << ' ' << m.solref_dampratio << ' '
-      << m.solimp_dmin << ' ' << m.solimp_dmax << ' ' << m.solimp_width << ' ' << m.margin << ' '
-      << static_cast<int>(m.hand_geometry) << ' ' << m.coupling_timeconst << ' ' << m.min_drive_damping << ' '
-      << m.armature << ' ' << m.max_hull_vertices << ' ' << m.solver << ' ' << m.jacobian << ' ' << m.tolerance;
+  // Every number of the options, the protocol's steps and forces included (a few more models
+  // than strictly needed, but no number can be forgotten).
+  const std::string key = hand.id + ' ' + object.id + ' ' + OptionsText(o);
   std::lock_guard<std::mutex> guard(lock);
   for (auto it = cache.begin(); it != cache.end(); ++it) {
-    if (it->first == key.str()) {
+    if (it->first == key) {
       cache.splice(cache.begin(), cache, it);
       return it->second;
     }
   }
   auto model = Compile(hand, object, o);
-  cache.emplace_front(key.str(), model);
+  cache.emplace_front(key, model);
   if (cache.size() > 32) cache.pop_back();
   return model;
 }

@@ -1,6 +1,7 @@
 #include "core/sim/sim_options.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/common/error.h"
 
@@ -225,6 +226,21 @@ std::vector<std::string> OptionKeys() {
   for (const OptionField& f : kFields) keys.push_back(f.key);
   keys.push_back("mujoco.hand_geometry");
   return keys;
+}
+
+std::string OptionsText(const SimOptions& options) {
+  SimOptions o = options;  // the fields' accessors take a mutable SimOptions
+  std::ostringstream text;
+  text.precision(17);
+  text << "protocol=" << ProtocolName(o.protocol) << " engine=" << EngineName(o.engine)
+       << " mujoco.hand_geometry=" << static_cast<int>(o.mujoco.hand_geometry);
+  for (const OptionField& f : kFields) {
+    text << ' ' << f.key << '=';
+    if (f.d) text << *f.d(o);
+    if (f.i) text << *f.i(o);
+    if (f.b) text << *f.b(o);
+  }
+  return text.str();
 }
 
 void SetOption(SimOptions& o, const std::string& key, const std::string& value) {

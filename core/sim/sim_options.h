@@ -130,6 +130,9 @@ void CheckOptions(const SimOptions& options);
 // number.
 void SetOption(SimOptions& options, const std::string& key, const std::string& value);
 std::vector<std::string> OptionKeys();
+// Every number of `options` as "key=value" text (17 digits), in OptionKeys' order: a key for
+// anything made from all of them (the MuJoCo engine's compiled models).
+std::string OptionsText(const SimOptions& options);
 
 // The same physics at a step `factor` times finer (a step study's reference): the engine's step
 // divided by `factor`, everything the protocol measures in its own steps unchanged.

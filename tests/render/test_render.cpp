@@ -18,6 +18,7 @@
 #include "render/label_layout.h"
 #include "render/plot.h"
 #include "render/renderer.h"
+#include "tests/render/osmesa_suite.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -34,16 +35,8 @@ void Keep(const Image& image, const std::string& name) {
   }
 }
 
-class RenderTest : public ::testing::Test {
+class RenderTest : public render_test::OsMesaSuite {
  protected:
-  static void SetUpTestSuite() {
-    context_ = render::CreateContext("osmesa", {64, 64}).release();
-    renderer_ = new render::Renderer(*context_);
-  }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    delete context_;
-  }
   static Image Shoot(render::Scene scene, const std::string& view, int w = 480, int h = 360) {
     render::OrbitCamera camera;
     camera.SetView(view);
@@ -51,11 +44,7 @@ class RenderTest : public ::testing::Test {
     scene.camera = camera.ToCamera();
     return renderer_->Render(scene, w, h);
   }
-  static render::GlContext* context_;
-  static render::Renderer* renderer_;
 };
-render::GlContext* RenderTest::context_ = nullptr;
-render::Renderer* RenderTest::renderer_ = nullptr;
 
 render::Scene GripperWithKeypoints() {
   const HandModel hand = LoadHand("gripper3", std::nullopt);

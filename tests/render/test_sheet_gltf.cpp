@@ -15,6 +15,7 @@
 #include "core/hand/kinematics.h"
 #include "render/gltf_export.h"
 #include "render/renderer.h"
+#include "tests/render/osmesa_suite.h"
 #include "tests/test_util.h"
 
 namespace geomatch {
@@ -61,21 +62,7 @@ TEST(GraspSheet, CaptionsSayTheCauseInAFewWords) {
   EXPECT_EQ(app::OutcomeCaption(gravity), "gravity +z 4.0 cm");
 }
 
-class SheetTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    context_ = render::CreateContext("osmesa", {64, 64}).release();
-    renderer_ = new render::Renderer(*context_);
-  }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    delete context_;
-  }
-  static render::GlContext* context_;
-  static render::Renderer* renderer_;
-};
-render::GlContext* SheetTest::context_ = nullptr;
-render::Renderer* SheetTest::renderer_ = nullptr;
+using SheetTest = render_test::OsMesaSuite;
 
 struct Fixture {
   std::map<std::string, HandModel> hands;

@@ -12,7 +12,7 @@
 #include "core/hand/kinematics.h"
 #include "core/sim/shake.h"
 #include "tests/test_util.h"
-#include "tests/core/sim/gripper2_box.h"
+#include "tests/core/sim/sim_test_cases.h"
 
 namespace geomatch {
 namespace {
@@ -20,6 +20,7 @@ namespace {
 SimOptions Mujoco(Protocol p = Protocol::kGenDexGrasp) { return ProtocolOptions(p, Engine::kMujoco); }
 
 using sim_test::Gripper2AndBox;
+using sim_test::WorstCouplingError;
 
 TEST(MujocoWorld, ASqueezedBoxHoldsUnderBothProtocolsAndOpenJawsLoseIt) {
   Gripper2AndBox s;
@@ -60,16 +61,6 @@ TEST(MujocoWorld, TheSameGraspGivesTheSameResult) {
   EXPECT_EQ(a.displacement, b.displacement);
 }
 
-// A joint's value as a recorded frame shows it: the child link's motion relative to its parent.
-double RecordedJointValue(const Joint& joint, const ShakeFrame& frame) {
-  const Eigen::Isometry3d motion =
-      joint.T_parent_joint.inverse() * frame.links[joint.parent_link].inverse() * frame.links[joint.child_link];
-  if (joint.type == JointType::kPrismatic) return joint.axis.dot(motion.translation());
-  const Eigen::Matrix3d& R = motion.linear();
-  const Eigen::Vector3d vee(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * joint.axis.dot(vee), 0.5 * (R.trace() - 1));
-}
-
 TEST(MujocoWorld, MimicHandsHoldABoxWithTheirLinkagesIntact) {
   const SimObject box = MakeSimObject("box", LoadMesh(ResolveObject("box", std::nullopt)));
   for (const auto& [name, jaw, tolerance] : {std::tuple{"fourbar_gripper", 0.49, 1e-3}, std::tuple{"mimic_slider", 0.0225, 1e-4}}) {
@@ -80,15 +71,7 @@ TEST(MujocoWorld, MimicHandsHoldABoxWithTheirLinkagesIntact) {
     for (const Protocol p : {Protocol::kGenDexGrasp, Protocol::kGravity}) {
       const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, Mujoco(p), true);
       EXPECT_TRUE(r.success) << name << " " << ProtocolName(p) << ": " << r.failure;
-      double worst = 0;
-      for (const ShakeFrame& frame : r.frames) {
-        const double actuated = RecordedJointValue(hand.joints()[hand.DofJoint(0)], frame);
-        for (const Joint& joint : hand.joints()) {
-          if (!joint.Coupled()) continue;
-          const double want = joint.coupling.multiplier * actuated + joint.coupling.offset;
-          worst = std::max(worst, std::abs(RecordedJointValue(joint, frame) - want));
-        }
-      }
+      const double worst = WorstCouplingError(hand, r);
       EXPECT_LT(worst, tolerance) << name << " " << ProtocolName(p);
     }
   }

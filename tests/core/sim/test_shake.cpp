@@ -12,12 +12,13 @@
 #include "core/sim/shake.h"
 #include "core/sim/sim_assets.h"
 #include "tests/test_util.h"
-#include "tests/core/sim/gripper2_box.h"
+#include "tests/core/sim/sim_test_cases.h"
 
 namespace geomatch {
 namespace {
 
 using sim_test::Gripper2AndBox;
+using sim_test::WorstCouplingError;
 
 TEST(ShakeTest, ParallelJawSqueezingABoxHolds) {
   Gripper2AndBox s;
@@ -117,16 +118,6 @@ TEST(ShakeTest, SameGraspSameResult) {
   EXPECT_TRUE(a.frames.back().object.isApprox(b.frames.back().object, 0.0));
 }
 
-// A joint's value as a recorded frame shows it: the child link's motion relative to its parent.
-double RecordedJointValue(const Joint& joint, const ShakeFrame& frame) {
-  const Eigen::Isometry3d motion =
-      joint.T_parent_joint.inverse() * frame.links[joint.parent_link].inverse() * frame.links[joint.child_link];
-  if (joint.type == JointType::kPrismatic) return joint.axis.dot(motion.translation());
-  const Eigen::Matrix3d& R = motion.linear();
-  const Eigen::Vector3d vee(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * joint.axis.dot(vee), 0.5 * (R.trace() - 1));
-}
-
 // Issue 26: the mimic hands squeeze the box (jaws 0.45 mm inside each face) and hold it, and
 // every coupled joint stays on multiplier x actuated + offset throughout the recording.
 TEST(ShakeTest, MimicHandsHoldABoxWithTheirLinkagesIntact) {
@@ -140,15 +131,7 @@ TEST(ShakeTest, MimicHandsHoldABoxWithTheirLinkagesIntact) {
     const Eigen::VectorXd q = MakePose(hand, base, Eigen::VectorXd::Constant(1, jaw));
     const ShakeResult r = RunShakeTest(PrepareSimHand(hand), box, q, ProtocolOptions(Protocol::kGenDexGrasp), true);
     EXPECT_TRUE(r.success) << name << ": " << r.failure << " (refined target " << r.refined_q.tail(1)[0] << ")";
-    double worst = 0;
-    for (const ShakeFrame& frame : r.frames) {
-      const double actuated = RecordedJointValue(hand.joints()[hand.DofJoint(0)], frame);
-      for (const Joint& joint : hand.joints()) {
-        if (!joint.Coupled()) continue;
-        const double want = joint.coupling.multiplier * actuated + joint.coupling.offset;
-        worst = std::max(worst, std::abs(RecordedJointValue(joint, frame) - want));
-      }
-    }
+    const double worst = WorstCouplingError(hand, r);
     EXPECT_LT(worst, tolerance) << name;
   }
 }
